@@ -1,0 +1,40 @@
+cmake_minimum_required(VERSION 3.13)
+
+find_package(deal.II 9.4 REQUIRED
+  HINTS ${DEAL_II_DIR} $ENV{DEAL_II_DIR})
+if(NOT DEAL_II_WITH_TRILINOS OR NOT DEAL_II_WITH_P4EST OR NOT DEAL_II_WITH_MPI
+   OR NOT DEAL_II_WITH_SUNDIALS)
+  message(FATAL_ERROR "vbe needs deal.II with Trilinos, p4est, MPI and SUNDIALS")
+endif()
+
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Release or Debug" FORCE)
+endif()
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+deal_ii_initialize_cached_variables()
+project(vbe CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+# The library: everything but the command line.
+file(GLOB_RECURSE VBE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cc)
+list(FILTER VBE_SOURCES EXCLUDE REGEX ".*/src/app/.*")
+add_library(vbe_core STATIC ${VBE_SOURCES})
+target_include_directories(vbe_core PUBLIC ${CMAKE_SOURCE_DIR}/include)
+target_link_libraries(vbe_core Eigen3::Eigen)
+deal_ii_setup_target(vbe_core)
+
+add_executable(vbe src/app/main.cc)
+target_link_libraries(vbe vbe_core)
+deal_ii_setup_target(vbe)
+
+enable_testing()
+add_subdirectory(tests)

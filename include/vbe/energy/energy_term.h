@@ -1,0 +1,70 @@
+#pragma once
+
+#include <deal.II/base/tensor.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/lac/full_matrix.h>
+#include <deal.II/lac/vector.h>
+
+#include <string>
+#include <vector>
+
+namespace vbe
+{
+  /** How much of the potential an evaluation needs. */
+  enum class EvaluationLevel
+  {
+    value,
+    gradient,
+    hessian
+  };
+
+  /**
+   * @brief What every term sees of one cell: the FE values, the local
+   * displacement, and F = I + grad u at the quadrature points.
+   */
+  template <int dim>
+  struct CellData
+  {
+    typename dealii::DoFHandler<dim>::active_cell_iterator cell;
+    const dealii::FEValues<dim>                           *fe_values;
+    const std::vector<unsigned int>                       *dof_component;
+    const dealii::Vector<double>                          *local_u;
+    const std::vector<dealii::Tensor<2, dim>>             *F; // per q point
+  };
+
+  /**
+   * @brief Cell-local sums of value, gradient and Hessian. feasible turns
+   * false where a term is undefined (e.g. J <= 0 for Neo-Hookean); the
+   * potential is then +infinity and the gradient meaningless.
+   */
+  struct CellContribution
+  {
+    double                     value    = 0.0;
+    bool                       feasible = true;
+    dealii::Vector<double>     gradient;
+    dealii::FullMatrix<double> hessian;
+  };
+
+  /**
+   * @brief One physical term of the incremental potential (elastic energy,
+   * inertia, gravity, ...). Terms add their cell contributions; the
+   * IncrementalPotential loops over the cells once for all of them.
+   */
+  template <int dim>
+  class EnergyTerm
+  {
+  public:
+    virtual ~EnergyTerm() = default;
+
+    /** Short name, used as a column of statistics.csv. */
+    virtual std::string
+    name() const = 0;
+
+    /** Adds this term's share of the cell to @p out, up to @p level. */
+    virtual void
+    add_cell_contribution(const CellData<dim> &cell,
+                          EvaluationLevel      level,
+                          CellContribution    &out) const = 0;
+  };
+} // namespace vbe

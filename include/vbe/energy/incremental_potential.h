@@ -1,0 +1,70 @@
+#pragma once
+
+#include <vbe/energy/energy_term.h>
+#include <vbe/fem/discretization.h>
+
+#include <memory>
+#include <vector>
+
+namespace vbe
+{
+  /** The result of one evaluation of the potential. */
+  struct PotentialValue
+  {
+    double              value    = 0.0; // +infinity where infeasible
+    bool                feasible = true;
+    std::vector<double> term_values;    // in the order of the terms
+    double              min_J = 0.0;    // over all quadrature points
+  };
+
+  /**
+   * @brief E(u) = sum of the terms a scene declares, evaluated in one pass
+   * over the locally owned cells. The gradient and Hessian are condensed
+   * with the homogeneous constraints: constrained rows are zero in the
+   * gradient and identity-like in the Hessian, so Newton updates keep the
+   * boundary values of the iterate.
+   */
+  template <int dim>
+  class IncrementalPotential
+  {
+  public:
+    explicit IncrementalPotential(const Discretization<dim> &discretization);
+
+    void
+    add_term(std::shared_ptr<const EnergyTerm<dim>> term);
+
+    const std::vector<std::shared_ptr<const EnergyTerm<dim>>> &
+    terms() const
+    {
+      return energy_terms;
+    }
+
+    /**
+     * Evaluates E at @p u (an owned vector). With level >= gradient,
+     * @p gradient is overwritten; with level == hessian, @p hessian too.
+     */
+    PotentialValue
+    evaluate(const VectorType &u,
+             EvaluationLevel   level,
+             VectorType       *gradient = nullptr,
+             MatrixType       *hessian  = nullptr) const;
+
+    /** E(u) only: the line search's call. */
+    double
+    value(const VectorType &u) const
+    {
+      return evaluate(u, EvaluationLevel::value).value;
+    }
+
+    const Discretization<dim> &
+    discretization() const
+    {
+      return disc;
+    }
+
+  private:
+    const Discretization<dim>                           &disc;
+    std::vector<std::shared_ptr<const EnergyTerm<dim>>>  energy_terms;
+    mutable VectorType                                   ghosted_u;
+  };
+} // namespace vbe

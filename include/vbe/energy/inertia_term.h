@@ -1,0 +1,47 @@
+#pragma once
+
+#include <vbe/energy/energy_term.h>
+#include <vbe/fem/discretization.h>
+
+#include <map>
+
+namespace vbe
+{
+  /**
+   * @brief 1/(2 dt^2) (u - chi)^T M (u - chi) with the consistent or the
+   * row-sum lumped mass matrix, assembled cell by cell so that constrained
+   * dofs (prescribed motion) couple to the free ones exactly.
+   *
+   * With dt = 1 and chi = 0 it is the kinetic energy 1/2 v^T M v of u = v.
+   */
+  template <int dim>
+  class InertiaTerm : public EnergyTerm<dim>
+  {
+  public:
+    InertiaTerm(const Discretization<dim>                    &discretization,
+                std::map<dealii::types::material_id, double> densities,
+                bool                                          lumped);
+
+    std::string
+    name() const override
+    {
+      return "inertia";
+    }
+
+    /** Sets dt and the inertial predictor chi_n for the next minimization. */
+    void
+    set_step(double time_step, const VectorType &predictor);
+
+    void
+    add_cell_contribution(const CellData<dim> &cell,
+                          EvaluationLevel      level,
+                          CellContribution    &out) const override;
+
+  private:
+    std::map<dealii::types::material_id, double> densities;
+    bool                                         lumped;
+    double                                       inverse_dt_squared = 1.0;
+    VectorType                                   chi; // ghosted
+    mutable dealii::Vector<double>               local_difference;
+  };
+} // namespace vbe

@@ -1,0 +1,61 @@
+#pragma once
+
+#include <vbe/scene/scene.h>
+
+#include <mpi.h>
+
+#include <string>
+#include <vector>
+
+namespace vbe
+{
+  /** One row of statistics.csv. */
+  struct StepStatistics
+  {
+    unsigned int step              = 0;
+    double       time              = 0.0;
+    double       time_step         = 0.0;
+    unsigned int newton_iterations = 0;
+    unsigned int linear_iterations = 0;
+    unsigned int retries           = 0;
+    double       gradient_norm     = 0.0;
+    double       max_step_over_dt  = 0.0;
+    double       elastic_energy    = 0.0;
+    double       kinetic_energy    = 0.0;
+    double       gravitational_energy = 0.0;
+    double       total_energy      = 0.0;
+    double       potential_start   = 0.0; // E_n(x_n)
+    double       potential_predictor = 0.0; // E_n(chi_n)
+    double       potential_final   = 0.0; // E_n(x_{n+1})
+    double       min_J             = 1.0;
+    bool         converged         = true;
+    double       wall_seconds      = 0.0;
+  };
+
+  /** What a run did; the same on every rank. */
+  struct RunResult
+  {
+    bool                        success = false;
+    std::string                 failure;          // empty on success
+    std::vector<StepStatistics> steps;            // step 0 is the initial state
+    std::vector<std::vector<double>> probe_displacements; // per step: dim * n_probes
+    double                      wall_seconds = 0.0;
+  };
+
+  /**
+   * @brief Builds everything the scene needs and checks it against the
+   * mesh (boundary ids, material ids, probe points) without writing a
+   * file. Throws InputError.
+   */
+  void
+  validate_scene(const Scene &scene, MPI_Comm communicator);
+
+  /**
+   * @brief Runs a scene: output into scene.output.directory (created only
+   * after every check passed). Throws InputError on bad input; a run whose
+   * minimization fails at the minimum dt returns success = false with the
+   * reason, keeping the output of every accepted step.
+   */
+  RunResult
+  run_scene(const Scene &scene, MPI_Comm communicator);
+} // namespace vbe

@@ -1,0 +1,93 @@
+#pragma once
+
+#include <vbe/scene/scene.h>
+
+#include <deal.II/base/index_set.h>
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/distributed/tria.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/fe/fe_system.h>
+#include <deal.II/fe/mapping_q1.h>
+#include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/trilinos_sparse_matrix.h>
+#include <deal.II/lac/trilinos_sparsity_pattern.h>
+#include <deal.II/lac/trilinos_vector.h>
+
+#include <memory>
+#include <vector>
+
+namespace vbe
+{
+  using VectorType = dealii::TrilinosWrappers::MPI::Vector;
+  using MatrixType = dealii::TrilinosWrappers::SparseMatrix;
+
+  /**
+   * @brief Mesh, finite element, dofs, constraints and sparsity of a scene.
+   *
+   * The unknown is the displacement u = x - X in FE_Q(p)^dim on a
+   * p4est-distributed mesh. Clamped and prescribed boundaries are Dirichlet
+   * constraints: iterates carry the boundary values (apply_boundary_values)
+   * and updates satisfy the homogeneous constraints.
+   */
+  template <int dim>
+  class Discretization
+  {
+  public:
+    Discretization(const Scene &scene, MPI_Comm communicator);
+
+    MPI_Comm
+    communicator() const
+    {
+      return mpi_communicator;
+    }
+
+    /** An owned (non-ghosted) vector of the dof partition, zeroed. */
+    void
+    reinit_vector(VectorType &v) const;
+    /** A ghosted vector (owned + locally relevant), read-only use. */
+    void
+    reinit_ghosted_vector(VectorType &v) const;
+    /** A matrix with the sparsity of the system (constraints condensed). */
+    void
+    reinit_matrix(MatrixType &m) const;
+
+    /** Sets the constrained entries of @p u to the boundary values at @p t. */
+    void
+    apply_boundary_values(double time, VectorType &u) const;
+
+    /** Interpolates dim expressions of (x[, y[, z]]) into @p u. */
+    void
+    interpolate(const std::string &expressions, VectorType &u) const;
+
+    /** Diagonal of the bounding box of the reference mesh. */
+    double
+    body_size() const
+    {
+      return size_of_body;
+    }
+
+    const dealii::parallel::distributed::Triangulation<dim> &
+    get_triangulation() const
+    {
+      return triangulation;
+    }
+
+    dealii::parallel::distributed::Triangulation<dim> triangulation;
+    dealii::FESystem<dim>                             fe;
+    dealii::QGauss<dim>                               quadrature;
+    const dealii::MappingQ1<dim>                      mapping;
+    dealii::DoFHandler<dim>                           dof_handler;
+    dealii::IndexSet                                  owned_dofs;
+    dealii::IndexSet                                  relevant_dofs;
+    /** Hanging nodes and zero values on clamped and prescribed boundaries. */
+    dealii::AffineConstraints<double> homogeneous_constraints;
+    /** Component of each cell dof (FE_Q^dim is primitive). */
+    std::vector<unsigned int> dof_component;
+
+  private:
+    MPI_Comm                          mpi_communicator;
+    const Scene                      &scene;
+    double                            size_of_body = 1.0;
+    dealii::TrilinosWrappers::SparsityPattern sparsity;
+  };
+} // namespace vbe

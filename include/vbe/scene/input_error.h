@@ -1,0 +1,23 @@
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace vbe
+{
+  /**
+   * @brief A user error in a scene: bad parameter, missing file, mesh that
+   * does not match the scene. The message is one line naming the file, the
+   * entry and the reason; `vbe` prints it and exits nonzero.
+   */
+  class InputError : public std::runtime_error
+  {
+  public:
+    InputError(const std::string &file,
+               const std::string &entry,
+               const std::string &reason)
+      : std::runtime_error(file + ": " + (entry.empty() ? "" : entry + ": ") +
+                           reason)
+    {}
+  };
+} // namespace vbe

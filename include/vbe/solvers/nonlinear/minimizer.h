@@ -1,0 +1,81 @@
+#pragma once
+
+#include <vbe/energy/incremental_potential.h>
+#include <vbe/scene/scene.h>
+
+#include <deal.II/base/timer.h>
+
+#include <string>
+#include <vector>
+
+namespace vbe
+{
+  /** One iteration of a minimizer, as written to the iteration log. */
+  struct IterationRecord
+  {
+    unsigned int iteration         = 0;
+    double       energy            = 0.0;
+    double       gradient_norm     = 0.0;
+    double       step_length       = 0.0; // line-search factor alpha
+    double       max_step          = 0.0; // max |alpha dx|
+    unsigned int linear_iterations = 0;
+    std::string  direction         = "newton"; // or the fallback used
+  };
+
+  /**
+   * @brief What one minimization did. Whatever test stopped the backend,
+   * gradient_norm (Euclidean, free dofs) and max_step_over_dt are the common
+   * measures every backend reports.
+   */
+  struct MinimizerReport
+  {
+    bool         converged            = false;
+    std::string  reason;
+    unsigned int iterations           = 0;
+    unsigned int linear_iterations    = 0;
+    unsigned int energy_evaluations   = 0;
+    unsigned int hessian_evaluations  = 0;
+    unsigned int gradient_fallbacks   = 0;
+    double       initial_energy       = 0.0;
+    double       final_energy         = 0.0;
+    double       initial_gradient_norm = 0.0;
+    double       gradient_norm        = 0.0;
+    double       max_step_over_dt     = 0.0; // of the last iteration
+    std::vector<IterationRecord> history;
+  };
+
+  /**
+   * @brief The stopping rule of the scene, shared by every backend so that
+   * they are judged the same way.
+   */
+  struct ConvergenceTest
+  {
+    std::string test      = "relative_gradient";
+    double      tolerance = 1e-8;
+    double      absolute_tolerance = 1e-10;
+    double      length_scale = 1.0; // body size, for the step test
+
+    bool
+    gradient_converged(double gradient_norm,
+                       double initial_gradient_norm) const;
+    bool
+    step_converged(double max_step, double time_step) const;
+  };
+
+  /** @brief A nonlinear backend: minimizes E over u (constraints kept). */
+  template <int dim>
+  class Minimizer
+  {
+  public:
+    virtual ~Minimizer() = default;
+
+    /**
+     * Minimizes @p potential starting from @p u, which must carry the
+     * boundary values; on return u is the last accepted iterate.
+     */
+    virtual MinimizerReport
+    minimize(const IncrementalPotential<dim> &potential,
+             VectorType                      &u,
+             double                           time_step) = 0;
+  };
+} // namespace vbe

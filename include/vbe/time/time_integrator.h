@@ -1,0 +1,83 @@
+#pragma once
+
+#include <vbe/energy/incremental_potential.h>
+#include <vbe/energy/inertia_term.h>
+#include <vbe/solvers/nonlinear/minimizer.h>
+
+#include <memory>
+
+namespace vbe
+{
+  /** One accepted step (or the final failure) of the integrator. */
+  struct StepReport
+  {
+    bool            accepted  = false;
+    double          time      = 0.0; // t_{n+1}
+    double          time_step = 0.0; // dt of the accepted attempt
+    unsigned int    retries   = 0;   // attempts with halved dt before it
+    unsigned int    failed_iterations = 0; // iterations spent in retries
+    MinimizerReport minimizer;
+    double          potential_start     = 0.0; // E_n(x_n), boundary values set
+    double          potential_predictor = 0.0; // E_n(chi_n); inf if infeasible
+    std::string     initial_guess;             // what the minimizer started from
+    std::vector<std::string> failures;         // reasons of the retries
+    std::vector<MinimizerReport> failed_attempts; // their minimizer reports
+  };
+
+  /**
+   * @brief Variational backward Euler: x_{n+1} = argmin E_n, with
+   * chi_n = x_n + dt v_n and v_{n+1} = (x_{n+1} - x_n) / dt. Without an
+   * inertia term (quasi-static) it is a sequence of static minimizations.
+   * A step that fails is retried with dt halved down to the minimum; dt
+   * grows back by the growth factor after each success.
+   */
+  template <int dim>
+  class TimeIntegrator
+  {
+  public:
+    TimeIntegrator(const TimeParameters               &time,
+                   const std::string                  &initial_guess,
+                   const Discretization<dim>           &discretization,
+                   const IncrementalPotential<dim>     &potential,
+                   std::shared_ptr<InertiaTerm<dim>>    inertia,
+                   Minimizer<dim>                      &minimizer);
+
+    /** Sets x_0 and v_0 (owned vectors) at t = 0. */
+    void
+    set_initial_state(const VectorType &u0, const VectorType &v0);
+
+    /** Advances by one step (with retries), up to the end time. */
+    StepReport
+    advance();
+
+    bool
+    finished() const;
+
+    double
+    time() const
+    {
+      return current_time;
+    }
+    const VectorType &
+    displacement() const
+    {
+      return u;
+    }
+    const VectorType &
+    velocity() const
+    {
+      return v;
+    }
+
+  private:
+    TimeParameters                    parameters;
+    std::string                       initial_guess;
+    const Discretization<dim>        &disc;
+    const IncrementalPotential<dim>  &potential;
+    std::shared_ptr<InertiaTerm<dim>> inertia;
+    Minimizer<dim>                   &minimizer;
+    double                            current_time = 0.0;
+    double                            dt;
+    VectorType                        u, v;
+  };
+} // namespace vbe

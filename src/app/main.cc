@@ -1,0 +1,115 @@
+// The `vbe` command line: parse the arguments, dispatch, turn every error
+// into a one-line message and an exit code. No physics lives here.
+
+#include <vbe/experiment/run.h>
+#include <vbe/scene/input_error.h>
+#include <vbe/scene/scene.h>
+
+#include <deal.II/base/exceptions.h>
+#include <deal.II/base/mpi.h>
+
+#include <cstdlib>
+#include <iostream>
+#include <string>
+#include <thread>
+
+namespace
+{
+  const char *usage = R"(vbe: variational backward Euler for deformable bodies
+
+usage:
+  vbe run FILE.prm          run a scene (output: see 'Output / Directory')
+  vbe validate FILE.prm     parse and check a scene and its mesh; no output
+  vbe parameters [--markdown]
+                            every scene entry with its default and meaning
+  vbe --help                this text
+
+exit codes: 0 success, 1 the simulation failed (see its report), 2 bad
+input or usage, 3 internal error. Under MPI: mpirun -np N vbe run FILE.prm
+)";
+
+  // Threads per rank such that ranks x threads fills, and does not
+  // oversubscribe, the cores of this node.
+  unsigned int
+  threads_per_rank()
+  {
+    unsigned int local_ranks = 1;
+    for (const char *name : {"OMPI_COMM_WORLD_LOCAL_SIZE", "MPI_LOCALNRANKS"})
+      if (const char *value = std::getenv(name))
+        local_ranks = std::max(1, std::atoi(value));
+    const unsigned int cores = std::max(1u, std::thread::hardware_concurrency());
+    return std::max(1u, cores / local_ranks);
+  }
+} // namespace
+
+int
+main(int argc, char **argv)
+{
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, threads_per_rank());
+  dealii::deal_II_exceptions::disable_abort_on_exception();
+  const MPI_Comm comm = MPI_COMM_WORLD;
+  const bool     root = dealii::Utilities::MPI::this_mpi_process(comm) == 0;
+
+  const std::string command = argc > 1 ? argv[1] : "";
+  try
+    {
+      if (command == "--help" || command == "-h" || command == "help")
+        {
+          if (root)
+            std::cout << usage;
+          return 0;
+        }
+      if (command == "parameters")
+        {
+          const bool markdown = argc > 2 && std::string(argv[2]) == "--markdown";
+          if (argc > 3 || (argc == 3 && !markdown))
+            throw std::invalid_argument("usage: vbe parameters [--markdown]");
+          if (root)
+            std::cout << (markdown ? vbe::parameter_reference_markdown() :
+                                     vbe::parameter_reference_text());
+          return 0;
+        }
+      if (command == "run" || command == "validate")
+        {
+          if (argc != 3)
+            throw std::invalid_argument("usage: vbe " + command + " FILE.prm");
+          const vbe::Scene scene = vbe::Scene::from_file(argv[2]);
+          if (command == "validate")
+            {
+              vbe::validate_scene(scene, comm);
+              if (root)
+                std::cout << "vbe: " << argv[2] << " is valid\n";
+              return 0;
+            }
+          const vbe::RunResult result = vbe::run_scene(scene, comm);
+          if (!result.success)
+            {
+              if (root)
+                std::cerr << "vbe: error: " << argv[2] << ": "
+                          << result.failure << '\n';
+              return 1;
+            }
+          return 0;
+        }
+      throw std::invalid_argument(command.empty() ?
+                                    std::string("no command given") :
+                                    "unknown command '" + command + "'");
+    }
+  catch (const vbe::InputError &e)
+    {
+      if (root)
+        std::cerr << "vbe: error: " << e.what() << '\n';
+      return 2;
+    }
+  catch (const std::invalid_argument &e)
+    {
+      if (root)
+        std::cerr << "vbe: " << e.what() << "\n\n" << usage;
+      return 2;
+    }
+  catch (const std::exception &e)
+    {
+      std::cerr << "vbe: internal error: " << e.what() << '\n';
+      return 3;
+    }
+}

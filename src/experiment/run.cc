@@ -1,0 +1,348 @@
+#include <vbe/energy/elastic_term.h>
+#include <vbe/energy/gravity_term.h>
+#include <vbe/energy/incremental_potential.h>
+#include <vbe/energy/inertia_term.h>
+#include <vbe/experiment/run.h>
+#include <vbe/fem/discretization.h>
+#include <vbe/io/csv_writer.h>
+#include <vbe/io/probes.h>
+#include <vbe/io/solution_writer.h>
+#include <vbe/material/material_registry.h>
+#include <vbe/scene/input_error.h>
+#include <vbe/solvers/nonlinear/newton.h>
+#include <vbe/time/time_integrator.h>
+
+#include <deal.II/base/conditional_ostream.h>
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/timer.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+namespace vbe
+{
+  namespace
+  {
+    using Clock = std::chrono::steady_clock;
+
+    double
+    seconds_since(const Clock::time_point start)
+    {
+      return std::chrono::duration<double>(Clock::now() - start).count();
+    }
+
+    HessianProjection
+    projection_from_name(const std::string &name)
+    {
+      if (name == "quadrature_point")
+        return HessianProjection::quadrature_point;
+      if (name == "element")
+        return HessianProjection::element;
+      return HessianProjection::none;
+    }
+
+    /** Everything a scene needs, built and checked before any output. */
+    template <int dim>
+    struct Simulation
+    {
+      Simulation(const Scene &scene, MPI_Comm comm)
+        : scene(scene)
+        , disc(scene, comm)
+        , potential(disc)
+        , energies(disc)
+        , kinetic(disc)
+        , probes(disc, scene.output.probe_points, scene.file)
+      {
+        std::map<dealii::types::material_id, std::shared_ptr<const Material<dim>>>
+                                                     models;
+        std::map<dealii::types::material_id, double> densities;
+        for (const auto &m : scene.materials)
+          {
+            models[m.id]    = create_material<dim>(m.model, m.constants);
+            densities[m.id] = m.constants.density;
+          }
+        elastic = std::make_shared<ElasticTerm<dim>>(
+          models, projection_from_name(scene.nonlinear.hessian_projection));
+
+        // Model only what the scene needs: each term only if it is there.
+        potential.add_term(elastic);
+        energies.add_term(elastic);
+        if (!scene.time.quasi_static)
+          {
+            inertia = std::make_shared<InertiaTerm<dim>>(
+              disc, densities, scene.discretization.lumped_mass);
+            potential.add_term(inertia);
+          }
+        if (scene.loads.has_gravity())
+          {
+            dealii::Tensor<1, dim> g;
+            for (unsigned int d = 0; d < dim; ++d)
+              g[d] = scene.loads.gravity[d];
+            gravity = std::make_shared<GravityTerm<dim>>(g, densities);
+            potential.add_term(gravity);
+            energies.add_term(gravity);
+          }
+        // 1/2 v^T M v is the inertia term with dt = 1 and chi = 0.
+        auto kinetic_term = std::make_shared<InertiaTerm<dim>>(
+          disc, densities, scene.discretization.lumped_mass);
+        VectorType zero;
+        disc.reinit_vector(zero);
+        kinetic_term->set_step(1.0, zero);
+        kinetic.add_term(kinetic_term);
+
+        convergence.test               = scene.nonlinear.convergence_test;
+        convergence.tolerance          = scene.nonlinear.tolerance;
+        convergence.absolute_tolerance = scene.nonlinear.absolute_tolerance;
+        convergence.length_scale       = disc.body_size();
+      }
+
+      const Scene                           &scene;
+      Discretization<dim>                    disc;
+      IncrementalPotential<dim>              potential; // E_n
+      IncrementalPotential<dim>              energies;  // W and gravity
+      IncrementalPotential<dim>              kinetic;   // 1/2 v^T M v
+      Probes<dim>                            probes;
+      std::shared_ptr<ElasticTerm<dim>>      elastic;
+      std::shared_ptr<InertiaTerm<dim>>      inertia;
+      std::shared_ptr<GravityTerm<dim>>      gravity;
+      ConvergenceTest                        convergence;
+
+      void
+      measure(const VectorType &u, const VectorType &v, StepStatistics &row)
+      {
+        const PotentialValue e = energies.evaluate(u, EvaluationLevel::value);
+        row.elastic_energy       = e.term_values[0];
+        row.gravitational_energy = gravity ? e.term_values[1] : 0.0;
+        row.kinetic_energy =
+          inertia ? kinetic.evaluate(v, EvaluationLevel::value).value : 0.0;
+        row.total_energy =
+          row.elastic_energy + row.gravitational_energy + row.kinetic_energy;
+        row.min_J = e.min_J;
+      }
+    };
+
+    std::vector<std::string>
+    statistics_columns()
+    {
+      return {"step", "time", "dt", "newton_iterations", "linear_iterations",
+              "retries", "gradient_norm", "max_step_over_dt", "elastic_energy",
+              "kinetic_energy", "gravitational_energy", "total_energy",
+              "potential_start", "potential_predictor", "potential_final",
+              "min_J", "converged", "wall_seconds"};
+    }
+
+    std::vector<std::string>
+    statistics_cells(const StepStatistics &s)
+    {
+      using N = CsvWriter;
+      return {std::to_string(s.step), N::number(s.time), N::number(s.time_step),
+              std::to_string(s.newton_iterations),
+              std::to_string(s.linear_iterations), std::to_string(s.retries),
+              N::number(s.gradient_norm), N::number(s.max_step_over_dt),
+              N::number(s.elastic_energy), N::number(s.kinetic_energy),
+              N::number(s.gravitational_energy), N::number(s.total_energy),
+              N::number(s.potential_start), N::number(s.potential_predictor),
+              N::number(s.potential_final), N::number(s.min_J),
+              s.converged ? "1" : "0", N::number(s.wall_seconds)};
+    }
+
+    template <int dim>
+    RunResult
+    run(const Scene &scene, MPI_Comm comm)
+    {
+      const auto start   = Clock::now();
+      const bool root    = dealii::Utilities::MPI::this_mpi_process(comm) == 0;
+      dealii::ConditionalOStream out(std::cout, root && !scene.output.quiet);
+
+      Simulation<dim> sim(scene, comm); // every check happens here
+
+      // Only now, with the scene known to be good, is anything written.
+      const std::string dir = scene.output.directory;
+      if (root)
+        {
+          std::filesystem::create_directories(dir);
+          for (const auto &entry : std::filesystem::directory_iterator(dir))
+            if (entry.path().filename().string().rfind("solution-", 0) == 0)
+              std::filesystem::remove(entry.path()); // a previous run's frames
+          std::ofstream(dir + "/parameters.prm") << scene.text;
+        }
+      MPI_Barrier(comm);
+
+      std::ostringstream  timing_text;
+      dealii::TimerOutput timer(timing_text, dealii::TimerOutput::never,
+                                dealii::TimerOutput::wall_times);
+
+      NewtonMinimizer<dim> newton(scene.nonlinear, scene.linear,
+                                  sim.convergence, &timer);
+      TimeIntegrator<dim>  integrator(scene.time, scene.nonlinear.initial_guess,
+                                     sim.disc, sim.potential, sim.inertia,
+                                     newton);
+      {
+        VectorType u0, v0;
+        sim.disc.reinit_vector(u0);
+        sim.disc.reinit_vector(v0);
+        sim.disc.interpolate(scene.initial.displacement, u0);
+        sim.disc.apply_boundary_values(0.0, u0);
+        if (!scene.time.quasi_static)
+          sim.disc.interpolate(scene.initial.velocity, v0);
+        integrator.set_initial_state(u0, v0);
+      }
+
+      SolutionWriter<dim> writer(dir, sim.disc, *sim.elastic);
+      CsvWriter statistics(dir + "/statistics.csv", statistics_columns(), root);
+      std::vector<std::string> probe_columns = {"step", "time", "probe"};
+      for (unsigned int d = 0; d < dim; ++d)
+        probe_columns.push_back(std::string("u") + "xyz"[d]);
+      CsvWriter probes(dir + "/probes.csv", probe_columns, root);
+      CsvWriter iterations;
+      if (!scene.nonlinear.iteration_log.empty())
+        iterations = CsvWriter(dir + "/" + scene.nonlinear.iteration_log,
+                               {"step", "attempt", "iteration", "energy", "gradient_norm",
+                                "step_length", "max_step", "linear_iterations",
+                                "direction"},
+                               root);
+
+      RunResult result;
+      const auto record = [&](const StepStatistics &row) {
+        result.steps.push_back(row);
+        statistics.row(statistics_cells(row));
+        const auto values = sim.probes.evaluate(integrator.displacement());
+        std::vector<double> flat;
+        for (std::size_t k = 0; k < values.size(); ++k)
+          {
+            std::vector<std::string> cells = {std::to_string(row.step),
+                                              CsvWriter::number(row.time),
+                                              std::to_string(k)};
+            for (unsigned int d = 0; d < dim; ++d)
+              {
+                cells.push_back(CsvWriter::number(values[k][d]));
+                flat.push_back(values[k][d]);
+              }
+            probes.row(cells);
+          }
+        result.probe_displacements.push_back(flat);
+      };
+
+      StepStatistics initial;
+      sim.measure(integrator.displacement(), integrator.velocity(), initial);
+      initial.wall_seconds = seconds_since(start);
+      record(initial);
+      {
+        dealii::TimerOutput::Scope scope(timer, "output");
+        writer.write(0, 0.0, integrator.displacement(), integrator.velocity());
+      }
+      out << "vbe: " << scene.file << ", " << dim << "D, "
+          << sim.disc.triangulation.n_global_active_cells() << " cells, "
+          << sim.disc.dof_handler.n_dofs() << " dofs, "
+          << dealii::Utilities::MPI::n_mpi_processes(comm) << " rank(s)\n"
+          << " step       time         dt  its  lin        |grad|"
+             "        energy    min J  wall s\n";
+
+      unsigned int step           = 0;
+      unsigned int last_written   = 0;
+      result.success              = true;
+      while (!integrator.finished())
+        {
+          const StepReport report = integrator.advance();
+          const auto log_attempt = [&](const MinimizerReport &attempt,
+                                       const unsigned int     k) {
+            for (const auto &it : attempt.history)
+              iterations.row(
+                {std::to_string(step + 1), std::to_string(k),
+                 std::to_string(it.iteration), CsvWriter::number(it.energy),
+                 CsvWriter::number(it.gradient_norm),
+                 CsvWriter::number(it.step_length),
+                 CsvWriter::number(it.max_step),
+                 std::to_string(it.linear_iterations), it.direction});
+          };
+          for (unsigned int k = 0; k < report.failed_attempts.size(); ++k)
+            log_attempt(report.failed_attempts[k], k);
+          log_attempt(report.minimizer, report.failed_attempts.size());
+
+          for (const auto &f : report.failures)
+            out << "      retry: " << f << '\n';
+          if (!report.accepted)
+            {
+              result.success = false;
+              std::ostringstream why;
+              why << "step " << step + 1 << " at t = " << report.time
+                  << " failed at the minimum time step: "
+                  << report.minimizer.reason;
+              result.failure = why.str();
+              break;
+            }
+          ++step;
+          StepStatistics row;
+          row.step                = step;
+          row.time                = report.time;
+          row.time_step           = report.time_step;
+          row.newton_iterations   = report.minimizer.iterations;
+          row.linear_iterations   = report.minimizer.linear_iterations;
+          row.retries             = report.retries;
+          row.gradient_norm       = report.minimizer.gradient_norm;
+          row.max_step_over_dt    = report.minimizer.max_step_over_dt;
+          row.potential_start     = report.potential_start;
+          row.potential_predictor = report.potential_predictor;
+          row.potential_final     = report.minimizer.final_energy;
+          sim.measure(integrator.displacement(), integrator.velocity(), row);
+          row.wall_seconds = seconds_since(start);
+          record(row);
+          out << std::setw(5) << step << std::scientific << std::setprecision(3)
+              << std::setw(11) << row.time << std::setw(11) << row.time_step
+              << std::setw(5) << row.newton_iterations << std::setw(5)
+              << row.linear_iterations << std::setw(14) << row.gradient_norm
+              << std::setw(14) << row.total_energy << std::fixed
+              << std::setprecision(3) << std::setw(9) << row.min_J
+              << std::setprecision(2) << std::setw(8) << row.wall_seconds
+              << '\n';
+
+          const bool last = integrator.finished();
+          if ((scene.output.interval > 0 &&
+               step % scene.output.interval == 0) ||
+              last)
+            {
+              dealii::TimerOutput::Scope scope(timer, "output");
+              writer.write(step, row.time, integrator.displacement(),
+                           integrator.velocity());
+              last_written = step;
+            }
+        }
+      if (!result.success && last_written != step)
+        writer.write(step, integrator.time(), integrator.displacement(),
+                     integrator.velocity()); // keep the last good state
+
+      result.wall_seconds = seconds_since(start);
+      timer.print_summary();
+      if (root)
+        std::ofstream(dir + "/timings.txt") << timing_text.str();
+      out << timing_text.str();
+      if (!result.success)
+        out << "vbe: " << result.failure << '\n';
+      out << "vbe: output in " << dir << "/ (open solution.pvd in ParaView)\n";
+      return result;
+    }
+  } // namespace
+
+  void
+  validate_scene(const Scene &scene, MPI_Comm communicator)
+  {
+    if (scene.dimension == 2)
+      {
+        const Simulation<2> checked(scene, communicator);
+      }
+    else
+      {
+        const Simulation<3> checked(scene, communicator);
+      }
+  }
+
+  RunResult
+  run_scene(const Scene &scene, MPI_Comm communicator)
+  {
+    return scene.dimension == 2 ? run<2>(scene, communicator) :
+                                  run<3>(scene, communicator);
+  }
+} // namespace vbe

@@ -1,0 +1,154 @@
+#include <vbe/io/solution_writer.h>
+
+#include <deal.II/base/data_out_base.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/numerics/data_out.h>
+
+#include <cmath>
+#include <fstream>
+
+namespace vbe
+{
+  namespace
+  {
+    // von Mises stress of the Cauchy stress sigma = P F^T / J (plane strain
+    // in 2D ignores sigma_33, which the 2D models do not provide).
+    template <int dim>
+    double
+    von_mises(const dealii::Tensor<2, dim> &P, const dealii::Tensor<2, dim> &F)
+    {
+      const double                 J     = dealii::determinant(F);
+      const dealii::Tensor<2, dim> sigma = P * dealii::transpose(F) / J;
+      const dealii::Tensor<2, dim> dev =
+        sigma - dealii::trace(sigma) / dim *
+                  dealii::Tensor<2, dim>(dealii::unit_symmetric_tensor<dim>());
+      return std::sqrt(1.5 * dealii::scalar_product(dev, dev));
+    }
+  } // namespace
+
+  template <int dim>
+  SolutionWriter<dim>::SolutionWriter(const std::string         &directory_,
+                                      const Discretization<dim> &discretization,
+                                      const ElasticTerm<dim>    &elastic_)
+    : directory(directory_)
+    , disc(discretization)
+    , elastic(elastic_)
+  {}
+
+  template <int dim>
+  void
+  SolutionWriter<dim>::write(const unsigned int step,
+                             const double       time,
+                             const VectorType  &u,
+                             const VectorType  &v)
+  {
+    VectorType u_ghosted, v_ghosted;
+    disc.reinit_ghosted_vector(u_ghosted);
+    disc.reinit_ghosted_vector(v_ghosted);
+    u_ghosted = u;
+    v_ghosted = v;
+
+    const auto        &tria = disc.triangulation;
+    dealii::Vector<float> jacobian(tria.n_active_cells());
+    dealii::Vector<float> stress(tria.n_active_cells());
+    dealii::Vector<float> material(tria.n_active_cells());
+    dealii::Vector<float> rank(tria.n_active_cells());
+
+    dealii::FEValues<dim> fe_values(disc.mapping, disc.fe, disc.quadrature,
+                                    dealii::update_gradients |
+                                      dealii::update_JxW_values);
+    const dealii::FEValuesExtractors::Vector displacement(0);
+    std::vector<dealii::Tensor<2, dim>>      grad_u(disc.quadrature.size());
+    for (const auto &cell : disc.dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          fe_values.reinit(cell);
+          fe_values[displacement].get_function_gradients(u_ghosted, grad_u);
+          const auto &model  = elastic.material(cell->material_id());
+          double      volume = 0, J_sum = 0, vm_sum = 0;
+          for (const unsigned int q : fe_values.quadrature_point_indices())
+            {
+              const dealii::Tensor<2, dim> F =
+                dealii::unit_symmetric_tensor<dim>() + grad_u[q];
+              const double J = dealii::determinant(F);
+              volume += fe_values.JxW(q);
+              J_sum += J * fe_values.JxW(q);
+              if (J > 0 || model.defined_for_inverted())
+                vm_sum +=
+                  von_mises(model.first_piola_stress(F), F) * fe_values.JxW(q);
+            }
+          const auto index    = cell->active_cell_index();
+          jacobian(index)     = J_sum / volume;
+          stress(index)       = vm_sum / volume;
+          material(index)     = cell->material_id();
+          rank(index)         = tria.locally_owned_subdomain();
+        }
+
+    dealii::DataOut<dim> data_out;
+    data_out.attach_dof_handler(disc.dof_handler);
+    const std::vector<dealii::DataComponentInterpretation::DataComponentInterpretation>
+      vector_field(dim,
+                   dealii::DataComponentInterpretation::component_is_part_of_vector);
+    data_out.add_data_vector(u_ghosted,
+                             std::vector<std::string>(dim, "displacement"),
+                             dealii::DataOut<dim>::type_dof_data,
+                             vector_field);
+    data_out.add_data_vector(v_ghosted,
+                             std::vector<std::string>(dim, "velocity"),
+                             dealii::DataOut<dim>::type_dof_data,
+                             vector_field);
+    data_out.add_data_vector(jacobian, "J");
+    data_out.add_data_vector(stress, "von_mises");
+    data_out.add_data_vector(material, "material_id");
+    data_out.add_data_vector(rank, "mpi_rank");
+    data_out.build_patches(disc.mapping, disc.fe.degree);
+
+    dealii::DataOutBase::VtkFlags flags;
+    flags.time  = time;
+    flags.cycle = step;
+    data_out.set_flags(flags);
+
+    const MPI_Comm     comm    = disc.communicator();
+    const unsigned int n_ranks = dealii::Utilities::MPI::n_mpi_processes(comm);
+    const unsigned int my_rank = dealii::Utilities::MPI::this_mpi_process(comm);
+    const std::string  base =
+      "solution-" + dealii::Utilities::int_to_string(step, 5);
+    const auto piece = [&](const unsigned int r) {
+      return n_ranks == 1 ? base + ".vtu" :
+                            base + "." + dealii::Utilities::int_to_string(r, 4) +
+                              ".vtu";
+    };
+    {
+      std::ofstream out(directory + "/" + piece(my_rank));
+      data_out.write_vtu(out);
+    }
+    std::string master = piece(0);
+    if (n_ranks > 1)
+      {
+        master = base + ".pvtu";
+        if (my_rank == 0)
+          {
+            std::vector<std::string> pieces;
+            for (unsigned int r = 0; r < n_ranks; ++r)
+              pieces.push_back(piece(r));
+            std::ofstream out(directory + "/" + master);
+            data_out.write_pvtu_record(out, pieces);
+          }
+      }
+    records.emplace_back(time, master);
+    if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
+      {
+        // Written to a temporary name and renamed, so a reader never sees a
+        // half-written record.
+        const std::string pvd = directory + "/solution.pvd";
+        {
+          std::ofstream out(pvd + ".tmp");
+          dealii::DataOutBase::write_pvd_record(out, records);
+        }
+        std::rename((pvd + ".tmp").c_str(), pvd.c_str());
+      }
+  }
+
+  template class SolutionWriter<2>;
+  template class SolutionWriter<3>;
+} // namespace vbe

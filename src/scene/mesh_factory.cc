@@ -1,0 +1,125 @@
+#include <vbe/scene/input_error.h>
+#include <vbe/scene/mesh_factory.h>
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/grid/grid_generator.h>
+#include <deal.II/grid/grid_in.h>
+#include <deal.II/grid/grid_tools.h>
+
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+
+namespace vbe
+{
+  namespace
+  {
+    std::string
+    message_of(const std::exception &e)
+    {
+      std::ostringstream info;
+      if (const auto *d = dynamic_cast<const dealii::ExceptionBase *>(&e))
+        d->print_info(info);
+      else
+        info << e.what();
+      return std::regex_replace(info.str(), std::regex("\\s+"), " ");
+    }
+  } // namespace
+
+  template <int dim>
+  void
+  create_mesh(const Scene &scene, dealii::Triangulation<dim> &triangulation)
+  {
+    const std::string &file = scene.file;
+    if (scene.mesh.source == "generator")
+      {
+        try
+          {
+            dealii::GridGenerator::generate_from_name_and_arguments(
+              triangulation,
+              scene.mesh.generator_name,
+              scene.mesh.generator_arguments);
+          }
+        catch (const std::exception &e)
+          {
+            throw InputError(file,
+                             "Mesh/Generator arguments",
+                             "generator '" + scene.mesh.generator_name +
+                               "' failed: " + message_of(e));
+          }
+      }
+    else
+      {
+        try
+          {
+            dealii::GridIn<dim> grid_in;
+            grid_in.attach_triangulation(triangulation);
+            std::ifstream in(scene.mesh.file);
+            grid_in.read_msh(in);
+          }
+        catch (const std::exception &e)
+          {
+            throw InputError(file,
+                             "Mesh/File",
+                             "cannot read gmsh mesh '" + scene.mesh.file +
+                               "': " + message_of(e));
+          }
+      }
+    if (scene.mesh.source == "generator")
+      for (const auto &cell : triangulation.cell_iterators_on_level(0))
+        cell->set_material_id(0); // colorize would number octants
+    for (const auto &region : scene.mesh.material_regions)
+      for (const auto &cell : triangulation.cell_iterators_on_level(0))
+        {
+          const auto centre = cell->center();
+          bool       inside = true;
+          for (unsigned int d = 0; d < dim; ++d)
+            inside = inside && centre[d] >= region.lower[d] &&
+                     centre[d] <= region.upper[d];
+          if (inside)
+            cell->set_material_id(region.id);
+        }
+    if (triangulation.n_global_active_cells() == 0)
+      throw InputError(file, "Mesh", "the mesh has no cells");
+
+    // Boundary and material ids live on the coarse mesh and are inherited
+    // by refinement, so they are checked before refining.
+    std::set<dealii::types::boundary_id> boundary_ids;
+    std::set<dealii::types::material_id> material_ids;
+    for (const auto &cell : triangulation.cell_iterators_on_level(0))
+      {
+        material_ids.insert(cell->material_id());
+        for (const auto &face : cell->face_iterators())
+          if (face->at_boundary())
+            boundary_ids.insert(face->boundary_id());
+      }
+    const auto check_boundary = [&](const auto &ids, const std::string &entry) {
+      for (const auto id : ids)
+        if (boundary_ids.count(id) == 0)
+          {
+            std::string known;
+            for (const auto b : boundary_ids)
+              known += (known.empty() ? "" : ", ") + std::to_string(b);
+            throw InputError(file,
+                             entry,
+                             "boundary id " + std::to_string(id) +
+                               " does not exist in the mesh (it has " + known +
+                               ")");
+          }
+    };
+    check_boundary(scene.boundary.clamped_ids,
+                   "Boundary conditions/Clamped boundary ids");
+    check_boundary(scene.boundary.prescribed_ids,
+                   "Boundary conditions/Prescribed boundary ids");
+    for (const auto id : material_ids)
+      scene.material(id); // throws if the scene does not define it
+
+    triangulation.refine_global(scene.mesh.global_refinements);
+  }
+
+  template void
+  create_mesh<2>(const Scene &, dealii::Triangulation<2> &);
+  template void
+  create_mesh<3>(const Scene &, dealii::Triangulation<3> &);
+} // namespace vbe

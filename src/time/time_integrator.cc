@@ -1,0 +1,117 @@
+#include <vbe/time/time_integrator.h>
+
+#include <cmath>
+#include <limits>
+
+namespace vbe
+{
+  template <int dim>
+  TimeIntegrator<dim>::TimeIntegrator(
+    const TimeParameters             &time,
+    const std::string                &initial_guess_,
+    const Discretization<dim>        &discretization,
+    const IncrementalPotential<dim>  &potential_,
+    std::shared_ptr<InertiaTerm<dim>> inertia_,
+    Minimizer<dim>                   &minimizer_)
+    : parameters(time)
+    , initial_guess(initial_guess_)
+    , disc(discretization)
+    , potential(potential_)
+    , inertia(std::move(inertia_))
+    , minimizer(minimizer_)
+    , dt(time.time_step)
+  {
+    disc.reinit_vector(u);
+    disc.reinit_vector(v);
+  }
+
+  template <int dim>
+  void
+  TimeIntegrator<dim>::set_initial_state(const VectorType &u0,
+                                         const VectorType &v0)
+  {
+    u            = u0;
+    v            = v0;
+    current_time = 0.0;
+  }
+
+  template <int dim>
+  bool
+  TimeIntegrator<dim>::finished() const
+  {
+    // A relative slack, so that round-off in t does not add a tiny step.
+    return current_time >= parameters.end_time * (1.0 - 1e-12);
+  }
+
+  template <int dim>
+  StepReport
+  TimeIntegrator<dim>::advance()
+  {
+    StepReport report;
+    VectorType x, predictor;
+    disc.reinit_vector(x);
+    disc.reinit_vector(predictor);
+
+    for (;;)
+      {
+        // Never step past the end time.
+        const double step = std::min(dt, parameters.end_time - current_time);
+        const double t_new = current_time + step;
+
+        predictor = u;
+        if (inertia)
+          {
+            predictor.add(step, v);
+            inertia->set_step(step, predictor);
+          }
+        disc.apply_boundary_values(t_new, predictor);
+
+        x = u;
+        disc.apply_boundary_values(t_new, x);
+        report.potential_start     = potential.value(x);
+        report.potential_predictor = inertia ? potential.value(predictor) :
+                                               report.potential_start;
+        report.initial_guess = "previous";
+        if (inertia && initial_guess == "predictor" &&
+            std::isfinite(report.potential_predictor))
+          {
+            x                    = predictor;
+            report.initial_guess = "predictor";
+          }
+
+        report.minimizer = minimizer.minimize(potential, x, step);
+        if (report.minimizer.converged)
+          {
+            if (inertia)
+              {
+                v = x;
+                v -= u;
+                v /= step;
+              }
+            u                = x;
+            current_time     = t_new;
+            report.accepted  = true;
+            report.time      = t_new;
+            report.time_step = step;
+            dt = std::min(parameters.time_step, dt * parameters.growth_factor);
+            return report;
+          }
+
+        report.failures.push_back("dt = " + std::to_string(step) + ": " +
+                                  report.minimizer.reason);
+        report.failed_iterations += report.minimizer.iterations;
+        report.failed_attempts.push_back(report.minimizer);
+        if (step * 0.5 < parameters.minimum_time_step * (1.0 - 1e-12))
+          {
+            report.time      = t_new;
+            report.time_step = step;
+            return report;
+          }
+        dt = step * 0.5;
+        ++report.retries;
+      }
+  }
+
+  template class TimeIntegrator<2>;
+  template class TimeIntegrator<3>;
+} // namespace vbe

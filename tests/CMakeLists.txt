@@ -1,0 +1,13 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Unit tests: one executable, every tests/unit/*.cc, with an MPI-aware main.
+file(GLOB VBE_UNIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cc)
+add_executable(vbe_unit_tests ${VBE_UNIT_SOURCES})
+target_link_libraries(vbe_unit_tests vbe_core GTest::gtest)
+deal_ii_setup_target(vbe_unit_tests)
+gtest_discover_tests(vbe_unit_tests
+  PROPERTIES LABELS unit
+  DISCOVERY_TIMEOUT 60)
+
+add_subdirectory(scenes)

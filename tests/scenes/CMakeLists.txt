@@ -1,0 +1,1 @@
+# scene tests are added here
