@@ -12,14 +12,19 @@
 #include <iostream>
 #include <string>
 #include <thread>
+#include <vector>
 
 namespace
 {
   const char *usage = R"(vbe: variational backward Euler for deformable bodies
 
 usage:
-  vbe run FILE.prm          run a scene (output: see 'Output / Directory')
-  vbe validate FILE.prm     parse and check a scene and its mesh; no output
+  vbe run FILE.prm [--set Subsection/Entry=value ...]
+                            run a scene (output: see 'Output / Directory');
+                            --set replaces an entry of the file, e.g.
+                            --set "Time/End time=0.5"
+  vbe validate FILE.prm [--set ...]
+                            parse and check a scene and its mesh; no output
   vbe parameters [--markdown]
                             every scene entry with its default and meaning
   vbe --help                this text
@@ -71,9 +76,22 @@ main(int argc, char **argv)
         }
       if (command == "run" || command == "validate")
         {
-          if (argc != 3)
-            throw std::invalid_argument("usage: vbe " + command + " FILE.prm");
-          const vbe::Scene scene = vbe::Scene::from_file(argv[2]);
+          if (argc < 3)
+            throw std::invalid_argument("usage: vbe " + command +
+                                        " FILE.prm [--set Entry=value ...]");
+          std::vector<std::string> overrides;
+          for (int i = 3; i < argc; ++i)
+            {
+              const std::string arg = argv[i];
+              if (arg == "--set" && i + 1 < argc)
+                overrides.emplace_back(argv[++i]);
+              else if (arg.rfind("--set=", 0) == 0)
+                overrides.push_back(arg.substr(6));
+              else
+                throw std::invalid_argument("unexpected argument '" + arg +
+                                            "'");
+            }
+          const vbe::Scene scene = vbe::Scene::from_file(argv[2], overrides);
           if (command == "validate")
             {
               vbe::validate_scene(scene, comm);

@@ -591,8 +591,51 @@ namespace vbe
     check("Initial conditions/Initial velocity", initial.velocity, space_vars);
   }
 
+  namespace
+  {
+    // Applies "A/B/Entry=value" to a parsed ParameterHandler.
+    void
+    apply_override(ParameterHandler  &prm,
+                   const std::string &file_name,
+                   const std::string &assignment)
+    {
+      const auto equal = assignment.find('=');
+      if (equal == std::string::npos)
+        throw InputError(file_name,
+                         "--set " + assignment,
+                         "expected Subsection/Entry=value");
+      auto path = dealii::Utilities::split_string_list(
+        assignment.substr(0, equal), '/');
+      const std::string value =
+        dealii::Utilities::trim(assignment.substr(equal + 1));
+      const std::string entry = path.back();
+      path.pop_back();
+      unsigned int depth = 0;
+      try
+        {
+          for (const auto &section : path)
+            {
+              prm.enter_subsection(section);
+              ++depth;
+            }
+          prm.set(entry, value);
+        }
+      catch (const std::exception &e)
+        {
+          for (; depth > 0; --depth)
+            prm.leave_subsection();
+          throw InputError(file_name,
+                           "--set " + assignment,
+                           exception_text(e));
+        }
+      for (; depth > 0; --depth)
+        prm.leave_subsection();
+    }
+  } // namespace
+
   Scene
-  Scene::from_file(const std::string &file_name)
+  Scene::from_file(const std::string              &file_name,
+                   const std::vector<std::string> &overrides)
   {
     Scene scene;
     scene.file = file_name;
@@ -614,6 +657,10 @@ namespace vbe
           ParameterHandler prm;
           declare_parameters(prm, {});
           prm.parse_input_from_string(scene.text, file_name, true);
+          for (const auto &o : overrides)
+            if (o.rfind("Materials/Material ids", 0) == 0 ||
+                o.rfind("Dimension", 0) == 0)
+              apply_override(prm, file_name, o);
           prm.enter_subsection("Materials");
           for (const int i : dealii::Utilities::string_to_int(
                  dealii::Utilities::split_string_list(prm.get("Material ids"),
@@ -630,7 +677,20 @@ namespace vbe
         ParameterHandler prm;
         declare_parameters(prm, ids);
         prm.parse_input_from_string(scene.text, file_name, false);
+        for (const auto &o : overrides)
+          apply_override(prm, file_name, o);
         scene.parse_parameters(prm);
+        if (!overrides.empty())
+          {
+            // The copy in the output folder must reproduce the run.
+            std::ostringstream effective;
+            effective << "# " << file_name << " with";
+            for (const auto &o : overrides)
+              effective << " --set '" << o << "'";
+            effective << "\n";
+            prm.print_parameters(effective, ParameterHandler::ShortPRM);
+            scene.text = effective.str();
+          }
       }
     catch (const InputError &)
       {

@@ -2,6 +2,7 @@
 // rest state, invariance, small-strain limit, symmetry, analytic projected
 // tangents. Every test runs over every registered model in 2D and 3D.
 
+#include <vbe/material/isotropic_tools.h>
 #include <vbe/material/material_registry.h>
 #include <vbe/material/tangent_projection.h>
 
@@ -676,5 +677,52 @@ namespace
   {
     check_closest_rotation<2>();
     check_closest_rotation<3>();
+  }
+
+  // The shared kinematic tools, checked on psi = det F, whose derivatives are
+  // known independently: cof F = J F^-T, and the singular-value eigensystem
+  // of det F (scaling block d^2 J / d sigma_a d sigma_b = sigma_k off the
+  // diagonal, twist sigma_k, flip -sigma_k) must rebuild the explicit
+  // d^2 J / dF^2 exactly (unclamped), also for inverted F.
+  template <int dim>
+  void
+  check_determinant_tools()
+  {
+    namespace mt = vbe::material_tools;
+    std::mt19937 rng(17 + dim);
+    for (const Regime r : {Regime::near_identity, Regime::far, Regime::inverted})
+      for (unsigned int n = 0; n < 5; ++n)
+        {
+          const Tensor<2, dim> F = sample<dim>(rng, r);
+          const double         J = determinant(F);
+          EXPECT_LE((mt::cofactor(F) - J * transpose(invert(F))).norm(),
+                    1e-13 * mt::cofactor(F).norm());
+
+          const auto svd = mt::signed_svd(F);
+          EXPECT_LE((svd.rotate(svd.sigma) - F).norm(), 1e-13 * F.norm());
+          EXPECT_NEAR(determinant(svd.U), 1.0, 1e-13);
+          EXPECT_NEAR(determinant(svd.V), 1.0, 1e-13);
+          mt::SingularValueEigensystem<dim> eig;
+          for (unsigned int a = 0; a < dim; ++a)
+            for (unsigned int b = 0; b < dim; ++b)
+              eig.scaling_hessian[a][b] =
+                (a == b) ? 0.0 : mt::product_except(svd.sigma, a, b);
+          for (unsigned int p = 0; p < mt::n_pairs<dim>; ++p)
+            {
+              const auto ij = mt::pair<dim>(p);
+              eig.twist[p]  = mt::product_except(svd.sigma, ij.i, ij.j);
+              eig.flip[p]   = -eig.twist[p];
+            }
+          Tensor<4, dim> H;
+          mt::add_determinant_hessian(F, 1.0, H);
+          const Tensor<4, dim> H_eig = mt::tangent_from_eigensystem(svd, eig, false);
+          EXPECT_LE((H_eig - H).norm(), 1e-13 * H.norm()) << regime_name(r);
+        }
+  }
+
+  TEST(MaterialTools, DeterminantDerivativesAndEigensystem)
+  {
+    check_determinant_tools<2>();
+    check_determinant_tools<3>();
   }
 } // namespace

@@ -144,9 +144,14 @@ namespace vbe
     void
     parse_parameters(dealii::ParameterHandler &prm);
 
-    /** Reads, parses and validates a scene file. Throws InputError. */
+    /**
+     * Reads, parses and validates a scene file. Each of @p overrides is
+     * "Subsection/.../Entry=value" and replaces that entry after the file
+     * is read (for sweeps and tests). Throws InputError.
+     */
     static Scene
-    from_file(const std::string &file_name);
+    from_file(const std::string              &file_name,
+              const std::vector<std::string> &overrides = {});
 
     /** The material of id @p id; throws InputError if the scene has none. */
     const MaterialParameters &

@@ -1,0 +1,268 @@
+// Finite-difference checks of the assembled incremental potential: the
+// gradient and Hessian that Newton uses must be the derivatives of the
+// energy that the line search measures, with constraints, for every term.
+
+#include <vbe/energy/elastic_term.h>
+#include <vbe/energy/gravity_term.h>
+#include <vbe/energy/incremental_potential.h>
+#include <vbe/energy/inertia_term.h>
+#include <vbe/fem/discretization.h>
+#include <vbe/material/material_registry.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace
+{
+  using namespace vbe;
+
+  template <int dim>
+  Scene
+  small_scene(const unsigned int degree, const bool lumped)
+  {
+    Scene s;
+    s.file                  = "unit-test";
+    s.dimension             = dim;
+    s.mesh.source           = "generator";
+    s.mesh.generator_name   = "subdivided_hyper_rectangle";
+    s.mesh.generator_arguments =
+      dim == 2 ? "3, 2 : 0, 0 : 1, 0.5 : true" : "2, 1, 1 : 0, 0, 0 : 1, 0.5, 0.4 : true";
+    s.discretization.fe_degree   = degree;
+    s.discretization.lumped_mass = lumped;
+    MaterialParameters m;
+    m.model                    = "neo_hookean";
+    m.constants.youngs_modulus = 1e6;
+    m.constants.poissons_ratio = 0.3;
+    m.constants.density        = 1000;
+    s.materials                = {m};
+    s.boundary.clamped_ids     = {0};
+    s.loads.gravity.assign(dim, 0.0);
+    s.loads.gravity[dim - 1] = -9.81;
+    return s;
+  }
+
+  void
+  fill_random(VectorType &v, std::mt19937 &rng, const double amplitude)
+  {
+    std::uniform_real_distribution<double> uniform(-amplitude, amplitude);
+    for (const auto i : v.locally_owned_elements())
+      v[i] = uniform(rng);
+    v.compress(dealii::VectorOperation::insert);
+  }
+
+  /** The whole potential (elastic + inertia + gravity) on a small mesh. */
+  template <int dim>
+  struct Fixture
+  {
+    Fixture(const unsigned int degree, const bool lumped)
+      : scene(small_scene<dim>(degree, lumped))
+      , disc(scene, MPI_COMM_WORLD)
+      , potential(disc)
+    {
+      std::map<dealii::types::material_id, std::shared_ptr<const Material<dim>>>
+        models;
+      models[0] = create_material<dim>("neo_hookean",
+                                       scene.materials[0].constants);
+      const std::map<dealii::types::material_id, double> rho = {{0, 1000.0}};
+      auto inertia = std::make_shared<InertiaTerm<dim>>(disc, rho, lumped);
+      VectorType chi;
+      disc.reinit_vector(chi);
+      std::mt19937 rng(42);
+      fill_random(chi, rng, 0.02);
+      inertia->set_step(0.01, chi);
+      dealii::Tensor<1, dim> g;
+      g[dim - 1] = -9.81;
+      potential.add_term(std::make_shared<ElasticTerm<dim>>(models));
+      potential.add_term(inertia);
+      potential.add_term(std::make_shared<GravityTerm<dim>>(g, rho));
+    }
+
+    Scene                     scene;
+    Discretization<dim>       disc;
+    IncrementalPotential<dim> potential;
+  };
+
+  template <int dim>
+  void
+  check_derivatives(const unsigned int degree, const bool lumped)
+  {
+    Fixture<dim> f(degree, lumped);
+    auto        &disc = f.disc;
+    std::mt19937 rng(7);
+
+    VectorType u, d, g, g_plus, g_minus, Hd, work;
+    for (VectorType *v : {&u, &d, &g, &g_plus, &g_minus, &Hd, &work})
+      disc.reinit_vector(*v);
+    MatrixType H;
+    disc.reinit_matrix(H);
+
+    // A deformation far from rest (|grad u| ~ 0.1-0.3) that keeps J > 0.
+    fill_random(u, rng, 0.03);
+    disc.apply_boundary_values(0.0, u);
+    fill_random(d, rng, 1.0);
+    disc.homogeneous_constraints.set_zero(d);
+
+    const PotentialValue at_u =
+      f.potential.evaluate(u, EvaluationLevel::hessian, &g, &H);
+    ASSERT_TRUE(at_u.feasible);
+    ASSERT_GT(at_u.min_J, 0.3);
+
+    // Central differences: truncation O(h^2 |E'''|), round-off
+    // O(eps |E| / h); h = 1e-6 (displacements are O(1e-2) m) balances them
+    // far below the 1e-6 relative tolerance.
+    const double h = 1e-6;
+    work           = u;
+    work.add(h, d);
+    const double E_plus = f.potential.evaluate(work, EvaluationLevel::gradient,
+                                               &g_plus).value;
+    work = u;
+    work.add(-h, d);
+    const double E_minus =
+      f.potential.evaluate(work, EvaluationLevel::gradient, &g_minus).value;
+
+    const double directional = g * d;
+    const double fd          = (E_plus - E_minus) / (2 * h);
+    EXPECT_NEAR(fd, directional, 1e-6 * std::abs(directional))
+      << "dim " << dim << " degree " << degree << " lumped " << lumped;
+
+    H.vmult(Hd, d);
+    VectorType fd_Hd(g_plus);
+    fd_Hd -= g_minus;
+    fd_Hd /= 2 * h;
+    VectorType difference(fd_Hd);
+    difference -= Hd;
+    EXPECT_LT(difference.l2_norm(), 1e-6 * Hd.l2_norm())
+      << "dim " << dim << " degree " << degree << " lumped " << lumped;
+
+    // Constrained rows of the gradient are zero: updates keep the boundary
+    // values.
+    for (const auto i : g.locally_owned_elements())
+      if (disc.homogeneous_constraints.is_constrained(i))
+        EXPECT_EQ(g[i], 0.0);
+
+    // The Hessian is symmetric: d2 . H d1 = d1 . H d2.
+    VectorType d2, Hd2;
+    disc.reinit_vector(d2);
+    disc.reinit_vector(Hd2);
+    fill_random(d2, rng, 1.0);
+    disc.homogeneous_constraints.set_zero(d2);
+    H.vmult(Hd2, d2);
+    EXPECT_NEAR(d2 * Hd, d * Hd2, 1e-12 * std::abs(d * Hd));
+  }
+
+  TEST(IncrementalPotential, DerivativesMatchFiniteDifferences2D)
+  {
+    check_derivatives<2>(1, false);
+    check_derivatives<2>(2, false);
+    check_derivatives<2>(2, true);
+  }
+
+  TEST(IncrementalPotential, DerivativesMatchFiniteDifferences3D)
+  {
+    check_derivatives<3>(1, false);
+    check_derivatives<3>(2, false);
+    check_derivatives<3>(2, true);
+  }
+
+  // Exact values for fields the elements reproduce: a homogeneous
+  // deformation, a rigid translation.
+  template <int dim>
+  void
+  check_exact_values(const bool lumped)
+  {
+    Scene scene = small_scene<dim>(2, lumped);
+    scene.boundary.clamped_ids.clear(); // let u be any field
+    Discretization<dim> disc(scene, MPI_COMM_WORLD);
+    const double volume = dim == 2 ? 0.5 : 0.5 * 0.4;
+    const double rho = 1000, dt = 0.01;
+    const auto   model = create_material<dim>("neo_hookean",
+                                            scene.materials[0].constants);
+    std::map<dealii::types::material_id, std::shared_ptr<const Material<dim>>>
+      models{{0, create_material<dim>("neo_hookean",
+                                      scene.materials[0].constants)}};
+    const std::map<dealii::types::material_id, double> densities{{0, rho}};
+
+    VectorType u, zero;
+    disc.reinit_vector(u);
+    disc.reinit_vector(zero);
+
+    // u = (F - I) X: W = psi(F) * volume, to quadrature round-off.
+    dealii::Tensor<2, dim> F;
+    std::string            expr;
+    const char            *x[] = {"x", "y", "z"};
+    for (unsigned int i = 0; i < dim; ++i)
+      {
+        std::string row;
+        for (unsigned int j = 0; j < dim; ++j)
+          {
+            F[i][j] = (i == j ? 1.0 : 0.0) + 0.05 * (i + 1) - 0.03 * j;
+            row += (j ? " + " : "") + std::to_string(F[i][j] - (i == j)) + "*" + x[j];
+          }
+        expr += (i ? "; " : "") + row;
+      }
+    disc.interpolate(expr, u);
+    IncrementalPotential<dim> elastic(disc);
+    elastic.add_term(std::make_shared<ElasticTerm<dim>>(models));
+    // to_string keeps 6 digits: rebuild F from what was interpolated.
+    for (unsigned int i = 0; i < dim; ++i)
+      for (unsigned int j = 0; j < dim; ++j)
+        F[i][j] = (i == j ? 1.0 : 0.0) + std::stod(std::to_string(F[i][j] - (i == j)));
+    EXPECT_NEAR(elastic.value(u), model->energy_density(F) * volume,
+                1e-10 * model->energy_density(F) * volume);
+
+    // u - chi = c (a translation): inertia = rho V |c|^2 / (2 dt^2), for
+    // consistent and lumped mass alike (lumping keeps the total mass).
+    dealii::Tensor<1, dim> c;
+    std::string            translation;
+    for (unsigned int i = 0; i < dim; ++i)
+      {
+        c[i] = 0.01 * (i + 1);
+        translation += (i ? "; " : "") + std::to_string(c[i]);
+      }
+    disc.interpolate(translation, u);
+    auto inertia = std::make_shared<InertiaTerm<dim>>(disc, densities, lumped);
+    inertia->set_step(dt, zero);
+    IncrementalPotential<dim> kinetic(disc);
+    kinetic.add_term(inertia);
+    const double expected = rho * volume * (c * c) / (2 * dt * dt);
+    EXPECT_NEAR(kinetic.value(u), expected, 1e-12 * expected);
+
+    // Gravity on a translation: -rho V g . c.
+    dealii::Tensor<1, dim> g;
+    g[dim - 1] = -9.81;
+    IncrementalPotential<dim> gravity(disc);
+    gravity.add_term(std::make_shared<GravityTerm<dim>>(g, densities));
+    EXPECT_NEAR(gravity.value(u), -rho * volume * (g * c),
+                1e-12 * rho * volume * std::abs(g * c));
+  }
+
+  TEST(IncrementalPotential, ExactValuesForReproducedFields)
+  {
+    check_exact_values<2>(false);
+    check_exact_values<2>(true);
+    check_exact_values<3>(false);
+    check_exact_values<3>(true);
+  }
+
+  // A Neo-Hookean body pushed to J <= 0 is infeasible: +infinity, never a
+  // number the line search could accept.
+  TEST(IncrementalPotential, InvertedNeoHookeanIsInfeasible)
+  {
+    Scene scene = small_scene<2>(1, false);
+    scene.boundary.clamped_ids.clear();
+    Discretization<2> disc(scene, MPI_COMM_WORLD);
+    std::map<dealii::types::material_id, std::shared_ptr<const Material<2>>>
+      models{{0, create_material<2>("neo_hookean", scene.materials[0].constants)}};
+    IncrementalPotential<2> potential(disc);
+    potential.add_term(std::make_shared<ElasticTerm<2>>(models));
+    VectorType u;
+    disc.reinit_vector(u);
+    disc.interpolate("-2*x; 0", u); // F = diag(-1, 1)
+    const PotentialValue e = potential.evaluate(u, EvaluationLevel::value);
+    EXPECT_FALSE(e.feasible);
+    EXPECT_TRUE(std::isinf(e.value));
+    EXPECT_LT(e.min_J, 0.0);
+  }
+} // namespace
