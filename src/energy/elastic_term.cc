@@ -1,4 +1,6 @@
 #include <vbe/energy/elastic_term.h>
+#include <vbe/energy/feasible_step.h>
+#include <vbe/material/tangent_projection.h>
 
 #include <array>
 #include <cmath>
@@ -9,11 +11,23 @@ namespace vbe
   template <int dim>
   ElasticTerm<dim>::ElasticTerm(
     std::map<dealii::types::material_id, std::shared_ptr<const Material<dim>>>
-                      materials_,
-    HessianProjection projection_)
+      materials_)
     : materials(std::move(materials_))
-    , projection(projection_)
   {}
+
+  template <int dim>
+  double
+  ElasticTerm<dim>::max_feasible_step(
+    const CellData<dim>                       &cell,
+    const std::vector<dealii::Tensor<2, dim>> &dF) const
+  {
+    double step = std::numeric_limits<double>::infinity();
+    if (material(cell.cell->material_id()).defined_for_inverted())
+      return step;
+    for (unsigned int q = 0; q < dF.size(); ++q)
+      step = std::min(step, step_to_zero_jacobian((*cell.F)[q], dF[q]));
+    return step;
+  }
 
   template <int dim>
   const Material<dim> &
@@ -43,6 +57,12 @@ namespace vbe
     // component k, so that K_ij = w[i][c_j] . grad N_j (dim^2 less work).
     std::vector<std::array<Tensor<1, dim>, dim>> w(
       level == EvaluationLevel::hessian ? n_dofs : 0);
+    // Element projection needs the elastic part of the cell matrix alone.
+    const bool project_element = level == EvaluationLevel::hessian &&
+                                 cell.projection == HessianProjection::element;
+    dealii::FullMatrix<double> elastic_matrix(project_element ? n_dofs : 0,
+                                              project_element ? n_dofs : 0);
+    dealii::FullMatrix<double> &K = project_element ? elastic_matrix : out.hessian;
 
     for (const unsigned int q : fe_values.quadrature_point_indices())
       {
@@ -64,7 +84,13 @@ namespace vbe
           continue;
 
         if (level == EvaluationLevel::hessian)
-          model.stress_and_tangent(F, P, A);
+          {
+            model.stress_and_tangent(F, P, A);
+            if (cell.projection == HessianProjection::quadrature_point)
+              A = model.has_analytic_projected_tangent() ?
+                    model.projected_tangent(F) :
+                    project_tangent_to_psd(A);
+          }
         else
           P = model.first_piola_stress(F);
 
@@ -91,7 +117,12 @@ namespace vbe
           }
         for (unsigned int i = 0; i < n_dofs; ++i)
           for (unsigned int j = 0; j < n_dofs; ++j)
-            out.hessian(i, j) += w[i][component[j]] * fe_values.shape_grad(j, q);
+            K(i, j) += w[i][component[j]] * fe_values.shape_grad(j, q);
+      }
+    if (project_element)
+      {
+        project_matrix_to_psd(elastic_matrix);
+        out.hessian.add(1.0, elastic_matrix);
       }
   }
 

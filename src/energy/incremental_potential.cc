@@ -13,6 +13,7 @@ namespace vbe
     : disc(discretization)
   {
     disc.reinit_ghosted_vector(ghosted_u);
+    disc.reinit_ghosted_vector(ghosted_dx);
   }
 
   template <int dim>
@@ -28,7 +29,8 @@ namespace vbe
   IncrementalPotential<dim>::evaluate(const VectorType     &u,
                                       const EvaluationLevel level,
                                       VectorType           *gradient,
-                                      MatrixType           *hessian) const
+                                      MatrixType           *hessian,
+                                      const HessianProjection projection) const
   {
     const bool need_gradient = level != EvaluationLevel::value;
     const bool need_hessian  = level == EvaluationLevel::hessian;
@@ -69,6 +71,7 @@ namespace vbe
     data.dof_component = &disc.dof_component;
     data.local_u       = &local_u;
     data.F             = &F;
+    data.projection    = projection;
 
     for (const auto &cell : disc.dof_handler.active_cell_iterators())
       {
@@ -138,6 +141,52 @@ namespace vbe
     for (double &v : result.term_values)
       v = dealii::Utilities::MPI::sum(v, comm);
     return result;
+  }
+
+  template <int dim>
+  double
+  IncrementalPotential<dim>::max_feasible_step(const VectorType &u,
+                                               const VectorType &dx) const
+  {
+    ghosted_u  = u;
+    ghosted_dx = dx;
+    const auto        &fe     = disc.fe;
+    const unsigned int n_dofs = fe.n_dofs_per_cell();
+    const unsigned int n_q    = disc.quadrature.size();
+    dealii::FEValues<dim> fe_values(disc.mapping, fe, disc.quadrature,
+                                    dealii::update_gradients);
+    dealii::Vector<double>              local_u(n_dofs), local_dx(n_dofs);
+    std::vector<dealii::Tensor<2, dim>> F(n_q), dF(n_q);
+    CellData<dim>                       data;
+    data.fe_values     = &fe_values;
+    data.dof_component = &disc.dof_component;
+    data.local_u       = &local_u;
+    data.F             = &F;
+
+    double step = std::numeric_limits<double>::infinity();
+    for (const auto &cell : disc.dof_handler.active_cell_iterators())
+      {
+        if (!cell->is_locally_owned())
+          continue;
+        fe_values.reinit(cell);
+        cell->get_dof_values(ghosted_u, local_u);
+        cell->get_dof_values(ghosted_dx, local_dx);
+        for (unsigned int q = 0; q < n_q; ++q)
+          {
+            F[q]  = dealii::unit_symmetric_tensor<dim>();
+            dF[q] = 0;
+            for (unsigned int i = 0; i < n_dofs; ++i)
+              {
+                const auto &grad = fe_values.shape_grad(i, q);
+                F[q][disc.dof_component[i]] += local_u(i) * grad;
+                dF[q][disc.dof_component[i]] += local_dx(i) * grad;
+              }
+          }
+        data.cell = cell;
+        for (const auto &term : energy_terms)
+          step = std::min(step, term->max_feasible_step(data, dF));
+      }
+    return dealii::Utilities::MPI::min(step, disc.communicator());
   }
 
   template class IncrementalPotential<2>;

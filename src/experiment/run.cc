@@ -34,16 +34,6 @@ namespace vbe
       return std::chrono::duration<double>(Clock::now() - start).count();
     }
 
-    HessianProjection
-    projection_from_name(const std::string &name)
-    {
-      if (name == "quadrature_point")
-        return HessianProjection::quadrature_point;
-      if (name == "element")
-        return HessianProjection::element;
-      return HessianProjection::none;
-    }
-
     /** Everything a scene needs, built and checked before any output. */
     template <int dim>
     struct Simulation
@@ -64,8 +54,7 @@ namespace vbe
             models[m.id]    = create_material<dim>(m.model, m.constants);
             densities[m.id] = m.constants.density;
           }
-        elastic = std::make_shared<ElasticTerm<dim>>(
-          models, projection_from_name(scene.nonlinear.hessian_projection));
+        elastic = std::make_shared<ElasticTerm<dim>>(models);
 
         // Model only what the scene needs: each term only if it is there.
         potential.add_term(elastic);
@@ -93,6 +82,14 @@ namespace vbe
         kinetic_term->set_step(1.0, zero);
         kinetic.add_term(kinetic_term);
 
+        // The condensed mass matrix, for Newton's H + w M fallback: the
+        // Hessian of 1/2 v^T M v.
+        disc.reinit_matrix(mass_matrix);
+        VectorType unused_gradient;
+        disc.reinit_vector(unused_gradient);
+        kinetic.evaluate(zero, EvaluationLevel::hessian, &unused_gradient,
+                         &mass_matrix);
+
         convergence.test               = scene.nonlinear.convergence_test;
         convergence.tolerance          = scene.nonlinear.tolerance;
         convergence.absolute_tolerance = scene.nonlinear.absolute_tolerance;
@@ -109,6 +106,7 @@ namespace vbe
       std::shared_ptr<InertiaTerm<dim>>      inertia;
       std::shared_ptr<GravityTerm<dim>>      gravity;
       ConvergenceTest                        convergence;
+      MatrixType                             mass_matrix;
 
       void
       measure(const VectorType &u, const VectorType &v, StepStatistics &row)
@@ -175,8 +173,11 @@ namespace vbe
       dealii::TimerOutput timer(timing_text, dealii::TimerOutput::never,
                                 dealii::TimerOutput::wall_times);
 
-      NewtonMinimizer<dim> newton(scene.nonlinear, scene.linear,
-                                  sim.convergence, &timer);
+      NewtonMinimizer<dim> newton(
+        scene.nonlinear, scene.linear, sim.convergence,
+        scene.linear.preconditioner == "amg" ? sim.disc.rigid_body_modes() :
+                                               std::vector<VectorType>(),
+        &sim.mass_matrix, &timer);
       TimeIntegrator<dim>  integrator(scene.time, scene.nonlinear.initial_guess,
                                      sim.disc, sim.potential, sim.inertia,
                                      newton);

@@ -320,10 +320,23 @@ namespace vbe
                         "Start of each minimization: 'previous' x_n or "
                         "'predictor' chi_n = x_n + dt v_n (falls back to "
                         "x_n where chi_n is infeasible).");
-      prm.declare_entry("Hessian projection",
-                        "none",
-                        Patterns::Selection("none"),
-                        "Make the tangent positive semi-definite: 'none'.");
+      prm.declare_entry(
+        "Hessian projection",
+        "none",
+        Patterns::Selection("none|quadrature_point|element"),
+        "Make the elastic tangent positive semi-definite before Newton "
+        "solves with it: 'none' (exact Hessian); 'quadrature_point' (clamp "
+        "the negative eigenvalues of the dim^2 x dim^2 tangent dP/dF, with "
+        "the analytic eigensystem where the model has one); 'element' "
+        "(clamp those of each assembled elastic cell matrix). Without "
+        "projection, an indefinite Hessian triggers the fallback chain: "
+        "projected Hessian, then H + w M with growing w, then -g.");
+      prm.declare_entry("Regularization attempts",
+                        "4",
+                        Patterns::Integer(0, 20),
+                        "Fallback: how many times to try H + w M (M the mass "
+                        "matrix, w growing by 10 from 1e-3 |H|/|M|) before "
+                        "taking the gradient direction.");
       prm.declare_entry("Armijo constant",
                         "1e-4",
                         Patterns::Double(0, 0.5),
@@ -349,10 +362,46 @@ namespace vbe
     {
       prm.declare_entry("Solver",
                         "klu",
-                        Patterns::Selection("klu|mumps"),
+                        Patterns::Selection("klu|mumps|cg|gmres"),
                         "Trilinos solver of the Newton systems: 'klu' "
-                        "(Amesos KLU, sparse direct), 'mumps' (Amesos MUMPS, "
-                        "parallel sparse direct).");
+                        "(Amesos KLU, sparse direct; gathers the matrix on "
+                        "one rank), 'mumps' (Amesos MUMPS, parallel sparse "
+                        "direct), 'cg' (AztecOO conjugate gradients: needs a "
+                        "positive definite Hessian, so use it with a Hessian "
+                        "projection or rely on the fallback chain), 'gmres' "
+                        "(AztecOO GMRES(100)).");
+      prm.declare_entry("Preconditioner",
+                        "amg",
+                        Patterns::Selection("amg|ilu|ic|ssor|jacobi"),
+                        "Preconditioner of cg/gmres: 'amg' (Trilinos ML "
+                        "smoothed aggregation with the rigid-body modes as "
+                        "near-null space), 'ilu' / 'ic' (Ifpack incomplete "
+                        "LU / Cholesky, per rank), 'ssor' (omega = 1.2), "
+                        "'jacobi'.");
+      prm.declare_entry("Relative tolerance",
+                        "1e-8",
+                        Patterns::Double(0, 1),
+                        "cg/gmres stop at |b - A x| <= this * |b|.");
+      prm.declare_entry("Maximum iterations",
+                        "1000",
+                        Patterns::Integer(1),
+                        "cg/gmres iterations before the solve counts as "
+                        "failed (Newton then falls back).");
+      prm.declare_entry(
+        "Forcing term",
+        "fixed",
+        Patterns::Selection("fixed|eisenstat_walker"),
+        "Inexact Newton: 'fixed' uses Relative tolerance in every solve; "
+        "'eisenstat_walker' ties it to the Newton residual (Eisenstat & "
+        "Walker 1996, choice 2: eta_k = 0.9 (|g_k| / |g_k-1|)^2, safeguarded, "
+        "in [Relative tolerance, 0.1]).");
+      prm.declare_entry("AMG rebuild interval",
+                        "1",
+                        Patterns::Integer(1),
+                        "Rebuild the AMG hierarchy every n-th Newton "
+                        "iteration (counted over the whole run); in between, "
+                        "the previous hierarchy preconditions the new "
+                        "matrix.");
     }
     prm.leave_subsection();
 
@@ -537,10 +586,17 @@ namespace vbe
     nonlinear.max_backtracking_steps =
       prm.get_integer("Maximum backtracking steps");
     nonlinear.iteration_log = prm.get("Iteration log");
+    nonlinear.regularization_attempts =
+      prm.get_integer("Regularization attempts");
     prm.leave_subsection();
 
     prm.enter_subsection("Linear solver");
-    linear.solver = prm.get("Solver");
+    linear.solver               = prm.get("Solver");
+    linear.preconditioner       = prm.get("Preconditioner");
+    linear.relative_tolerance   = prm.get_double("Relative tolerance");
+    linear.max_iterations       = prm.get_integer("Maximum iterations");
+    linear.forcing_term         = prm.get("Forcing term");
+    linear.amg_rebuild_interval = prm.get_integer("AMG rebuild interval");
     prm.leave_subsection();
 
     prm.enter_subsection("Output");

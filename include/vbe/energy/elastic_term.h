@@ -10,14 +10,6 @@
 
 namespace vbe
 {
-  /** How the elastic tangent is made positive semi-definite. */
-  enum class HessianProjection
-  {
-    none,
-    quadrature_point,
-    element
-  };
-
   /**
    * @brief W(u) = sum over cells of the integral of psi(F), with the
    * material chosen by the cell's material id.
@@ -26,10 +18,9 @@ namespace vbe
   class ElasticTerm : public EnergyTerm<dim>
   {
   public:
-    ElasticTerm(
+    explicit ElasticTerm(
       std::map<dealii::types::material_id, std::shared_ptr<const Material<dim>>>
-                        materials,
-      HessianProjection projection = HessianProjection::none);
+        materials);
 
     std::string
     name() const override
@@ -42,13 +33,17 @@ namespace vbe
                           EvaluationLevel      level,
                           CellContribution    &out) const override;
 
+    /** Keeps J > 0 at every quadrature point for models undefined at J <= 0. */
+    double
+    max_feasible_step(const CellData<dim>                       &cell,
+                      const std::vector<dealii::Tensor<2, dim>> &dF) const override;
+
     /** The material of a cell's id. */
     const Material<dim> &
     material(dealii::types::material_id id) const;
 
   private:
     std::map<dealii::types::material_id, std::shared_ptr<const Material<dim>>>
-                      materials;
-    HessianProjection projection;
+      materials;
   };
 } // namespace vbe

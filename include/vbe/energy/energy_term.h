@@ -6,6 +6,7 @@
 #include <deal.II/lac/full_matrix.h>
 #include <deal.II/lac/vector.h>
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,18 @@ namespace vbe
   };
 
   /**
+   * How the elastic tangent is made positive semi-definite: not at all,
+   * per quadrature point (the dim^2 x dim^2 tangent, analytically where the
+   * model has an eigensystem), or per element (the assembled cell matrix).
+   */
+  enum class HessianProjection
+  {
+    none,
+    quadrature_point,
+    element
+  };
+
+  /**
    * @brief What every term sees of one cell: the FE values, the local
    * displacement, and F = I + grad u at the quadrature points.
    */
@@ -31,6 +44,7 @@ namespace vbe
     const std::vector<unsigned int>                       *dof_component;
     const dealii::Vector<double>                          *local_u;
     const std::vector<dealii::Tensor<2, dim>>             *F; // per q point
+    HessianProjection projection = HessianProjection::none;
   };
 
   /**
@@ -66,5 +80,19 @@ namespace vbe
     add_cell_contribution(const CellData<dim> &cell,
                           EvaluationLevel      level,
                           CellContribution    &out) const = 0;
+
+    /**
+     * The largest a in (0, infinity] such that u + s dx stays in the
+     * term's domain for all s < a, given dF = grad dx at the quadrature
+     * points. Terms defined everywhere return infinity.
+     */
+    virtual double
+    max_feasible_step(const CellData<dim>                       &cell,
+                      const std::vector<dealii::Tensor<2, dim>> &dF) const
+    {
+      (void)cell;
+      (void)dF;
+      return std::numeric_limits<double>::infinity();
+    }
   };
 } // namespace vbe

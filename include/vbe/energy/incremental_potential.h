@@ -46,8 +46,16 @@ namespace vbe
     PotentialValue
     evaluate(const VectorType &u,
              EvaluationLevel   level,
-             VectorType       *gradient = nullptr,
-             MatrixType       *hessian  = nullptr) const;
+             VectorType       *gradient   = nullptr,
+             MatrixType       *hessian    = nullptr,
+             HessianProjection projection = HessianProjection::none) const;
+
+    /**
+     * The largest a such that u + s dx is feasible for every term at every
+     * quadrature point for all s < a (infinity if no term restricts it).
+     */
+    double
+    max_feasible_step(const VectorType &u, const VectorType &dx) const;
 
     /** E(u) only: the line search's call. */
     double
@@ -66,5 +74,6 @@ namespace vbe
     const Discretization<dim>                           &disc;
     std::vector<std::shared_ptr<const EnergyTerm<dim>>>  energy_terms;
     mutable VectorType                                   ghosted_u;
+    mutable VectorType                                   ghosted_dx;
   };
 } // namespace vbe

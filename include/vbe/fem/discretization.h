@@ -59,6 +59,13 @@ namespace vbe
     void
     interpolate(const std::string &expressions, VectorType &u) const;
 
+    /**
+     * Translations and infinitesimal rotations about the centre of the
+     * body, as owned vectors: the near-null space of elasticity for AMG.
+     */
+    std::vector<VectorType>
+    rigid_body_modes() const;
+
     /** Diagonal of the bounding box of the reference mesh. */
     double
     body_size() const

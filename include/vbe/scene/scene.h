@@ -90,6 +90,7 @@ namespace vbe
     double       backtracking_factor = 0.5;
     unsigned int max_backtracking_steps = 40;
     std::string  iteration_log; // empty: no per-iteration CSV
+    unsigned int regularization_attempts = 4;
   };
 
   /** Linear solver choices (Trilinos). */
@@ -99,6 +100,8 @@ namespace vbe
     std::string  preconditioner = "amg";
     double       relative_tolerance = 1e-10;
     unsigned int max_iterations = 1000;
+    std::string  forcing_term   = "fixed"; // or "eisenstat_walker"
+    unsigned int amg_rebuild_interval = 1;
   };
 
   /** What is written where. */

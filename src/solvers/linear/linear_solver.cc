@@ -1,64 +1,157 @@
 #include <vbe/solvers/linear/linear_solver.h>
 
+#include <deal.II/lac/solver_control.h>
+#include <deal.II/lac/trilinos_solver.h>
+
 #include <Amesos.h>
 #include <Amesos_BaseSolver.h>
 #include <Epetra_LinearProblem.h>
+#include <Epetra_MultiVector.h>
+#include <Teuchos_ParameterList.hpp>
 
+#include <cmath>
 #include <stdexcept>
 
 namespace vbe
 {
+  namespace TW = dealii::TrilinosWrappers;
+
   namespace
   {
     std::string
     amesos_name(const std::string &solver)
     {
-      if (solver == "klu")
-        return "Amesos_Klu";
-      if (solver == "mumps")
-        return "Amesos_Mumps";
-      throw std::invalid_argument("unknown direct solver " + solver);
+      return solver == "klu" ? "Amesos_Klu" : "Amesos_Mumps";
     }
   } // namespace
 
-  LinearSolver::LinearSolver(const LinearSolverParameters &parameters_)
+  LinearSolver::LinearSolver(const LinearSolverParameters &parameters_,
+                             std::vector<VectorType>       modes)
     : parameters(parameters_)
+    , rigid_body_modes(std::move(modes))
   {}
 
   LinearSolver::~LinearSolver() = default;
+
+  bool
+  LinearSolver::is_direct() const
+  {
+    return parameters.solver == "klu" || parameters.solver == "mumps";
+  }
 
   LinearSolveReport
   LinearSolver::setup(const MatrixType &new_matrix)
   {
     LinearSolveReport report;
-    if (matrix != &new_matrix || !direct)
+    const bool        same_matrix = matrix == &new_matrix;
+    matrix                        = &new_matrix;
+    if (is_direct())
       {
-        // A new matrix object may have a new sparsity: start over.
-        matrix = &new_matrix;
-        problem = std::make_unique<Epetra_LinearProblem>();
-        problem->SetOperator(
-          const_cast<Epetra_CrsMatrix *>(&new_matrix.trilinos_matrix()));
-        Amesos factory;
-        direct.reset(factory.Create(amesos_name(parameters.solver), *problem));
-        if (!direct)
+        if (!same_matrix || !direct)
           {
-            report.message = "Amesos solver " + parameters.solver +
-                             " is not available in this Trilinos build";
+            // A new matrix object may have a new sparsity: start over.
+            problem = std::make_unique<Epetra_LinearProblem>();
+            problem->SetOperator(
+              const_cast<Epetra_CrsMatrix *>(&new_matrix.trilinos_matrix()));
+            Amesos factory;
+            direct.reset(
+              factory.Create(amesos_name(parameters.solver), *problem));
+            if (!direct)
+              {
+                report.message = "Amesos solver " + parameters.solver +
+                                 " is not available in this Trilinos build";
+                return report;
+              }
+            if (const int ierr = direct->SymbolicFactorization(); ierr != 0)
+              {
+                direct.reset();
+                report.message = "symbolic factorization failed (Amesos " +
+                                 std::to_string(ierr) + ")";
+                return report;
+              }
+          }
+        if (const int ierr = direct->NumericFactorization(); ierr != 0)
+          {
+            report.message = "numeric factorization failed (Amesos error " +
+                             std::to_string(ierr) + "): singular matrix";
             return report;
           }
-        if (const int ierr = direct->SymbolicFactorization(); ierr != 0)
+        report.success = true;
+        return report;
+      }
+
+    // Iterative: (re)build the preconditioner.
+    const std::string &p       = parameters.preconditioner;
+    const bool         rebuild = !preconditioner || !same_matrix || p != "amg" ||
+                         parameters.amg_rebuild_interval <= 1 ||
+                         n_setups % parameters.amg_rebuild_interval == 0;
+    ++n_setups;
+    if (!rebuild)
+      {
+        report.success = true;
+        return report;
+      }
+    try
+      {
+        if (p == "amg")
           {
-            direct.reset();
-            report.message =
-              "symbolic factorization failed (Amesos error " +
-              std::to_string(ierr) + ")";
-            return report;
+            auto amg = std::make_unique<TW::PreconditionAMG>();
+            TW::PreconditionAMG::AdditionalData data;
+            data.elliptic              = true;
+            data.higher_order_elements = true;
+            data.smoother_sweeps       = 2;
+            data.aggregation_threshold = 0.02;
+            Teuchos::ParameterList              ml;
+            std::unique_ptr<Epetra_MultiVector> constant_modes;
+            data.set_parameters(ml, constant_modes, new_matrix);
+            if (!rigid_body_modes.empty())
+              {
+                // ML coarsens with the rigid-body modes (translations and
+                // rotations) as the near-null space of elasticity.
+                const auto &map = new_matrix.trilinos_matrix().RowMap();
+                null_space      = std::make_unique<Epetra_MultiVector>(
+                  map, rigid_body_modes.size());
+                for (unsigned int m = 0; m < rigid_body_modes.size(); ++m)
+                  for (int i = 0; i < map.NumMyElements(); ++i)
+                    (*null_space)[m][i] =
+                      rigid_body_modes[m].trilinos_vector()[0][i];
+                ml.set("null space: type", "pre-computed");
+                ml.set("null space: dimension",
+                       static_cast<int>(rigid_body_modes.size()));
+                ml.set("null space: vectors", null_space->Values());
+              }
+            amg->initialize(new_matrix, ml);
+            preconditioner = std::move(amg);
+          }
+        else if (p == "ilu")
+          {
+            auto ilu = std::make_unique<TW::PreconditionILU>();
+            ilu->initialize(new_matrix);
+            preconditioner = std::move(ilu);
+          }
+        else if (p == "ic")
+          {
+            auto ic = std::make_unique<TW::PreconditionIC>();
+            ic->initialize(new_matrix);
+            preconditioner = std::move(ic);
+          }
+        else if (p == "ssor")
+          {
+            auto ssor = std::make_unique<TW::PreconditionSSOR>();
+            ssor->initialize(new_matrix, TW::PreconditionSSOR::AdditionalData(1.2));
+            preconditioner = std::move(ssor);
+          }
+        else
+          {
+            auto jacobi = std::make_unique<TW::PreconditionJacobi>();
+            jacobi->initialize(new_matrix);
+            preconditioner = std::move(jacobi);
           }
       }
-    if (const int ierr = direct->NumericFactorization(); ierr != 0)
+    catch (const std::exception &e)
       {
-        report.message = "numeric factorization failed (Amesos error " +
-                         std::to_string(ierr) + "): singular matrix?";
+        preconditioner.reset();
+        report.message = "preconditioner setup failed: " + std::string(e.what());
         return report;
       }
     report.success = true;
@@ -66,20 +159,59 @@ namespace vbe
   }
 
   LinearSolveReport
-  LinearSolver::solve(VectorType &x, const VectorType &b)
+  LinearSolver::solve(VectorType       &x,
+                      const VectorType &b,
+                      const double      relative_tolerance)
   {
     LinearSolveReport report;
-    problem->SetLHS(&x.trilinos_vector());
-    problem->SetRHS(const_cast<Epetra_MultiVector *>(
-      static_cast<const Epetra_MultiVector *>(&b.trilinos_vector())));
-    if (const int ierr = direct->Solve(); ierr != 0)
+    if (is_direct())
       {
-        report.message =
-          "direct solve failed (Amesos error " + std::to_string(ierr) + ")";
+        problem->SetLHS(&x.trilinos_vector());
+        problem->SetRHS(const_cast<Epetra_MultiVector *>(
+          static_cast<const Epetra_MultiVector *>(&b.trilinos_vector())));
+        if (const int ierr = direct->Solve(); ierr != 0)
+          {
+            report.message =
+              "direct solve failed (Amesos error " + std::to_string(ierr) + ")";
+            return report;
+          }
+        report.success    = true;
+        report.iterations = 1;
         return report;
       }
-    report.success    = true;
-    report.iterations = 1;
+
+    const double tolerance =
+      relative_tolerance > 0 ? relative_tolerance : parameters.relative_tolerance;
+    dealii::SolverControl control(parameters.max_iterations,
+                                  tolerance * b.l2_norm(), false, false);
+    x = 0.0;
+    try
+      {
+        if (parameters.solver == "cg")
+          {
+            TW::SolverCG cg(control);
+            cg.solve(*matrix, x, b, *preconditioner);
+          }
+        else
+          {
+            TW::SolverGMRES gmres(control,
+                                  TW::SolverGMRES::AdditionalData(false, 100));
+            gmres.solve(*matrix, x, b, *preconditioner);
+          }
+      }
+    catch (const std::exception &e)
+      {
+        report.iterations = control.last_step();
+        report.message    = parameters.solver + " did not converge in " +
+                         std::to_string(control.last_step()) +
+                         " iterations (residual " +
+                         std::to_string(control.last_value()) + ")";
+        return report;
+      }
+    report.iterations = control.last_step();
+    report.success    = std::isfinite(x.l2_norm());
+    if (!report.success)
+      report.message = parameters.solver + " produced a non-finite solution";
     return report;
   }
 } // namespace vbe

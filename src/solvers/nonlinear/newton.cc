@@ -17,19 +17,60 @@ namespace vbe
                                                        *timer,
                                                        name);
     }
+
+    HessianProjection
+    projection_from_name(const std::string &name)
+    {
+      if (name == "quadrature_point")
+        return HessianProjection::quadrature_point;
+      if (name == "element")
+        return HessianProjection::element;
+      return HessianProjection::none;
+    }
   } // namespace
 
   template <int dim>
   NewtonMinimizer<dim>::NewtonMinimizer(
     const NonlinearSolverParameters &parameters_,
-    const LinearSolverParameters    &linear_parameters,
+    const LinearSolverParameters    &linear_parameters_,
     const ConvergenceTest           &convergence_,
+    std::vector<VectorType>          rigid_body_modes,
+    const MatrixType                *mass_matrix_,
     dealii::TimerOutput             *timer_)
     : parameters(parameters_)
+    , linear_parameters(linear_parameters_)
     , convergence(convergence_)
-    , linear_solver(linear_parameters)
+    , linear_solver(linear_parameters_, std::move(rigid_body_modes))
+    , mass_matrix(mass_matrix_)
     , timer(timer_)
+    , projection(projection_from_name(parameters_.hessian_projection))
   {}
+
+  template <int dim>
+  bool
+  NewtonMinimizer<dim>::try_direction(const MatrixType &matrix,
+                                      const VectorType &gradient,
+                                      const double      tolerance,
+                                      VectorType       &direction,
+                                      IterationRecord  &record)
+  {
+    auto              scope = time_section(timer, "linear solve");
+    LinearSolveReport solve = linear_solver.setup(matrix);
+    if (solve.success)
+      {
+        VectorType rhs(gradient);
+        rhs *= -1.0;
+        direction = 0.0;
+        solve     = linear_solver.solve(direction, rhs, tolerance);
+        record.linear_iterations += solve.iterations;
+      }
+    if (!solve.success || !std::isfinite(direction.l2_norm()))
+      return false;
+    // Descent, with a margin against round-off: an indefinite H (or CG
+    // on one) shows up here.
+    const double slope = gradient * direction;
+    return slope < -1e-12 * gradient.l2_norm() * direction.l2_norm();
+  }
 
   template <int dim>
   MinimizerReport
@@ -38,10 +79,12 @@ namespace vbe
                                  const double                     time_step)
   {
     const auto &disc = potential.discretization();
-    if (!hessian_ready)
+    if (!matrices_ready)
       {
         disc.reinit_matrix(hessian);
-        hessian_ready = true;
+        if (mass_matrix)
+          disc.reinit_matrix(regularized);
+        matrices_ready = true;
       }
     VectorType gradient, direction, trial, trial_gradient;
     disc.reinit_vector(gradient);
@@ -54,7 +97,7 @@ namespace vbe
     {
       auto scope = time_section(timer, "assembly");
       current    = potential.evaluate(u, EvaluationLevel::hessian, &gradient,
-                                   &hessian);
+                                   &hessian, projection);
     }
     ++report.energy_evaluations;
     ++report.hessian_evaluations;
@@ -67,7 +110,9 @@ namespace vbe
       }
     report.initial_energy        = current.value;
     report.initial_gradient_norm = gradient.l2_norm();
-    bool hessian_current         = true;
+    bool   hessian_current       = true;
+    double previous_gradient_norm = report.initial_gradient_norm;
+    double forcing                = 0.1;
 
     for (unsigned int iteration = 0;; ++iteration)
       {
@@ -93,6 +138,11 @@ namespace vbe
             report.reason    = "converged";
             return report;
           }
+        if (!std::isfinite(gradient_norm))
+          {
+            report.reason = "non-finite gradient";
+            return report;
+          }
         if (iteration == parameters.max_iterations)
           {
             report.reason = "no convergence in " +
@@ -106,52 +156,100 @@ namespace vbe
           {
             auto scope = time_section(timer, "assembly");
             current    = potential.evaluate(u, EvaluationLevel::hessian,
-                                         &gradient, &hessian);
+                                         &gradient, &hessian, projection);
             ++report.hessian_evaluations;
           }
 
-        // Newton direction, or the gradient direction where that fails.
+        // Inexact Newton: the linear tolerance follows the residual.
+        double tolerance = linear_parameters.relative_tolerance;
+        if (linear_parameters.forcing_term == "eisenstat_walker" &&
+            iteration > 0)
+          {
+            const double ratio = gradient_norm / previous_gradient_norm;
+            double       eta   = 0.9 * ratio * ratio;
+            if (0.9 * forcing * forcing > 0.1)
+              eta = std::max(eta, 0.9 * forcing * forcing);
+            forcing   = std::min(0.1, eta);
+            tolerance = std::max(tolerance, forcing);
+          }
+        else if (linear_parameters.forcing_term == "eisenstat_walker")
+          tolerance = std::max(tolerance, forcing);
+        previous_gradient_norm = gradient_norm;
+
+        // The fallback chain.
         IterationRecord record;
         record.iteration = iteration + 1;
-        bool newton_ok   = false;
-        {
-          auto scope = time_section(timer, "linear solve");
-          LinearSolveReport solve = linear_solver.setup(hessian);
-          if (solve.success)
-            {
-              VectorType rhs(gradient);
-              rhs *= -1.0;
-              direction = 0.0;
-              solve     = linear_solver.solve(direction, rhs);
-              record.linear_iterations = solve.iterations;
-            }
-          newton_ok = solve.success && std::isfinite(direction.l2_norm());
-        }
-        disc.homogeneous_constraints.distribute(direction);
-        double slope = newton_ok ? gradient * direction : 0.0;
-        if (!newton_ok || !(slope < 0.0))
+        bool found = try_direction(hessian, gradient, tolerance, direction,
+                                   record);
+        if (!found && projection == HessianProjection::none)
           {
-            // Scale -g to the Newton step's length when that is finite, so
-            // that the line search starts at a sensible size.
-            const double newton_length =
-              newton_ok ? direction.l2_norm() : gradient_norm;
-            direction.equ(-newton_length / gradient_norm, gradient);
-            slope            = gradient * direction;
+            {
+              auto scope = time_section(timer, "assembly");
+              potential.evaluate(u, EvaluationLevel::hessian, &gradient,
+                                 &hessian, HessianProjection::quadrature_point);
+              ++report.hessian_evaluations;
+            }
+            found = try_direction(hessian, gradient, tolerance, direction,
+                                  record);
+            if (found)
+              {
+                record.direction = "projected";
+                ++report.projected_fallbacks;
+              }
+          }
+        if (!found && mass_matrix != nullptr)
+          {
+            const double scale =
+              hessian.linfty_norm() / std::max(mass_matrix->linfty_norm(), 1e-300);
+            double w = 1e-3 * scale;
+            for (unsigned int k = 0;
+                 !found && k < parameters.regularization_attempts;
+                 ++k, w *= 10)
+              {
+                regularized.copy_from(hessian);
+                regularized.add(w, *mass_matrix);
+                found = try_direction(regularized, gradient, tolerance,
+                                      direction, record);
+                if (found)
+                  {
+                    record.direction = "regularized";
+                    ++report.regularized_fallbacks;
+                  }
+              }
+          }
+        if (!found)
+          {
+            // Steepest descent, with a step of 1% of the body size.
+            direction.equ(-0.01 * convergence.length_scale / gradient_norm,
+                          gradient);
             record.direction = "gradient";
             ++report.gradient_fallbacks;
           }
+        disc.homogeneous_constraints.distribute(direction);
+        const double slope = gradient * direction;
         report.linear_iterations += record.linear_iterations;
+
+        // Filter: never step to J <= 0 where a model is undefined there.
+        double alpha = 1.0;
+        {
+          auto         scope    = time_section(timer, "line search");
+          const double feasible = potential.max_feasible_step(u, direction);
+          if (feasible <= 1.0)
+            {
+              alpha = 0.9 * feasible;
+              ++report.feasibility_cuts;
+            }
+        }
 
         // Backtracking Armijo line search on E. Near the minimum the
         // predicted decrease c a g.dx drops below the round-off of E (a sum
         // of large terms that cancel), and E can no longer tell steps apart:
         // there a full step is accepted if E changed by no more than that
         // round-off and the gradient norm went down.
-        double alpha    = 1.0;
-        bool   accepted = false;
+        bool           accepted = false;
         PotentialValue trial_value;
         {
-          auto scope = time_section(timer, "line search");
+          auto   scope        = time_section(timer, "line search");
           double energy_scale = std::abs(current.value);
           for (const double t : current.term_values)
             energy_scale = std::max(energy_scale, std::abs(t));
@@ -160,12 +258,12 @@ namespace vbe
             {
               trial = u;
               trial.add(alpha, direction);
-              // The full step is usually accepted: get its gradient too.
+              // The first step is usually accepted: get its gradient too.
               const auto level =
                 k == 0 ? EvaluationLevel::gradient : EvaluationLevel::value;
               trial_value = potential.evaluate(trial, level, &trial_gradient);
               ++report.energy_evaluations;
-              if (!trial_value.feasible)
+              if (!trial_value.feasible || !std::isfinite(trial_value.value))
                 {
                   alpha *= parameters.backtracking_factor;
                   continue;
@@ -195,8 +293,8 @@ namespace vbe
             return report;
           }
 
-        record.step_length = alpha;
-        record.max_step    = alpha * direction.linfty_norm();
+        record.step_length      = alpha;
+        record.max_step         = alpha * direction.linfty_norm();
         report.max_step_over_dt = record.max_step / time_step;
         report.history.push_back(record);
         u.swap(trial);

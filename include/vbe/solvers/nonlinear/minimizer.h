@@ -35,7 +35,10 @@ namespace vbe
     unsigned int linear_iterations    = 0;
     unsigned int energy_evaluations   = 0;
     unsigned int hessian_evaluations  = 0;
-    unsigned int gradient_fallbacks   = 0;
+    unsigned int projected_fallbacks  = 0; // projected Hessian after H failed
+    unsigned int regularized_fallbacks = 0; // H + w M
+    unsigned int gradient_fallbacks   = 0;  // -g
+    unsigned int feasibility_cuts     = 0;  // steps capped to keep J > 0
     double       initial_energy       = 0.0;
     double       final_energy         = 0.0;
     double       initial_gradient_norm = 0.0;

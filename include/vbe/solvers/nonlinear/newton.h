@@ -6,20 +6,30 @@
 namespace vbe
 {
   /**
-   * @brief Newton's method on E with a backtracking Armijo line search.
+   * @brief Newton's method on E with a filtered backtracking Armijo line
+   * search: the reference backend.
    *
-   * Direction from H dx = -g; if it is not a descent direction (indefinite
-   * H) or the linear solve fails, the gradient direction (scaled to the
-   * size of the Newton step) is used and counted. Infeasible trial points
-   * (E = +infinity) are rejected like any other that fails Armijo.
+   * Direction: H dx = -g with the scene's Hessian projection. When the
+   * solve fails or dx is not a descent direction, the fallback chain is
+   * the projected Hessian (if the scene did not project), then H + w M (M
+   * the mass matrix, w growing tenfold), then -g; each use is counted.
+   * The line search first caps the step so that J stays positive at every
+   * quadrature point for models undefined at J <= 0, then backtracks on E;
+   * non-finite energies are rejected.
    */
   template <int dim>
   class NewtonMinimizer : public Minimizer<dim>
   {
   public:
+    /**
+     * @p mass_matrix: the (condensed) mass matrix for the H + w M fallback,
+     * with the same sparsity as the Hessian; may be null (no such fallback).
+     */
     NewtonMinimizer(const NonlinearSolverParameters &parameters,
                     const LinearSolverParameters    &linear_parameters,
                     const ConvergenceTest           &convergence,
+                    std::vector<VectorType>          rigid_body_modes,
+                    const MatrixType                *mass_matrix,
                     dealii::TimerOutput             *timer = nullptr);
 
     MinimizerReport
@@ -28,11 +38,22 @@ namespace vbe
              double                           time_step) override;
 
   private:
+    /** Solves @p matrix dx = -g; true if dx is a finite descent direction. */
+    bool
+    try_direction(const MatrixType &matrix,
+                  const VectorType &gradient,
+                  double            tolerance,
+                  VectorType       &direction,
+                  IterationRecord  &record);
+
     NonlinearSolverParameters parameters;
+    LinearSolverParameters    linear_parameters;
     ConvergenceTest           convergence;
     LinearSolver              linear_solver;
+    const MatrixType         *mass_matrix;
     dealii::TimerOutput      *timer;
-    MatrixType                hessian;
-    bool                      hessian_ready = false;
+    HessianProjection         projection;
+    MatrixType                hessian, regularized;
+    bool                      matrices_ready = false;
   };
 } // namespace vbe

@@ -1,0 +1,152 @@
+#!/usr/bin/python3
+"""bad_input_<case>: vbe rejects a bad scene cleanly, before any output.
+
+Each case takes the text of parameters/default.prm, points Output/Directory
+at a folder that does not exist yet, applies one error, writes the result
+to bad.prm in the work folder and runs `vbe run bad.prm` (or `vbe validate`)
+there. A rejected scene must
+
+  * exit with code 2 (bad input): not 0, not 1 (simulation failed), not 3
+    (internal error), not a signal (negative code, 134 abort, 139 segfault);
+  * write exactly one non-empty line to stderr, "vbe: error: bad.prm: ...",
+    that names the file, the entry and the reason;
+  * not create the output folder (every check precedes any output).
+
+validate_good checks that `vbe validate` accepts the unmodified default
+scene with exit 0 and writes nothing.
+
+    check_bad_input.py --list   prints the case names (for CMake).
+"""
+
+import argparse
+import os
+import sys
+
+sys.dont_write_bytecode = True
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import scene_common as sc  # noqa: E402
+
+
+def setter(section, entry, value):
+    return lambda text: sc.set_entry(text, section, entry, value)
+
+
+def chain(*edits):
+    def apply(text):
+        for edit in edits:
+            text = edit(text)
+        return text
+    return apply
+
+
+# name: (command, edit of the scene text, --set arguments, words that the
+# error line must contain: the entry and the reason).
+CASES = {
+    "unknown_entry": ("run", setter("Time", "Colour", "red"), [],
+                      ["Colour", "declared"]),
+    "unknown_entry_override": ("run", None, ["Time/Colour=red"],
+                               ["Colour", "declared"]),
+    "fe_degree_out_of_range": ("run",
+                               setter("Discretization",
+                                      "Finite element degree", "9"), [],
+                               ["Finite element degree", "9", "pattern"]),
+    "solver_not_in_selection": ("run",
+                                setter("Linear solver", "Solver", "foo"), [],
+                                ["Solver", "foo", "pattern"]),
+    "missing_mesh_file": ("run",
+                          chain(setter("Mesh", "Source", "file"),
+                                setter("Mesh", "File", "no_such_mesh.msh")),
+                          [], ["Mesh/File", "no_such_mesh.msh",
+                               "does not exist"]),
+    "unknown_boundary_id": ("run",
+                            setter("Boundary conditions",
+                                   "Clamped boundary ids", "17"), [],
+                            ["Clamped boundary ids", "17", "does not exist"]),
+    "time_step_zero": ("run", setter("Time", "Time step", "0"), [],
+                       ["Time/Time step", "positive"]),
+    "time_step_negative": ("run", setter("Time", "Time step", "-0.01"), [],
+                           ["Time/Time step", "positive"]),
+    "poisson_ratio_half": ("run",
+                           setter("Materials/Material 0", "Poisson's ratio",
+                                  "0.5"), [],
+                           ["Poisson's ratio", "(-1, 0.5)"]),
+    "probe_outside_mesh": ("run",
+                           setter("Output", "Probe points",
+                                  "1, 0.05, 0.05; 2, 0.05, 0.05"), [],
+                           ["Output/Probe points", "outside the mesh"]),
+    "validate_bad": ("validate", setter("Time", "Time step", "0"), [],
+                     ["Time/Time step", "positive"]),
+    "validate_good": ("validate", None, [], None),
+}
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--list", action="store_true")
+    parser.add_argument("--vbe")
+    parser.add_argument("--scene", help="parameters/default.prm")
+    parser.add_argument("--work-dir")
+    parser.add_argument("--case", choices=sorted(CASES))
+    args = parser.parse_args()
+    if args.list:
+        print(";".join(sorted(CASES)))
+        return
+    if not (args.vbe and args.scene and args.work_dir and args.case):
+        parser.error("--vbe, --scene, --work-dir and --case are required")
+
+    c = sc.Checker("bad_input_" + args.case)
+    command, edit, overrides, words = CASES[args.case]
+    work = sc.fresh_directory(os.path.abspath(args.work_dir))
+    out = os.path.join(work, "out")
+    with open(args.scene) as f:
+        text = f.read()
+    text = sc.set_entry(text, "Output", "Directory", out)
+    if edit is not None:
+        edited = edit(text)
+        if edited == text:
+            c.fatal("the edit of case %s did not change the scene" % args.case)
+        text = edited
+    name = "bad.prm" if words else "good.prm"
+    with open(os.path.join(work, name), "w") as f:
+        f.write(text)
+    cmd = [args.vbe, command, name]
+    for o in overrides:
+        cmd += ["--set", o]
+    result = sc.run(cmd, cwd=work, timeout=120)
+    print("exit code %d\n--- stdout:\n%s--- stderr:\n%s"
+          % (result.returncode, result.stdout, result.stderr), flush=True)
+
+    if words is None:
+        c.check(result.returncode == 0,
+                "vbe %s %s exited %d, expected 0" % (command, name,
+                                                     result.returncode))
+        c.check(result.stderr.strip() == "",
+                "vbe %s wrote to stderr: %r" % (command, result.stderr))
+    else:
+        code = result.returncode
+        crash = ("killed by signal %d" % -code if code < 0 else
+                 "abort" if code == 134 else
+                 "segmentation fault" if code == 139 else
+                 "internal error" if code == 3 else None)
+        c.check(code == 2,
+                "vbe %s %s exited %d%s, expected 2 (bad input)"
+                % (command, name, code, " (%s)" % crash if crash else ""))
+        lines = result.stderr.splitlines()
+        c.check(len(lines) == 1 and lines[0].strip() != "",
+                "stderr must be exactly one non-empty line, got %d lines: %r"
+                % (len(lines), result.stderr))
+        line = lines[0] if lines else ""
+        c.check(line.startswith("vbe: error: " + name + ": "),
+                "the error line does not start with 'vbe: error: %s: ': %r"
+                % (name, line))
+        for w in words:
+            c.check(w in line, "the error line does not contain %r: %r"
+                    % (w, line))
+    c.check(not os.path.exists(out),
+            "the output folder %s was created although %s" %
+            (out, "the scene is bad" if words else "validate writes nothing"))
+    c.finish()
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,161 @@
+#!/usr/bin/python3
+"""scene_energy_decay: backward Euler is dissipative (energy_decay.prm).
+
+Scene: clamped Neo-Hookean bar, no gravity, initial velocity (0, 0, A x^2),
+small strains, 40 steps. Checks
+
+  * exit 0, every step converged, min_J stays within 1e-2 of 1 (small
+    strain, where the elastic energy W is convex);
+  * the initial kinetic energy equals 1/2 rho int |v0|^2 = 1/2 rho A^2 b h
+    L^5 / 5 (checks the mass matrix and the interpolation of v0);
+  * total energy never increases: E[n+1] <= E[n] + tol;
+  * backward Euler's energy balance: for convex W and the exact minimizer
+    x_{n+1} of E_n(x) = 1/(2 dt^2) |x - x_n - dt v_n|_M^2 + W(x), the
+    optimality condition M (v_{n+1} - v_n)/dt = -grad W(x_{n+1}) and
+    W(x_n) >= W(x_{n+1}) + grad W(x_{n+1}).(x_n - x_{n+1}) give
+        E[n] - E[n+1] >= D_n = 1/2 |v_{n+1} - v_n|_M^2 >= 0,
+    and D_n is the inertia term at x_{n+1}, i.e. potential_final -
+    elastic_energy. So the loss must be at least D_n - tol;
+  * potential_start[n] = E[n-1] (the inertia term at x_n is the kinetic
+    energy 1/2 v_n^T M v_n);
+  * the energy decays overall, E_end < 0.95 E_0, but is not lost at once,
+    E_1 > 0.5 E_0, and it really oscillates: the kinetic energy drops below
+    0.1 E_0 near the quarter period while the elastic energy rises above
+    0.5 E_0.
+
+Tolerances.
+  * Kinetic energy: Q2 interpolates v0 = A x^2 exactly and the 3-point
+    Gauss rule integrates |v0|^2 (degree 4 in x) exactly, so the discrete
+    1/2 v^T M v equals the integral up to floating-point round-off
+    (~1e-15) and the 12-digit CSV output (5e-13): relative 1e-9. (With Q1
+    the interpolation error would be O(h^2) ~ 1e-2 and this check would
+    need Q2.)
+  * Energy monotonicity: the solver stops at |g| <= 1e-9 |g_0|. The inexact
+    minimizer adds r.(x_{n+1} - x_n) to the energy balance, |r| <= 1e-9
+    |g_0|, and |g_0| |x_{n+1} - x_n| is of the order of the energy moved in
+    one step (<= E_0); the line search may also accept round-off changes of
+    1e-10 * E per iteration. tol = 1e-9 * E_0 covers both. The dissipation
+    itself is ~ (omega dt)^2 E ~ 1e-2 E per step, seven orders above tol, so
+    an integrator that gains energy is caught.
+  * The decay bounds: for the first mode (omega dt ~ 0.09) backward Euler
+    multiplies the energy by 1/(1 + (omega dt)^2) per step, ~0.72 after 40
+    steps (measured: see the printed numbers); 0.95 leaves a wide margin,
+    while an energy-conserving or energy-gaining integrator fails it.
+"""
+
+import argparse
+import os
+import sys
+
+sys.dont_write_bytecode = True
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import scene_common as sc  # noqa: E402
+
+# Must match energy_decay.prm.
+A = 0.02              # v_z = A x^2, m/s
+L, B, H = 1.0, 0.1, 0.1
+RHO = 1000.0
+N_STEPS = 40
+TIME_STEP = 0.02
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--vbe", required=True)
+    parser.add_argument("--scene", required=True, help="energy_decay.prm")
+    parser.add_argument("--work-dir", required=True)
+    args = parser.parse_args()
+
+    c = sc.Checker("scene_energy_decay")
+    work = sc.fresh_directory(os.path.abspath(args.work_dir))
+    out = os.path.join(work, "output")
+    result = sc.run([args.vbe, "run", os.path.abspath(args.scene),
+                     "--set", "Output/Directory=" + out], cwd=work)
+    sc.require_success(c, result, "vbe run energy_decay.prm")
+
+    stats = sc.read_csv(os.path.join(out, "statistics.csv"))
+    steps = [int(r["step"]) for r in stats]
+    if steps != list(range(N_STEPS + 1)):
+        c.fatal("statistics.csv has steps %s, expected 0..%d" % (steps, N_STEPS))
+    for r in stats[1:]:
+        n = int(r["step"])
+        c.check(r["converged"] == 1 and r["retries"] == 0,
+                "step %d: converged = %r, retries = %r"
+                % (n, r["converged"], r["retries"]))
+        c.check(sc.close(r["dt"], TIME_STEP, 1e-11, 0),
+                "step %d: dt = %r, expected %r" % (n, r["dt"], TIME_STEP))
+    for r in stats:
+        n = int(r["step"])
+        c.check(abs(r["min_J"] - 1) < 1e-2,
+                "step %d: min_J = %.6g; the scene is meant to stay at small "
+                "strain (|J - 1| < 1e-2)" % (n, r["min_J"]))
+        c.check(r["gravitational_energy"] == 0,
+                "step %d: gravitational_energy = %r with Gravity = 0"
+                % (n, r["gravitational_energy"]))
+
+    # --- the mass matrix: kinetic energy of v0 -------------------------------
+    e0 = stats[0]
+    exact = 0.5 * RHO * A ** 2 * B * H * L ** 5 / 5
+    c.check(sc.close(e0["kinetic_energy"], exact, 1e-9, 0),
+            "step 0: kinetic energy %.12g != 1/2 rho int |v0|^2 = %.12g "
+            "(relative difference %.3g > 1e-9)"
+            % (e0["kinetic_energy"], exact,
+               abs(e0["kinetic_energy"] - exact) / exact))
+    c.check(e0["elastic_energy"] == 0,
+            "step 0: elastic energy %r of the undeformed bar is not 0"
+            % e0["elastic_energy"])
+    c.check(sc.close(e0["total_energy"], e0["kinetic_energy"], 1e-12, 0),
+            "step 0: total_energy %.12g != kinetic_energy %.12g"
+            % (e0["total_energy"], e0["kinetic_energy"]))
+
+    # --- energy balance of every step --------------------------------------
+    E = [r["total_energy"] for r in stats]
+    E0 = E[0]
+    tol = 1e-9 * E0
+    worst_gain = -float("inf")
+    for n in range(1, N_STEPS + 1):
+        r = stats[n]
+        c.check(E[n] <= E[n - 1] + tol,
+                "step %d: total energy rose from %.12g to %.12g (by %.3g, tol "
+                "%.3g)" % (n, E[n - 1], E[n], E[n] - E[n - 1], tol))
+        worst_gain = max(worst_gain, E[n] - E[n - 1])
+        dissipation = r["potential_final"] - r["elastic_energy"]
+        c.check(dissipation >= -tol,
+                "step %d: inertia term 1/2 |v_n+1 - v_n|_M^2 = %.6g < 0"
+                % (n, dissipation))
+        c.check(E[n - 1] - E[n] >= dissipation - tol,
+                "step %d: energy lost %.6g is less than the backward Euler "
+                "dissipation 1/2 |v_n+1 - v_n|_M^2 = %.6g (tol %.3g)"
+                % (n, E[n - 1] - E[n], dissipation, tol))
+        c.check(abs(r["potential_start"] - E[n - 1]) <= tol,
+                "step %d: potential_start %.12g != total energy of step %d "
+                "%.12g" % (n, r["potential_start"], n - 1, E[n - 1]))
+        c.check(r["potential_final"] <= r["potential_predictor"] + tol and
+                r["potential_final"] <= r["potential_start"] + tol,
+                "step %d: potential_final %.12g above potential_start %.12g or "
+                "potential_predictor %.12g" % (n, r["potential_final"],
+                                               r["potential_start"],
+                                               r["potential_predictor"]))
+
+    c.check(E[-1] < 0.95 * E0,
+            "no decay: E_end = %.6g, E_0 = %.6g (ratio %.6f, expected < 0.95)"
+            % (E[-1], E0, E[-1] / E0))
+    c.check(E[1] > 0.5 * E0,
+            "energy lost at once: E_1 = %.6g, E_0 = %.6g (ratio %.6f, expected "
+            "> 0.5)" % (E[1], E0, E[1] / E0))
+    min_kinetic = min(r["kinetic_energy"] for r in stats)
+    max_elastic = max(r["elastic_energy"] for r in stats)
+    c.check(min_kinetic < 0.1 * E0 and max_elastic > 0.5 * E0,
+            "the bar does not oscillate: min kinetic %.6g, max elastic %.6g, "
+            "E_0 %.6g" % (min_kinetic, max_elastic, E0))
+    print("measured: KE_0 = %.12g (exact %.12g), E_1/E_0 = %.6f, "
+          "E_end/E_0 = %.6f, max step gain %.3g (tol %.3g), min KE/E_0 = "
+          "%.4f, max W/E_0 = %.4f, min J = %.8f"
+          % (e0["kinetic_energy"], exact, E[1] / E0, E[-1] / E0, worst_gain,
+             tol, min_kinetic / E0, max_elastic / E0,
+             min(r["min_J"] for r in stats)))
+    c.finish()
+
+
+if __name__ == "__main__":
+    main()
