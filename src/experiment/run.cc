@@ -9,6 +9,7 @@
 #include <vbe/io/solution_writer.h>
 #include <vbe/material/material_registry.h>
 #include <vbe/scene/input_error.h>
+#include <vbe/solvers/nonlinear/kinsol_minimizer.h>
 #include <vbe/solvers/nonlinear/newton.h>
 #include <vbe/time/time_integrator.h>
 
@@ -173,14 +174,20 @@ namespace vbe
       dealii::TimerOutput timer(timing_text, dealii::TimerOutput::never,
                                 dealii::TimerOutput::wall_times);
 
-      NewtonMinimizer<dim> newton(
-        scene.nonlinear, scene.linear, sim.convergence,
-        scene.linear.preconditioner == "amg" ? sim.disc.rigid_body_modes() :
-                                               std::vector<VectorType>(),
-        &sim.mass_matrix, &timer);
-      TimeIntegrator<dim>  integrator(scene.time, scene.nonlinear.initial_guess,
+      auto modes = scene.linear.preconditioner == "amg" ?
+                     sim.disc.rigid_body_modes() :
+                     std::vector<VectorType>();
+      std::unique_ptr<Minimizer<dim>> minimizer;
+      if (scene.nonlinear.backend == "kinsol")
+        minimizer = std::make_unique<KinsolMinimizer<dim>>(
+          scene.nonlinear, scene.linear, sim.convergence, modes, &timer);
+      else
+        minimizer = std::make_unique<NewtonMinimizer<dim>>(
+          scene.nonlinear, scene.linear, sim.convergence, modes,
+          &sim.mass_matrix, &timer);
+      TimeIntegrator<dim> integrator(scene.time, scene.nonlinear.initial_guess,
                                      sim.disc, sim.potential, sim.inertia,
-                                     newton);
+                                     *minimizer);
       {
         VectorType u0, v0;
         sim.disc.reinit_vector(u0);

@@ -289,9 +289,63 @@ namespace vbe
     {
       prm.declare_entry("Backend",
                         "newton",
-                        Patterns::Selection("newton"),
+                        Patterns::Selection("newton|kinsol"),
                         "Minimizer of the incremental potential: 'newton' "
-                        "(Newton with an energy line search).");
+                        "(Newton with an energy line search, the reference) "
+                        "or 'kinsol' (SUNDIALS KINSOL on grad E = 0; see the "
+                        "KINSOL subsection).");
+      prm.enter_subsection("KINSOL");
+      prm.declare_entry(
+        "Strategy",
+        "linesearch",
+        Patterns::Selection("newton|linesearch|picard|fixed_point"),
+        "'newton': full Newton steps, no globalization; 'linesearch': Newton "
+        "with KINSOL's line search on 1/2 |D_F grad E|^2 (it cannot see E, so "
+        "it may accept steps that raise the energy and can stall at "
+        "saddles); 'picard': the Hessian of the first setup is kept (chord "
+        "iteration); 'fixed_point': u <- u - H(u_0)^-1 grad E(u) with "
+        "Anderson acceleration of the given depth.");
+      prm.declare_entry("Anderson subspace size",
+                        "0",
+                        Patterns::Integer(0, 50),
+                        "Depth of Anderson acceleration for picard and "
+                        "fixed_point (0: none).");
+      prm.declare_entry("Maximum setup calls",
+                        "1",
+                        Patterns::Integer(0),
+                        "Newton iterations between Jacobian setups "
+                        "(1: a fresh Hessian every iteration; 0: KINSOL's "
+                        "default of 10; larger values reuse the Hessian and "
+                        "its factorization, a modified Newton method).");
+      prm.declare_entry("Function tolerance",
+                        "0",
+                        Patterns::Double(0),
+                        "KINSOL's stopping tolerance on the scaled max norm "
+                        "of grad E. 0: derived from Convergence test and "
+                        "Tolerance so that KINSOL's test implies ours "
+                        "(target l2 norm / sqrt(number of dofs)).");
+      prm.declare_entry("Step tolerance",
+                        "1e-14",
+                        Patterns::Double(0),
+                        "KINSOL's stopping tolerance on the scaled step "
+                        "length.");
+      prm.declare_entry("Maximum Newton step",
+                        "0",
+                        Patterns::Double(0),
+                        "Largest scaled Newton step KINSOL takes (0: its "
+                        "default, 1000 |D_u u_0|).");
+      prm.declare_entry("Physical scaling",
+                        "true",
+                        Patterns::Bool(),
+                        "Scale u by 1/(body size) and grad E by 1/|grad E "
+                        "at the initial guess|_inf, so KINSOL's norms are "
+                        "dimensionless; false: unit scaling.");
+      prm.declare_entry("Maximum beta failures",
+                        "0",
+                        Patterns::Integer(0),
+                        "Line-search beta-condition failures allowed (0: "
+                        "KINSOL's default of 10).");
+      prm.leave_subsection();
       prm.declare_entry(
         "Convergence test",
         "relative_gradient",
@@ -588,6 +642,17 @@ namespace vbe
     nonlinear.iteration_log = prm.get("Iteration log");
     nonlinear.regularization_attempts =
       prm.get_integer("Regularization attempts");
+    prm.enter_subsection("KINSOL");
+    nonlinear.kinsol.strategy            = prm.get("Strategy");
+    nonlinear.kinsol.anderson_subspace   = prm.get_integer("Anderson subspace size");
+    nonlinear.kinsol.maximum_setup_calls = prm.get_integer("Maximum setup calls");
+    nonlinear.kinsol.function_tolerance  = prm.get_double("Function tolerance");
+    nonlinear.kinsol.step_tolerance      = prm.get_double("Step tolerance");
+    nonlinear.kinsol.maximum_newton_step = prm.get_double("Maximum Newton step");
+    nonlinear.kinsol.physical_scaling    = prm.get_bool("Physical scaling");
+    nonlinear.kinsol.maximum_beta_failures =
+      prm.get_integer("Maximum beta failures");
+    prm.leave_subsection();
     prm.leave_subsection();
 
     prm.enter_subsection("Linear solver");

@@ -88,3 +88,15 @@ foreach(case
     TIMEOUT 60
     ARGS --scene ${VBE_DEFAULT_SCENE} --case ${case})
 endforeach()
+
+# The probe search is collective under MPI (the lowest rank that owns a cell
+# around the point evaluates it); a point outside the mesh must be rejected
+# by every rank alike, without a hang.
+if(VBE_MPIEXEC)
+  vbe_scene_test(NAME bad_input_probe_outside_mesh_np2 SCRIPT check_bad_input.py
+    LABELS mpi scene
+    TIMEOUT 60
+    PROCESSORS 2
+    ARGS --scene ${VBE_DEFAULT_SCENE} --case probe_outside_mesh
+         --mpiexec ${VBE_MPIEXEC})
+endif()

@@ -12,6 +12,9 @@ there. A rejected scene must
     that names the file, the entry and the reason;
   * not create the output folder (every check precedes any output).
 
+With --mpiexec the same runs on 2 ranks: every rank must reach the same
+verdict (no hang, one message from rank 0).
+
 validate_good checks that `vbe validate` accepts the unmodified default
 scene with exit 0 and writes nothing.
 
@@ -20,6 +23,7 @@ scene with exit 0 and writes nothing.
 
 import argparse
 import os
+import re
 import sys
 
 sys.dont_write_bytecode = True
@@ -87,7 +91,11 @@ def main():
     parser.add_argument("--scene", help="parameters/default.prm")
     parser.add_argument("--work-dir")
     parser.add_argument("--case", choices=sorted(CASES))
+    parser.add_argument("--mpiexec",
+                        help="run vbe under '<mpiexec> -np 2 --oversubscribe'")
     args = parser.parse_args()
+    if args.vbe:
+        args.vbe = os.path.abspath(args.vbe)
     if args.list:
         print(";".join(sorted(CASES)))
         return
@@ -110,6 +118,8 @@ def main():
     with open(os.path.join(work, name), "w") as f:
         f.write(text)
     cmd = [args.vbe, command, name]
+    if args.mpiexec:
+        cmd = [args.mpiexec, "-np", "2", "--oversubscribe"] + cmd
     for o in overrides:
         cmd += ["--set", o]
     result = sc.run(cmd, cwd=work, timeout=120)
@@ -132,6 +142,13 @@ def main():
                 "vbe %s %s exited %d%s, expected 2 (bad input)"
                 % (command, name, code, " (%s)" % crash if crash else ""))
         lines = result.stderr.splitlines()
+        if args.mpiexec:
+            # mpirun appends a banner framed by dashes about the nonzero
+            # exit; what precedes it is vbe's.
+            for i, l in enumerate(lines):
+                if l.startswith("-----"):
+                    lines = lines[:i]
+                    break
         c.check(len(lines) == 1 and lines[0].strip() != "",
                 "stderr must be exactly one non-empty line, got %d lines: %r"
                 % (len(lines), result.stderr))
@@ -142,6 +159,16 @@ def main():
         for w in words:
             c.check(w in line, "the error line does not contain %r: %r"
                     % (w, line))
+        # A message that cites a line of the file must cite the right one.
+        cited = re.search(r"[Ll]ine <?(\d+)>?", line)
+        if cited:
+            number = int(cited.group(1))
+            lines_of_file = text.split("\n")
+            quoted = (lines_of_file[number - 1]
+                      if 1 <= number <= len(lines_of_file) else "")
+            c.check(words[0] in quoted,
+                    "the error cites line %d of %s, %r, which does not hold "
+                    "the bad entry %r" % (number, name, quoted, words[0]))
     c.check(not os.path.exists(out),
             "the output folder %s was created although %s" %
             (out, "the scene is bad" if words else "validate writes nothing"))

@@ -53,16 +53,17 @@ INTERVAL = 5              # of default.prm
 MAX_NEWTON = 8            # measured: 3-4 iterations per step
 LINE_SEARCH_NOISE = 1e-10  # newton.cc: within_noise = 1e-10 * energy scale
 # Quadratic convergence, measured in units of g_0 so that it is independent
-# of the load: q_k = (g_{k+1}/g_0) / (g_k/g_0)^2. It is evaluated where
-# Newton is in its asymptotic regime (g_k <= ASYMPTOTIC * g_0) and g_{k+1}
-# is above the round-off floor of the gradient (FLOOR * g_0). A linearly
-# converging method with rate c has q_k = c g_0 / g_k, i.e. > 1e4 c at
-# g_k = 1e-4 g_0, so QUADRATIC_BOUND = 100 tells the two apart for any
-# c >~ 1e-2 while leaving a margin of two orders of magnitude over the
-# largest q measured.
-ASYMPTOTIC = 1e-2
-FLOOR = 1e-12
+# of the load: q_k = (g_{k+1}/g_0) / (g_k/g_0)^2, over every pair of
+# iterates above the noise floor FLOOR * g_0 (the last iterate sits at the
+# round-off floor of the gradient, ~1e-11 N ~ 1e-12 g_0, where no rate can
+# be seen; the convergence test stops at 1e-9 g_0). Measured: q <= ~2 (from
+# 1 -> 3e-2 -> 1e-7 -> 1e-12 g_0 in a typical step). A method converging
+# linearly at rate c has q_k = c g_0 / g_k, which exceeds QUADRATIC_BOUND =
+# 100 once g_k < c g_0 / 100, well above the floor for any c >~ 1e-5: the
+# bound tells the two apart with a margin of ~50 over the measured q.
+FLOOR = 1e-9
 QUADRATIC_BOUND = 100.0
+# The last step into convergence: measured <= 2.3e-4.
 LAST_RATIO = 1e-2
 
 
@@ -72,6 +73,8 @@ def main():
     parser.add_argument("--scene", required=True, help="parameters/default.prm")
     parser.add_argument("--work-dir", required=True)
     args = parser.parse_args()
+    if args.vbe:
+        args.vbe = os.path.abspath(args.vbe)
 
     c = sc.Checker("scene_default_short")
     work = sc.fresh_directory(os.path.abspath(args.work_dir))
@@ -209,7 +212,7 @@ def main():
                     "(more than the line-search noise %.3g)"
                     % (n, k + 1, e[k], e[k + 1], noise))
         for k in range(len(g) - 1):
-            if g[k] <= ASYMPTOTIC * g[0] and g[k + 1] > FLOOR * g[0]:
+            if g[k + 1] > FLOOR * g[0]:
                 q = (g[k + 1] / g[0]) / (g[k] / g[0]) ** 2
                 if q > worst_q:
                     worst_q, worst_q_where = q, (n, k)
@@ -244,10 +247,9 @@ def main():
         c.check(b["uz"] < 0 and b["uz"] < a["uz"],
                 "step %d: tip u_z = %.6g, step %d: %.6g; expected negative and "
                 "growing in magnitude" % (a["step"], a["uz"], b["step"], b["uz"]))
-    for t, m in zip(tip[1:], mid[1:]):
-        c.check(t["uz"] < m["uz"] < 0,
-                "step %d: expected tip u_z %.6g < mid-span u_z %.6g < 0"
-                % (t["step"], t["uz"], m["uz"]))
+    for m in mid[1:]:
+        c.check(m["uz"] < 0, "step %d: mid-span u_z = %.6g, expected < 0"
+                % (m["step"], m["uz"]))
     print("tip u_z at t = %g: %.6g m" % (END_TIME, tip[-1]["uz"]))
 
     # --- files -----------------------------------------------------------

@@ -57,6 +57,7 @@ L, B, H = 1.0, 0.1, 0.1
 RHO = 1000.0
 N_STEPS = 40
 TIME_STEP = 0.02
+END_TIME = 0.8
 
 
 def main():
@@ -65,6 +66,8 @@ def main():
     parser.add_argument("--scene", required=True, help="energy_decay.prm")
     parser.add_argument("--work-dir", required=True)
     args = parser.parse_args()
+    if args.vbe:
+        args.vbe = os.path.abspath(args.vbe)
 
     c = sc.Checker("scene_energy_decay")
     work = sc.fresh_directory(os.path.abspath(args.work_dir))
@@ -75,15 +78,24 @@ def main():
 
     stats = sc.read_csv(os.path.join(out, "statistics.csv"))
     steps = [int(r["step"]) for r in stats]
-    if steps != list(range(N_STEPS + 1)):
-        c.fatal("statistics.csv has steps %s, expected 0..%d" % (steps, N_STEPS))
+    if steps != list(range(len(stats))) or len(stats) < 2:
+        c.fatal("statistics.csv has steps %s, expected 0, 1, 2, ..." % steps)
+    if not sc.close(stats[-1]["time"], END_TIME, 1e-12, 0):
+        c.fatal("the run ended at t = %r, expected End time = %r"
+                % (stats[-1]["time"], END_TIME))
+    # A small-strain problem that Newton solves in 2 iterations per step: no
+    # step may fail. (Failed steps are retried with dt/2, so the energy
+    # checks below hold for any sequence of steps; they run regardless.)
+    retried = ["step %d (t = %g, dt = %g, %d retries)"
+               % (r["step"], r["time"], r["dt"], r["retries"])
+               for r in stats[1:] if r["retries"] != 0]
+    c.check(not retried and len(stats) == N_STEPS + 1,
+            "expected %d steps of dt = %g without retries; got %d steps, "
+            "%d with retries: %s" % (N_STEPS, TIME_STEP, len(stats) - 1,
+                                     len(retried), "; ".join(retried)))
     for r in stats[1:]:
-        n = int(r["step"])
-        c.check(r["converged"] == 1 and r["retries"] == 0,
-                "step %d: converged = %r, retries = %r"
-                % (n, r["converged"], r["retries"]))
-        c.check(sc.close(r["dt"], TIME_STEP, 1e-11, 0),
-                "step %d: dt = %r, expected %r" % (n, r["dt"], TIME_STEP))
+        c.check(r["converged"] == 1,
+                "step %d: converged = %r" % (r["step"], r["converged"]))
     for r in stats:
         n = int(r["step"])
         c.check(abs(r["min_J"] - 1) < 1e-2,
@@ -113,7 +125,7 @@ def main():
     E0 = E[0]
     tol = 1e-9 * E0
     worst_gain = -float("inf")
-    for n in range(1, N_STEPS + 1):
+    for n in range(1, len(stats)):
         r = stats[n]
         c.check(E[n] <= E[n - 1] + tol,
                 "step %d: total energy rose from %.12g to %.12g (by %.3g, tol "

@@ -42,6 +42,8 @@ def main():
     parser.add_argument("--scene", required=True, help="parameters/default.prm")
     parser.add_argument("--work-dir", required=True)
     args = parser.parse_args()
+    if args.vbe:
+        args.vbe = os.path.abspath(args.vbe)
 
     c = sc.Checker("mpi_default_two_ranks")
     work = sc.fresh_directory(os.path.abspath(args.work_dir))

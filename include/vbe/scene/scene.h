@@ -91,6 +91,18 @@ namespace vbe
     unsigned int max_backtracking_steps = 40;
     std::string  iteration_log; // empty: no per-iteration CSV
     unsigned int regularization_attempts = 4;
+    /** KINSOL backend settings. */
+    struct Kinsol
+    {
+      std::string  strategy            = "linesearch";
+      unsigned int anderson_subspace   = 0;
+      unsigned int maximum_setup_calls = 1;
+      double       function_tolerance  = 0; // 0: from the convergence test
+      double       step_tolerance      = 1e-14;
+      double       maximum_newton_step = 0; // 0: KINSOL's default
+      bool         physical_scaling    = true;
+      unsigned int maximum_beta_failures = 0;
+    } kinsol;
   };
 
   /** Linear solver choices (Trilinos). */
