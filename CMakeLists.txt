@@ -30,6 +30,8 @@ list(FILTER VBE_SOURCES EXCLUDE REGEX ".*/src/app/.*")
 add_library(vbe_core STATIC ${VBE_SOURCES})
 target_include_directories(vbe_core PUBLIC ${CMAKE_SOURCE_DIR}/include)
 target_link_libraries(vbe_core Eigen3::Eigen)
+# vbe compare calls scripts/plot_comparison.py from the source tree.
+target_compile_definitions(vbe_core PRIVATE VBE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 deal_ii_setup_target(vbe_core)
 
 add_executable(vbe src/app/main.cc)

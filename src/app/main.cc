@@ -1,6 +1,7 @@
 // The `vbe` command line: parse the arguments, dispatch, turn every error
 // into a one-line message and an exit code. No physics lives here.
 
+#include <vbe/experiment/compare.h>
 #include <vbe/experiment/run.h>
 #include <vbe/scene/input_error.h>
 #include <vbe/scene/scene.h>
@@ -25,6 +26,9 @@ usage:
                             --set "Time/End time=0.5"
   vbe validate FILE.prm [--set ...]
                             parse and check a scene and its mesh; no output
+  vbe compare FILE.prm [--set ...] [--variant "label: A/B=v & C/D=w" ...]
+                            run the scene's Comparison variants and a
+                            reference; write comparison.csv/.md/.png
   vbe parameters [--markdown]
                             every scene entry with its default and meaning
   vbe --help                this text
@@ -74,22 +78,32 @@ main(int argc, char **argv)
                                      vbe::parameter_reference_text());
           return 0;
         }
-      if (command == "run" || command == "validate")
+      if (command == "run" || command == "validate" || command == "compare")
         {
           if (argc < 3)
             throw std::invalid_argument("usage: vbe " + command +
                                         " FILE.prm [--set Entry=value ...]");
-          std::vector<std::string> overrides;
+          std::vector<std::string> overrides, variants;
           for (int i = 3; i < argc; ++i)
             {
               const std::string arg = argv[i];
               if (arg == "--set" && i + 1 < argc)
                 overrides.emplace_back(argv[++i]);
+              else if (arg == "--variant" && i + 1 < argc &&
+                       command == "compare")
+                variants.emplace_back(argv[++i]);
               else if (arg.rfind("--set=", 0) == 0)
                 overrides.push_back(arg.substr(6));
               else
                 throw std::invalid_argument("unexpected argument '" + arg +
                                             "'");
+            }
+          if (command == "compare")
+            {
+              const auto rows =
+                vbe::compare_scene(argv[2], overrides, variants, comm);
+              (void)rows;
+              return 0;
             }
           const vbe::Scene scene = vbe::Scene::from_file(argv[2], overrides);
           if (command == "validate")

@@ -16,8 +16,11 @@
 #include <deal.II/base/conditional_ostream.h>
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/timer.h>
+#include <deal.II/numerics/vector_tools_evaluate.h>
+#include <deal.II/base/mpi_remote_point_evaluation.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -150,7 +153,7 @@ namespace vbe
 
     template <int dim>
     RunResult
-    run(const Scene &scene, MPI_Comm comm)
+    run(const Scene &scene, MPI_Comm comm, const RunOptions &options)
     {
       const auto start   = Clock::now();
       const bool root    = dealii::Utilities::MPI::this_mpi_process(comm) == 0;
@@ -214,6 +217,8 @@ namespace vbe
                                root);
 
       RunResult result;
+      result.planned_steps = static_cast<unsigned int>(
+        std::ceil(scene.time.end_time / scene.time.time_step - 1e-9));
       const auto record = [&](const StepStatistics &row) {
         result.steps.push_back(row);
         statistics.row(statistics_cells(row));
@@ -290,6 +295,17 @@ namespace vbe
           row.newton_iterations   = report.minimizer.iterations;
           row.linear_iterations   = report.minimizer.linear_iterations;
           row.retries             = report.retries;
+          row.energy_evaluations  = report.minimizer.energy_evaluations;
+          row.hessian_evaluations = report.minimizer.hessian_evaluations;
+          row.failed_iterations   = report.failed_iterations;
+          for (const auto &attempt : report.failed_attempts)
+            {
+              row.energy_evaluations += attempt.energy_evaluations;
+              row.hessian_evaluations += attempt.hessian_evaluations;
+            }
+          if (step == options.history_step)
+            for (const auto &it : report.minimizer.history)
+              result.history.push_back(it.gradient_norm);
           row.gradient_norm       = report.minimizer.gradient_norm;
           row.max_step_over_dt    = report.minimizer.max_step_over_dt;
           row.potential_start     = report.potential_start;
@@ -323,6 +339,29 @@ namespace vbe
                      integrator.velocity()); // keep the last good state
 
       result.wall_seconds = seconds_since(start);
+      result.section_seconds =
+        timer.get_summary_data(dealii::TimerOutput::total_wall_time);
+      if (!options.sample_points.empty())
+        {
+          std::vector<dealii::Point<dim>> points;
+          for (std::size_t i = 0; i + dim <= options.sample_points.size();
+               i += dim)
+            {
+              dealii::Point<dim> p;
+              for (unsigned int d = 0; d < dim; ++d)
+                p[d] = options.sample_points[i + d];
+              points.push_back(p);
+            }
+          VectorType ghosted;
+          sim.disc.reinit_ghosted_vector(ghosted);
+          ghosted = integrator.displacement();
+          dealii::Utilities::MPI::RemotePointEvaluation<dim> cache;
+          const auto values = dealii::VectorTools::point_values<dim>(
+            sim.disc.mapping, sim.disc.dof_handler, ghosted, points, cache);
+          for (const auto &v : values)
+            for (unsigned int d = 0; d < dim; ++d)
+              result.samples.push_back(v[d]);
+        }
       timer.print_summary();
       if (root)
         std::ofstream(dir + "/timings.txt") << timing_text.str();
@@ -348,9 +387,11 @@ namespace vbe
   }
 
   RunResult
-  run_scene(const Scene &scene, MPI_Comm communicator)
+  run_scene(const Scene      &scene,
+            MPI_Comm          communicator,
+            const RunOptions &options)
   {
-    return scene.dimension == 2 ? run<2>(scene, communicator) :
-                                  run<3>(scene, communicator);
+    return scene.dimension == 2 ? run<2>(scene, communicator, options) :
+                                  run<3>(scene, communicator, options);
   }
 } // namespace vbe

@@ -93,6 +93,32 @@ namespace vbe
     }
   } // namespace
 
+  ComparisonParameters::Variant
+  ComparisonParameters::parse_variant(const std::string &text)
+  {
+    const auto colon = text.find(':');
+    if (colon == std::string::npos)
+      throw std::invalid_argument("variant '" + text +
+                                  "' has no 'label:' in front");
+    Variant v;
+    v.label = dealii::Utilities::trim(text.substr(0, colon));
+    if (v.label.empty() ||
+        v.label.find_first_not_of("abcdefghijklmnopqrstuvwxyz"
+                                  "ABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-+.") !=
+          std::string::npos)
+      throw std::invalid_argument("variant label '" + v.label +
+                                  "' must be letters, digits, _-+.");
+    for (const auto &a :
+         dealii::Utilities::split_string_list(text.substr(colon + 1), '&'))
+      {
+        if (a.find('=') == std::string::npos)
+          throw std::invalid_argument("in variant '" + v.label + "': '" + a +
+                                      "' is not Subsection/Entry=value");
+        v.overrides.push_back(a);
+      }
+    return v;
+  }
+
   bool
   LoadParameters::has_gravity() const
   {
@@ -459,6 +485,45 @@ namespace vbe
     }
     prm.leave_subsection();
 
+    prm.enter_subsection("Comparison");
+    {
+      prm.declare_entry(
+        "Variants",
+        "",
+        Patterns::Anything(),
+        "What `vbe compare` runs: variants separated by ';', each 'label: "
+        "Subsection/Entry=value & Subsection/Entry=value ...' (the same "
+        "paths as --set). Example: 'kinsol-ls: Nonlinear solver/Backend="
+        "kinsol & Nonlinear solver/KINSOL/Strategy=linesearch'.");
+      prm.declare_entry("Reference tolerance",
+                        "1e-11",
+                        Patterns::Double(0),
+                        "The reference run is Newton with the scene's "
+                        "convergence test at this tolerance.");
+      prm.declare_entry("Reference time step divisor",
+                        "1",
+                        Patterns::Integer(1, 64),
+                        "The reference uses Time step / this. Errors are "
+                        "then measured at the times both runs share.");
+      prm.declare_entry("Reference refinements",
+                        "0",
+                        Patterns::Integer(0, 4),
+                        "Extra global refinements of the reference mesh.");
+      prm.declare_entry("History step",
+                        "1",
+                        Patterns::Integer(0),
+                        "Step whose gradient norm per iteration is plotted "
+                        "for every variant.");
+      prm.declare_entry("Directory",
+                        "",
+                        Patterns::Anything(),
+                        "Where comparison.csv, comparison.md and "
+                        "comparison.png go (the runs themselves write into "
+                        "<Output/Directory>/comparison-runs/<label>); empty: "
+                        "<Output/Directory>/comparison.");
+    }
+    prm.leave_subsection();
+
     prm.enter_subsection("Output");
     {
       prm.declare_entry("Directory",
@@ -662,6 +727,28 @@ namespace vbe
     linear.max_iterations       = prm.get_integer("Maximum iterations");
     linear.forcing_term         = prm.get("Forcing term");
     linear.amg_rebuild_interval = prm.get_integer("AMG rebuild interval");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Comparison");
+    comparison.variants.clear();
+    for (const auto &v :
+         dealii::Utilities::split_string_list(prm.get("Variants"), ';'))
+      {
+        try
+          {
+            comparison.variants.push_back(ComparisonParameters::parse_variant(v));
+          }
+        catch (const std::invalid_argument &e)
+          {
+            throw InputError(file, "Comparison/Variants", e.what());
+          }
+      }
+    comparison.reference_tolerance = prm.get_double("Reference tolerance");
+    comparison.reference_time_step_divisor =
+      prm.get_integer("Reference time step divisor");
+    comparison.reference_refinements = prm.get_integer("Reference refinements");
+    comparison.history_step          = prm.get_integer("History step");
+    comparison.directory             = prm.get("Directory");
     prm.leave_subsection();
 
     prm.enter_subsection("Output");

@@ -4,6 +4,7 @@
 
 #include <mpi.h>
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,9 @@ namespace vbe
     unsigned int newton_iterations = 0;
     unsigned int linear_iterations = 0;
     unsigned int retries           = 0;
+    unsigned int energy_evaluations  = 0; // incl. failed attempts
+    unsigned int hessian_evaluations = 0; // Jacobian setups
+    unsigned int failed_iterations   = 0; // spent in attempts that failed
     double       gradient_norm     = 0.0;
     double       max_step_over_dt  = 0.0;
     double       elastic_energy    = 0.0;
@@ -32,9 +36,23 @@ namespace vbe
     double       wall_seconds      = 0.0;
   };
 
+  /** Extra measurements a comparison asks of a run. */
+  struct RunOptions
+  {
+    /** Points (dim coordinates each, flattened) owned by this rank at
+     * which the final displacement is sampled. */
+    std::vector<double> sample_points;
+    /** Step whose gradient-norm history is kept (0: none). */
+    unsigned int history_step = 0;
+  };
+
   /** What a run did; the same on every rank. */
   struct RunResult
   {
+    unsigned int                planned_steps = 0; // end time / dt
+    std::map<std::string, double> section_seconds; // TimerOutput sections
+    std::vector<double>         samples;          // dim per sample point
+    std::vector<double>         history;          // |g| per iteration of history_step
     bool                        success = false;
     std::string                 failure;          // empty on success
     std::vector<StepStatistics> steps;            // step 0 is the initial state
@@ -57,5 +75,7 @@ namespace vbe
    * reason, keeping the output of every accepted step.
    */
   RunResult
-  run_scene(const Scene &scene, MPI_Comm communicator);
+  run_scene(const Scene      &scene,
+            MPI_Comm          communicator,
+            const RunOptions &options = RunOptions());
 } // namespace vbe

@@ -125,6 +125,26 @@ namespace vbe
     bool         quiet     = false;
   };
 
+  /** Variants of a scene to compare, and the reference they are judged by. */
+  struct ComparisonParameters
+  {
+    struct Variant
+    {
+      std::string              label;
+      std::vector<std::string> overrides; // "Subsection/Entry=value"
+    };
+    std::vector<Variant> variants;
+    double               reference_tolerance = 1e-11;
+    unsigned int         reference_time_step_divisor = 1;
+    unsigned int         reference_refinements       = 0;
+    unsigned int         history_step                = 1;
+    std::string          directory; // empty: <Output/Directory>/comparison
+
+    /** Parses "label: A/B=v & C/D=w" into a Variant; throws std::invalid_argument. */
+    static Variant
+    parse_variant(const std::string &text);
+  };
+
   /**
    * @brief A parsed, validated scene: every entry of a scene file.
    *
@@ -149,6 +169,7 @@ namespace vbe
     NonlinearSolverParameters       nonlinear;
     LinearSolverParameters          linear;
     OutputParameters                output;
+    ComparisonParameters            comparison;
 
     /** Declares every entry; one "Material <id>" per id in @p material_ids. */
     static void

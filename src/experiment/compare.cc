@@ -1,0 +1,340 @@
+#include <vbe/experiment/compare.h>
+#include <vbe/experiment/run.h>
+#include <vbe/fem/discretization.h>
+#include <vbe/io/csv_writer.h>
+#include <vbe/scene/input_error.h>
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/fe/fe_values.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#ifndef VBE_SOURCE_DIR
+#  define VBE_SOURCE_DIR "."
+#endif
+
+namespace vbe
+{
+  namespace
+  {
+    /** Quadrature points of the scene's mesh owned here, with rho JxW. */
+    template <int dim>
+    void
+    mass_sample_points(const Scene         &scene,
+                       MPI_Comm             comm,
+                       std::vector<double> &points,
+                       std::vector<double> &weights)
+    {
+      const Discretization<dim> disc(scene, comm);
+      dealii::FEValues<dim> fe_values(disc.mapping, disc.fe, disc.quadrature,
+                                      dealii::update_quadrature_points |
+                                        dealii::update_JxW_values);
+      for (const auto &cell : disc.dof_handler.active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            fe_values.reinit(cell);
+            const double rho =
+              scene.material(cell->material_id()).constants.density;
+            for (const unsigned int q : fe_values.quadrature_point_indices())
+              {
+                for (unsigned int d = 0; d < dim; ++d)
+                  points.push_back(fe_values.quadrature_point(q)[d]);
+                weights.push_back(rho * fe_values.JxW(q));
+              }
+          }
+    }
+
+    struct Run
+    {
+      RunResult result;
+      bool      completed = false; // reached the end time
+    };
+
+    Run
+    run_quietly(const Scene &scene, MPI_Comm comm, const RunOptions &options)
+    {
+      Run run;
+      try
+        {
+          run.result    = run_scene(scene, comm, options);
+          run.completed = run.result.success;
+        }
+      catch (const std::exception &e)
+        {
+          run.result.success = false;
+          run.result.failure = e.what();
+        }
+      return run;
+    }
+
+    std::string
+    exact(const double v)
+    {
+      char buffer[32];
+      std::snprintf(buffer, sizeof(buffer), "%.17g", v);
+      return buffer;
+    }
+
+    std::string
+    format(const double v)
+    {
+      if (v < 0)
+        return "-";
+      std::ostringstream s;
+      s << std::setprecision(3) << v;
+      return s.str();
+    }
+  } // namespace
+
+  std::vector<ComparisonRow>
+  compare_scene(const std::string              &file,
+                const std::vector<std::string> &overrides,
+                const std::vector<std::string> &extra_variants,
+                MPI_Comm                        comm)
+  {
+    const bool  root = dealii::Utilities::MPI::this_mpi_process(comm) == 0;
+    const Scene base = Scene::from_file(file, overrides);
+    auto        variants = base.comparison.variants;
+    for (const auto &v : extra_variants)
+      {
+        try
+          {
+            variants.push_back(ComparisonParameters::parse_variant(v));
+          }
+        catch (const std::invalid_argument &e)
+          {
+            throw InputError(file, "--variant", e.what());
+          }
+      }
+    if (variants.empty())
+      throw InputError(file,
+                       "Comparison/Variants",
+                       "no variants to compare (set Variants or pass "
+                       "--variant)");
+    const std::string dir = base.comparison.directory.empty() ?
+                              base.output.directory + "/comparison" :
+                              base.comparison.directory;
+
+    const auto scene_for = [&](const std::vector<std::string> &extra,
+                               const std::string              &label) {
+      std::vector<std::string> all = overrides;
+      all.insert(all.end(), extra.begin(), extra.end());
+      // Runs write their own output apart from the tables, which may go
+      // into doc/.
+      all.push_back("Output/Directory=" + base.output.directory +
+                    "/comparison-runs/" + label);
+      all.push_back("Output/Quiet=true");
+      all.push_back("Output/Interval=0");
+      return Scene::from_file(file, all);
+    };
+
+    // Every scene is parsed and checked before anything runs or is written.
+    const auto &cmp = base.comparison;
+    const Scene reference = scene_for(
+      {"Nonlinear solver/Backend=newton",
+       "Nonlinear solver/Tolerance=" + exact(cmp.reference_tolerance),
+       "Time/Time step=" +
+         exact(base.time.time_step / cmp.reference_time_step_divisor),
+       "Time/Minimum time step=" +
+         exact(base.time.minimum_time_step /
+                cmp.reference_time_step_divisor),
+       "Mesh/Global refinements=" +
+         std::to_string(base.mesh.global_refinements + cmp.reference_refinements)},
+      "reference");
+    std::vector<Scene> scenes;
+    for (const auto &v : variants)
+      scenes.push_back(scene_for(v.overrides, v.label));
+
+    RunOptions options;
+    options.history_step = cmp.history_step;
+    std::vector<double> weights;
+    if (base.dimension == 2)
+      mass_sample_points<2>(base, comm, options.sample_points, weights);
+    else
+      mass_sample_points<3>(base, comm, options.sample_points, weights);
+    const unsigned int dim = base.dimension;
+
+    if (root)
+      std::cout << "vbe compare: reference (Newton, tolerance "
+                << cmp.reference_tolerance << ", dt / "
+                << cmp.reference_time_step_divisor << ", +"
+                << cmp.reference_refinements << " refinements)" << std::endl;
+    RunOptions reference_options = options;
+    reference_options.history_step =
+      cmp.history_step * cmp.reference_time_step_divisor;
+    const Run ref = run_quietly(reference, comm, reference_options);
+    if (!ref.completed)
+      throw std::runtime_error("the reference run failed: " +
+                               ref.result.failure);
+
+    // Energy scale of the reference: the largest elastic + kinetic energy.
+    double energy_scale = 0;
+    for (const auto &s : ref.result.steps)
+      energy_scale =
+        std::max(energy_scale, s.elastic_energy + s.kinetic_energy);
+    energy_scale = std::max(energy_scale, 1e-300);
+    double weight_sum = 0;
+    for (const double w : weights)
+      weight_sum += w;
+    weight_sum = dealii::Utilities::MPI::sum(weight_sum, comm);
+
+    std::vector<ComparisonRow>       rows;
+    std::vector<std::vector<double>> histories;
+    std::vector<std::string>         labels;
+    const auto                       measure = [&](const std::string &label,
+                             const Run         &run) {
+      ComparisonRow row;
+      row.label         = label;
+      row.success       = run.completed;
+      row.failure       = run.result.failure;
+      row.planned_steps = run.result.planned_steps;
+      row.converged_steps =
+        run.result.steps.empty() ? 0 : run.result.steps.size() - 1;
+      row.wall_seconds = run.result.wall_seconds;
+      const auto &sections = run.result.section_seconds;
+      if (sections.count("assembly"))
+        row.assembly_seconds = sections.at("assembly");
+      if (sections.count("linear solve"))
+        row.linear_seconds = sections.at("linear solve");
+      for (const auto &s : run.result.steps)
+        {
+          row.iterations += s.newton_iterations + s.failed_iterations;
+          row.linear_iterations += s.linear_iterations;
+          row.energy_evaluations += s.energy_evaluations;
+          row.jacobian_setups += s.hessian_evaluations;
+          row.retries += s.retries;
+        }
+      // Probe error at the times both runs have.
+      const auto &rs = ref.result.steps;
+      double      probe_error = -1;
+      std::size_t j           = 0;
+      for (std::size_t i = 0; i < run.result.steps.size(); ++i)
+        {
+          const double t = run.result.steps[i].time;
+          while (j < rs.size() && rs[j].time < t - 1e-9 * base.time.end_time)
+            ++j;
+          if (j < rs.size() &&
+              std::abs(rs[j].time - t) <= 1e-9 * base.time.end_time)
+            {
+              const auto &a = run.result.probe_displacements[i];
+              const auto &b = ref.result.probe_displacements[j];
+              for (std::size_t k = 0; k < a.size(); k += dim)
+                {
+                  double d2 = 0;
+                  for (unsigned int d = 0; d < dim; ++d)
+                    d2 += (a[k + d] - b[k + d]) * (a[k + d] - b[k + d]);
+                  probe_error = std::max(probe_error, std::sqrt(d2));
+                }
+            }
+        }
+      row.probe_error = probe_error;
+      if (run.completed)
+        {
+          double local = 0;
+          for (std::size_t q = 0; q < weights.size(); ++q)
+            for (unsigned int d = 0; d < dim; ++d)
+              {
+                const double e = run.result.samples[q * dim + d] -
+                                 ref.result.samples[q * dim + d];
+                local += weights[q] * e * e;
+              }
+          row.l2_error =
+            std::sqrt(dealii::Utilities::MPI::sum(local, comm) / weight_sum);
+          row.energy_error = std::abs(run.result.steps.back().total_energy -
+                                      rs.back().total_energy) /
+                             energy_scale;
+        }
+      rows.push_back(row);
+      histories.push_back(run.result.history);
+      labels.push_back(label);
+    };
+
+    measure("reference", ref);
+    for (std::size_t v = 0; v < variants.size(); ++v)
+      {
+        if (root)
+          std::cout << "vbe compare: " << variants[v].label << std::endl;
+        measure(variants[v].label, run_quietly(scenes[v], comm, options));
+        if (root)
+          std::cout << "    " << (rows.back().success ? "ok" : "FAILED: " +
+                                                                rows.back().failure)
+                    << ", " << rows.back().wall_seconds << " s" << std::endl;
+      }
+
+    if (root)
+      {
+        std::filesystem::create_directories(dir);
+        CsvWriter csv(dir + "/comparison.csv",
+                      {"label", "success", "converged_steps", "planned_steps",
+                       "retries", "wall_seconds", "assembly_seconds",
+                       "linear_solve_seconds", "iterations",
+                       "iterations_per_step", "linear_iterations",
+                       "energy_evaluations", "jacobian_setups", "l2_error",
+                       "max_probe_error", "relative_energy_error", "failure"},
+                      true);
+        std::ofstream md(dir + "/comparison.md");
+        md << "| variant | steps ok | wall s | assembly s | linear s | "
+              "iterations (per step) | linear its | E evals | setups | "
+              "L2 error (m) | probe error (m) | energy error | note |\n"
+           << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        for (const auto &r : rows)
+          {
+            const double per_step =
+              r.converged_steps ? double(r.iterations) / r.converged_steps : 0;
+            std::string failure = r.failure;
+            for (char &c : failure)
+              if (c == ',' || c == '|')
+                c = ';';
+            csv.row({r.label, r.success ? "1" : "0",
+                     std::to_string(r.converged_steps),
+                     std::to_string(r.planned_steps), std::to_string(r.retries),
+                     CsvWriter::number(r.wall_seconds),
+                     CsvWriter::number(r.assembly_seconds),
+                     CsvWriter::number(r.linear_seconds),
+                     std::to_string(r.iterations), CsvWriter::number(per_step),
+                     std::to_string(r.linear_iterations),
+                     std::to_string(r.energy_evaluations),
+                     std::to_string(r.jacobian_setups),
+                     CsvWriter::number(r.l2_error),
+                     CsvWriter::number(r.probe_error),
+                     CsvWriter::number(r.energy_error), failure});
+            md << "| " << r.label << " | " << r.converged_steps << "/"
+               << r.planned_steps << " | " << format(r.wall_seconds) << " | "
+               << format(r.assembly_seconds) << " | "
+               << format(r.linear_seconds) << " | " << r.iterations << " ("
+               << format(per_step) << ") | " << r.linear_iterations << " | "
+               << r.energy_evaluations << " | " << r.jacobian_setups << " | "
+               << format(r.l2_error) << " | " << format(r.probe_error) << " | "
+               << format(r.energy_error) << " | "
+               << (r.success ? (r.retries ? std::to_string(r.retries) +
+                                              " dt halvings" :
+                                            std::string()) :
+                               "failed: " + failure)
+               << " |\n";
+          }
+        {
+          std::ofstream h(dir + "/comparison_history.csv");
+          h << "label,iteration,gradient_norm\n";
+          for (std::size_t v = 0; v < labels.size(); ++v)
+            for (std::size_t k = 0; k < histories[v].size(); ++k)
+              h << labels[v] << ',' << k << ',' << std::setprecision(12)
+                << histories[v][k] << '\n';
+        }
+        // The plot is a convenience: its absence is reported, not fatal.
+        const std::string plot = std::string(VBE_SOURCE_DIR) +
+                                 "/scripts/plot_comparison.py";
+        const std::string command = "/usr/bin/python3 '" + plot + "' '" + dir +
+                                    "' > '" + dir + "/plot.log' 2>&1";
+        if (std::system(command.c_str()) != 0)
+          std::cout << "vbe compare: no plot (see " << dir << "/plot.log)\n";
+        std::cout << "vbe compare: " << dir << "/comparison.md\n";
+      }
+    return rows;
+  }
+} // namespace vbe
