@@ -133,7 +133,10 @@ namespace vbe
               "retries", "gradient_norm", "max_step_over_dt", "elastic_energy",
               "kinetic_energy", "gravitational_energy", "total_energy",
               "potential_start", "potential_predictor", "potential_final",
-              "min_J", "converged", "wall_seconds"};
+              "min_J", "converged", "energy_evaluations",
+              "hessian_evaluations", "projected_fallbacks",
+              "regularized_fallbacks", "gradient_fallbacks",
+              "feasibility_cuts", "wall_seconds"};
     }
 
     std::vector<std::string>
@@ -148,7 +151,12 @@ namespace vbe
               N::number(s.gravitational_energy), N::number(s.total_energy),
               N::number(s.potential_start), N::number(s.potential_predictor),
               N::number(s.potential_final), N::number(s.min_J),
-              s.converged ? "1" : "0", N::number(s.wall_seconds)};
+              s.converged ? "1" : "0", std::to_string(s.energy_evaluations),
+              std::to_string(s.hessian_evaluations),
+              std::to_string(s.projected_fallbacks),
+              std::to_string(s.regularized_fallbacks),
+              std::to_string(s.gradient_fallbacks),
+              std::to_string(s.feasibility_cuts), N::number(s.wall_seconds)};
     }
 
     template <int dim>
@@ -298,10 +306,18 @@ namespace vbe
           row.energy_evaluations  = report.minimizer.energy_evaluations;
           row.hessian_evaluations = report.minimizer.hessian_evaluations;
           row.failed_iterations   = report.failed_iterations;
+          row.projected_fallbacks   = report.minimizer.projected_fallbacks;
+          row.regularized_fallbacks = report.minimizer.regularized_fallbacks;
+          row.gradient_fallbacks    = report.minimizer.gradient_fallbacks;
+          row.feasibility_cuts      = report.minimizer.feasibility_cuts;
           for (const auto &attempt : report.failed_attempts)
             {
               row.energy_evaluations += attempt.energy_evaluations;
               row.hessian_evaluations += attempt.hessian_evaluations;
+              row.projected_fallbacks += attempt.projected_fallbacks;
+              row.regularized_fallbacks += attempt.regularized_fallbacks;
+              row.gradient_fallbacks += attempt.gradient_fallbacks;
+              row.feasibility_cuts += attempt.feasibility_cuts;
             }
           if (step == options.history_step)
             for (const auto &it : report.minimizer.history)

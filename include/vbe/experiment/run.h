@@ -22,6 +22,10 @@ namespace vbe
     unsigned int energy_evaluations  = 0; // incl. failed attempts
     unsigned int hessian_evaluations = 0; // Jacobian setups
     unsigned int failed_iterations   = 0; // spent in attempts that failed
+    unsigned int projected_fallbacks   = 0; // Newton fallback chain use,
+    unsigned int regularized_fallbacks = 0; // summed over the attempts
+    unsigned int gradient_fallbacks    = 0; // of the step
+    unsigned int feasibility_cuts      = 0;
     double       gradient_norm     = 0.0;
     double       max_step_over_dt  = 0.0;
     double       elastic_energy    = 0.0;
