@@ -242,10 +242,12 @@ namespace vbe
         }
 
         // Backtracking Armijo line search on E. Near the minimum the
-        // predicted decrease c a g.dx drops below the round-off of E (a sum
-        // of large terms that cancel), and E can no longer tell steps apart:
-        // there a full step is accepted if E changed by no more than that
-        // round-off and the gradient norm went down.
+        // predicted decrease c a g.dx falls below the round-off of E: E is
+        // a sum of pieces that cancel (in psi, mu/2 (tr C - 3) loses
+        // eps/strain^2 of relative precision, ~2e-8 at strain 1e-4), so E
+        // can no longer tell steps apart. There a full Newton step is
+        // accepted if it at least halves |g| (the quadratic regime) and E
+        // changed by no more than 1e-6 of its largest term.
         bool           accepted = false;
         PotentialValue trial_value;
         {
@@ -253,7 +255,7 @@ namespace vbe
           double energy_scale = std::abs(current.value);
           for (const double t : current.term_values)
             energy_scale = std::max(energy_scale, std::abs(t));
-          const double noise = 1e-10 * energy_scale;
+          const double noise = 1e-6 * energy_scale;
           for (unsigned int k = 0; k <= parameters.max_backtracking_steps; ++k)
             {
               trial = u;
@@ -273,7 +275,7 @@ namespace vbe
                 current.value + parameters.armijo_constant * alpha * slope;
               const bool within_noise =
                 k == 0 && std::abs(trial_value.value - current.value) <= noise &&
-                trial_gradient.l2_norm() < gradient_norm;
+                trial_gradient.l2_norm() <= 0.5 * gradient_norm;
               if (armijo || within_noise)
                 {
                   accepted = true;
