@@ -13,7 +13,18 @@ namespace vbe
     std::map<dealii::types::material_id, std::shared_ptr<const Material<dim>>>
       materials_)
     : materials(std::move(materials_))
-  {}
+  {
+    const Tensor<2, dim> identity = dealii::unit_symmetric_tensor<dim>();
+    for (const auto &[id, model] : materials)
+      {
+        const Tensor<4, dim> A = model->tangent(identity);
+        double               norm2 = 0;
+        for (unsigned int i = 0; i < dim; ++i)
+          for (unsigned int j = 0; j < dim; ++j)
+            norm2 += scalar_product(A[i][j], A[i][j]);
+        modulus[id] = std::sqrt(norm2);
+      }
+  }
 
   template <int dim>
   double
@@ -50,6 +61,7 @@ namespace vbe
     const auto          &component = *cell.dof_component;
     const Material<dim> &model     = material(cell.cell->material_id());
     const unsigned int   n_dofs    = fe_values.dofs_per_cell;
+    const double         stiffness = modulus.at(cell.cell->material_id());
 
     Tensor<2, dim> P;
     Tensor<4, dim> A;
@@ -80,6 +92,7 @@ namespace vbe
             return;
           }
         out.value += psi * JxW;
+        out.magnitude += stiffness * scalar_product(F, F) * JxW;
         if (level == EvaluationLevel::value)
           continue;
 

@@ -1,5 +1,7 @@
 #include <vbe/energy/gravity_term.h>
 
+#include <cmath>
+
 namespace vbe
 {
   template <int dim>
@@ -28,6 +30,7 @@ namespace vbe
           integral_N += fe_values.shape_value(i, q) * fe_values.JxW(q);
         const double force = rho * gravity[component[i]] * integral_N;
         out.value -= force * (*cell.local_u)(i);
+        out.magnitude += std::abs(force * (*cell.local_u)(i));
         if (level != EvaluationLevel::value)
           out.gradient(i) -= force;
       }

@@ -89,8 +89,9 @@ namespace vbe
           }
 
         data.cell    = cell;
-        local.value  = 0.0;
-        local.feasible = true;
+        local.value     = 0.0;
+        local.magnitude = 0.0;
+        local.feasible  = true;
         if (need_gradient)
           local.gradient = 0.0;
         if (need_hessian)
@@ -109,6 +110,7 @@ namespace vbe
             break;
           }
         result.value += local.value;
+        result.magnitude += local.magnitude;
 
         if (need_gradient)
           {
@@ -137,7 +139,8 @@ namespace vbe
         result.value = std::numeric_limits<double>::infinity();
         return result;
       }
-    result.value = dealii::Utilities::MPI::sum(result.value, comm);
+    result.value     = dealii::Utilities::MPI::sum(result.value, comm);
+    result.magnitude = dealii::Utilities::MPI::sum(result.magnitude, comm);
     for (double &v : result.term_values)
       v = dealii::Utilities::MPI::sum(v, comm);
     return result;

@@ -50,6 +50,7 @@ namespace vbe
             m *= factor;
             const double d = local_difference(i);
             out.value += 0.5 * m * d * d;
+            out.magnitude += 0.5 * m * (d * d + (*cell.local_u)(i) * (*cell.local_u)(i));
             if (level != EvaluationLevel::value)
               out.gradient(i) += m * d;
             if (level == EvaluationLevel::hessian)
@@ -60,11 +61,15 @@ namespace vbe
 
     for (const unsigned int q : fe_values.quadrature_point_indices())
       {
-        Tensor<1, dim> d;
+        Tensor<1, dim> d, u;
         for (unsigned int i = 0; i < n_dofs; ++i)
-          d[component[i]] += fe_values.shape_value(i, q) * local_difference(i);
+          {
+            d[component[i]] += fe_values.shape_value(i, q) * local_difference(i);
+            u[component[i]] += fe_values.shape_value(i, q) * (*cell.local_u)(i);
+          }
         const double weight = factor * fe_values.JxW(q);
         out.value += 0.5 * weight * (d * d);
+        out.magnitude += 0.5 * weight * (d * d + u * u);
         if (level == EvaluationLevel::value)
           continue;
         for (unsigned int i = 0; i < n_dofs; ++i)

@@ -221,7 +221,7 @@ namespace vbe
         iterations = CsvWriter(dir + "/" + scene.nonlinear.iteration_log,
                                {"step", "attempt", "iteration", "energy", "gradient_norm",
                                 "step_length", "max_step", "linear_iterations",
-                                "direction"},
+                                "direction", "energy_noise"},
                                root);
 
       RunResult result;
@@ -277,7 +277,8 @@ namespace vbe
                  CsvWriter::number(it.gradient_norm),
                  CsvWriter::number(it.step_length),
                  CsvWriter::number(it.max_step),
-                 std::to_string(it.linear_iterations), it.direction});
+                 std::to_string(it.linear_iterations), it.direction,
+                 CsvWriter::number(it.energy_noise)});
           };
           for (unsigned int k = 0; k < report.failed_attempts.size(); ++k)
             log_attempt(report.failed_attempts[k], k);

@@ -26,10 +26,17 @@ dt = 0.01) with an iteration log and checks
     exists, and the parameters.prm copy validates.
 
 Tolerances. vbe writes numbers with 12 significant digits, so a value read
-back carries a relative error <= 5e-13. The Newton line search accepts a
-full step whose energy change is within 1e-10 * S, S = max(|E|, |each term|)
-(the round-off of E, a sum of large terms that cancel; see newton.cc), so
-after k iterations E may exceed its start by k * 1e-10 * S at most:
+back carries a relative error <= 5e-13. In exact arithmetic every accepted
+Newton/line-search step lowers E; in floating point E carries the round-off
+of its sum, whose terms (and, inside psi, mu/2 (tr C - 3) and mu ln J)
+cancel: relative ~eps/strain^2. The line search of newton.cc accepts a
+full Newton step that halves |g| if E changed by less than a round-off band
+(1e-6 S since e989c6d, 1e-10 S before; S = max(|E|, |each term|)); that
+band is what the code permits, not what E may actually do. In this scene
+the strains are 1e-2..1e-1, so the round-off of E is ~1e-13 S (measured:
+the largest rise of E within a step is 9e-13 S, at the CSV resolution);
+an allowance of 1e-10 S per iteration is three orders above it, and a
+larger rise is a real increase of E, not round-off:
 
     tol_n = (newton_iterations_n + 1) * 1e-10 * S_n,
 
@@ -51,7 +58,7 @@ END_TIME = 0.3
 TIME_STEP = 0.01          # of default.prm; checked against the output
 INTERVAL = 5              # of default.prm
 MAX_NEWTON = 8            # measured: 3-4 iterations per step
-LINE_SEARCH_NOISE = 1e-10  # newton.cc: within_noise = 1e-10 * energy scale
+LINE_SEARCH_NOISE = 1e-10  # allowed round-off of E per iteration, x S
 # Quadratic convergence, measured in units of g_0 so that it is independent
 # of the load: q_k = (g_{k+1}/g_0) / (g_k/g_0)^2, over every pair of
 # iterates above the noise floor FLOOR * g_0 (the last iterate sits at the

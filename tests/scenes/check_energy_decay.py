@@ -33,10 +33,18 @@ Tolerances.
   * Energy monotonicity: the solver stops at |g| <= 1e-9 |g_0|. The inexact
     minimizer adds r.(x_{n+1} - x_n) to the energy balance, |r| <= 1e-9
     |g_0|, and |g_0| |x_{n+1} - x_n| is of the order of the energy moved in
-    one step (<= E_0); the line search may also accept round-off changes of
-    1e-10 * E per iteration. tol = 1e-9 * E_0 covers both. The dissipation
-    itself is ~ (omega dt)^2 E ~ 1e-2 E per step, seven orders above tol, so
-    an integrator that gains energy is caught.
+    one step (<= E_0): 1e-9 E_0. On top of it comes the round-off of the
+    energies themselves, which at small strain is absolute, not relative:
+    psi = mu/2 (F:F - 3) - mu ln J + lambda/2 ln^2 J is evaluated from
+    F:F ~ 3 and ln J, so each quadrature point carries |d psi| <~ 6 mu eps
+    (nine squares and a logarithm), in total 6 mu eps V for the body
+    (1e-11 J here, 2.5e-8 E_0; the line search of newton.cc accepts a
+    Newton step that halves |g| within such a round-off band). Two energies
+    are compared, so
+        tol = 1e-9 E_0 + 2 * 6 mu eps V.
+    The dissipation itself is ~ (omega dt)^2 E ~ 1e-2 E per step (measured:
+    every step loses > 2e-6 J = 6e-3 E_0), five orders above tol, so an
+    integrator that gains energy is caught.
   * The decay bounds: for the first mode (omega dt ~ 0.09) backward Euler
     multiplies the energy by 1/(1 + (omega dt)^2) per step, ~0.72 after 40
     steps (measured: see the printed numbers); 0.95 leaves a wide margin,
@@ -55,6 +63,9 @@ import scene_common as sc  # noqa: E402
 A = 0.02              # v_z = A x^2, m/s
 L, B, H = 1.0, 0.1, 0.1
 RHO = 1000.0
+YOUNG, POISSON = 2e6, 0.3
+MU = YOUNG / (2 * (1 + POISSON))
+EPS = 2.0 ** -52
 N_STEPS = 40
 TIME_STEP = 0.02
 END_TIME = 0.8
@@ -123,8 +134,9 @@ def main():
     # --- energy balance of every step --------------------------------------
     E = [r["total_energy"] for r in stats]
     E0 = E[0]
-    tol = 1e-9 * E0
+    tol = 1e-9 * E0 + 2 * 6 * MU * EPS * (L * B * H)
     worst_gain = -float("inf")
+    worst_balance = float("inf")
     for n in range(1, len(stats)):
         r = stats[n]
         c.check(E[n] <= E[n - 1] + tol,
@@ -132,6 +144,7 @@ def main():
                 "%.3g)" % (n, E[n - 1], E[n], E[n] - E[n - 1], tol))
         worst_gain = max(worst_gain, E[n] - E[n - 1])
         dissipation = r["potential_final"] - r["elastic_energy"]
+        worst_balance = min(worst_balance, E[n - 1] - E[n] - dissipation)
         c.check(dissipation >= -tol,
                 "step %d: inertia term 1/2 |v_n+1 - v_n|_M^2 = %.6g < 0"
                 % (n, dissipation))
@@ -162,10 +175,10 @@ def main():
             "E_0 %.6g" % (min_kinetic, max_elastic, E0))
     print("measured: KE_0 = %.12g (exact %.12g), E_1/E_0 = %.6f, "
           "E_end/E_0 = %.6f, max step gain %.3g (tol %.3g), min KE/E_0 = "
-          "%.4f, max W/E_0 = %.4f, min J = %.8f"
-          % (e0["kinetic_energy"], exact, E[1] / E0, E[-1] / E0, worst_gain,
-             tol, min_kinetic / E0, max_elastic / E0,
-             min(r["min_J"] for r in stats)))
+          "%.4f, max W/E_0 = %.4f, min J = %.8f, min (loss - dissipation) "
+          "= %.3g" % (e0["kinetic_energy"], exact, E[1] / E0, E[-1] / E0,
+                      worst_gain, tol, min_kinetic / E0, max_elastic / E0,
+                      min(r["min_J"] for r in stats), worst_balance))
     c.finish()
 
 

@@ -9,7 +9,8 @@ per rank).
 Tolerances. The two runs take the same Newton path; only the order of the
 floating-point sums (assembly over cells, MPI reductions) differs, so the
 results differ at round-off amplified by the conditioning of the Newton
-systems. Integer columns (iteration counts, retries, convergence flags) must
+systems. Integer columns (step, iteration and evaluation counts, retries,
+fallback counters, convergence flag: every column not named below) must
 match exactly. Energies, min_J, time and dt: relative 1e-8 + absolute 1e-12
 (J). gradient_norm and max_step_over_dt are the round-off left after
 convergence (|g| ~ 1e-9 |g_0|) and are not compared; neither is
@@ -27,8 +28,8 @@ import scene_common as sc  # noqa: E402
 
 END_TIME = 0.3
 INTERVAL = 5
-EXACT = ("step", "newton_iterations", "linear_iterations", "retries",
-         "converged")
+# Every column not listed in CLOSE or IGNORED is compared exactly: the
+# iteration counts, retries, convergence flags and any other counter.
 CLOSE = ("time", "dt", "elastic_energy", "kinetic_energy",
          "gravitational_energy", "total_energy", "potential_start",
          "potential_predictor", "potential_final", "min_J")
@@ -69,15 +70,23 @@ def main():
                    "statistics.csv: %d rows on 1 rank, %d rows on 2 ranks"
                    % (len(s1), len(s2))):
         c.finish()
-    c.check(set(s1[0]) == set(EXACT + CLOSE + IGNORED),
-            "statistics.csv columns %s are not the ones compared" % sorted(s1[0]))
+    c.check(list(s1[0]) == list(s2[0]),
+            "statistics.csv columns differ: %s on 1 rank, %s on 2 ranks"
+            % (list(s1[0]), list(s2[0])))
+    missing = [k for k in CLOSE + IGNORED + ("step", "newton_iterations",
+                                             "converged") if k not in s1[0]]
+    c.check(not missing, "statistics.csv lacks the columns %s" % missing)
+    EXACT = tuple(k for k in s1[0] if k not in CLOSE + IGNORED)
+    print("compared exactly: " + ", ".join(EXACT))
     worst = {}
     for a, b in zip(s1, s2):
         n = int(a["step"])
         for key in EXACT:
-            c.check(a[key] == b[key], "step %d: %s = %r on 1 rank, %r on 2 "
+            c.check(a.get(key) == b.get(key), "step %d: %s = %r on 1 rank, %r on 2 "
                     "ranks (must match exactly)" % (n, key, a[key], b[key]))
         for key in CLOSE:
+            if key not in a or key not in b:
+                continue
             ok = sc.close(a[key], b[key], 1e-8, 1e-12)
             diff = abs(a[key] - b[key])
             worst[key] = max(worst.get(key, 0.0),

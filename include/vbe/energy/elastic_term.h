@@ -45,5 +45,7 @@ namespace vbe
   private:
     std::map<dealii::types::material_id, std::shared_ptr<const Material<dim>>>
       materials;
+    /** |dP/dF at F = I| per material: the stiffness scale of round-off. */
+    std::map<dealii::types::material_id, double> modulus;
   };
 } // namespace vbe

@@ -56,6 +56,9 @@ namespace vbe
   {
     double                     value    = 0.0;
     bool                       feasible = true;
+    /** Sum of the absolute sizes of the pieces added to value: the scale of
+     * its round-off (pieces cancel, e.g. in psi near F = I). */
+    double                     magnitude = 0.0;
     dealii::Vector<double>     gradient;
     dealii::FullMatrix<double> hessian;
   };

@@ -15,6 +15,7 @@ namespace vbe
     bool                feasible = true;
     std::vector<double> term_values;    // in the order of the terms
     double              min_J = 0.0;    // over all quadrature points
+    double              magnitude = 0.0; // round-off scale of value
   };
 
   /**

@@ -243,19 +243,19 @@ namespace vbe
 
         // Backtracking Armijo line search on E. Near the minimum the
         // predicted decrease c a g.dx falls below the round-off of E: E is
-        // a sum of pieces that cancel (in psi, mu/2 (tr C - 3) loses
-        // eps/strain^2 of relative precision, ~2e-8 at strain 1e-4), so E
-        // can no longer tell steps apart. There a full Newton step is
-        // accepted if it at least halves |g| (the quadratic regime) and E
-        // changed by no more than 1e-6 of its largest term.
+        // a sum of pieces that cancel (in psi, mu/2 (tr C - 3) keeps only
+        // eps/strain^2 of relative precision), so E can no longer tell steps
+        // apart. Its round-off is bounded by 100 eps times the summed
+        // absolute size of the pieces (PotentialValue::magnitude). Within
+        // that band a full Newton step is accepted if it at least halves |g|
+        // (the quadratic regime).
         bool           accepted = false;
         PotentialValue trial_value;
         {
           auto   scope        = time_section(timer, "line search");
-          double energy_scale = std::abs(current.value);
-          for (const double t : current.term_values)
-            energy_scale = std::max(energy_scale, std::abs(t));
-          const double noise = 1e-6 * energy_scale;
+          const double noise =
+            100 * std::numeric_limits<double>::epsilon() * current.magnitude;
+          record.energy_noise = noise;
           for (unsigned int k = 0; k <= parameters.max_backtracking_steps; ++k)
             {
               trial = u;
@@ -274,7 +274,7 @@ namespace vbe
                 trial_value.value <=
                 current.value + parameters.armijo_constant * alpha * slope;
               const bool within_noise =
-                k == 0 && std::abs(trial_value.value - current.value) <= noise &&
+                k == 0 && trial_value.value - current.value <= noise &&
                 trial_gradient.l2_norm() <= 0.5 * gradient_norm;
               if (armijo || within_noise)
                 {

@@ -20,6 +20,7 @@ namespace vbe
     double       max_step          = 0.0; // max |alpha dx|
     unsigned int linear_iterations = 0;
     std::string  direction         = "newton"; // or the fallback used
+    double       energy_noise      = 0.0; // round-off band of E accepted
   };
 
   /**
