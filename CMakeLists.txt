@@ -31,7 +31,9 @@ add_library(vbe_core STATIC ${VBE_SOURCES})
 target_include_directories(vbe_core PUBLIC ${CMAKE_SOURCE_DIR}/include)
 target_link_libraries(vbe_core Eigen3::Eigen)
 # vbe compare calls scripts/plot_comparison.py from the source tree.
-target_compile_definitions(vbe_core PRIVATE VBE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# (only that file, so that ccache hits for the rest across checkouts)
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/experiment/compare.cc
+  PROPERTIES COMPILE_DEFINITIONS VBE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 deal_ii_setup_target(vbe_core)
 
 add_executable(vbe src/app/main.cc)

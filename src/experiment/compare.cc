@@ -210,11 +210,15 @@ namespace vbe
           row.jacobian_setups += s.hessian_evaluations;
           row.retries += s.retries;
         }
-      // Probe error at the times both runs have.
+      row.iterations += run.result.failed_step_iterations;
+      row.energy_evaluations += run.result.failed_step_energy_evaluations;
+      row.jacobian_setups += run.result.failed_step_hessian_evaluations;
+      // Probe error at the times both runs have after t = 0 (where they
+      // agree by construction).
       const auto &rs = ref.result.steps;
       double      probe_error = -1;
       std::size_t j           = 0;
-      for (std::size_t i = 0; i < run.result.steps.size(); ++i)
+      for (std::size_t i = 1; i < run.result.steps.size(); ++i)
         {
           const double t = run.result.steps[i].time;
           while (j < rs.size() && rs[j].time < t - 1e-9 * base.time.end_time)
@@ -287,10 +291,13 @@ namespace vbe
           {
             const double per_step =
               r.converged_steps ? double(r.iterations) / r.converged_steps : 0;
-            std::string failure = r.failure;
+            // CSV cells hold no commas; Markdown cells escape their pipes.
+            std::string failure = r.failure, md_failure;
             for (char &c : failure)
-              if (c == ',' || c == '|')
+              if (c == ',')
                 c = ';';
+            for (const char c : r.failure)
+              md_failure += c == '|' ? std::string("\\|") : std::string(1, c);
             csv.row({r.label, r.success ? "1" : "0",
                      std::to_string(r.converged_steps),
                      std::to_string(r.planned_steps), std::to_string(r.retries),
@@ -315,7 +322,7 @@ namespace vbe
                << (r.success ? (r.retries ? std::to_string(r.retries) +
                                               " dt halvings" :
                                             std::string()) :
-                               "failed: " + failure)
+                               "failed: " + md_failure)
                << " |\n";
           }
         {

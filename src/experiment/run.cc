@@ -198,7 +198,8 @@ namespace vbe
           &sim.mass_matrix, &timer);
       TimeIntegrator<dim> integrator(scene.time, scene.nonlinear.initial_guess,
                                      sim.disc, sim.potential, sim.inertia,
-                                     *minimizer);
+                                     *minimizer,
+                                     !scene.boundary.prescribed_ids.empty());
       {
         VectorType u0, v0;
         sim.disc.reinit_vector(u0);
@@ -288,6 +289,14 @@ namespace vbe
             out << "      retry: " << f << '\n';
           if (!report.accepted)
             {
+              for (const auto &attempt : report.failed_attempts)
+                {
+                  result.failed_step_iterations += attempt.iterations;
+                  result.failed_step_energy_evaluations +=
+                    attempt.energy_evaluations;
+                  result.failed_step_hessian_evaluations +=
+                    attempt.hessian_evaluations;
+                }
               result.success = false;
               std::ostringstream why;
               why << "step " << step + 1 << " at t = " << report.time

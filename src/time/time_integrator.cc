@@ -12,13 +12,15 @@ namespace vbe
     const Discretization<dim>        &discretization,
     const IncrementalPotential<dim>  &potential_,
     std::shared_ptr<InertiaTerm<dim>> inertia_,
-    Minimizer<dim>                   &minimizer_)
+    Minimizer<dim>                   &minimizer_,
+    const bool                        time_dependent_data_)
     : parameters(time)
     , initial_guess(initial_guess_)
     , disc(discretization)
     , potential(potential_)
     , inertia(std::move(inertia_))
     , minimizer(minimizer_)
+    , time_dependent_data(time_dependent_data_)
     , dt(time.time_step)
   {
     disc.reinit_vector(u);
@@ -101,7 +103,11 @@ namespace vbe
                                   report.minimizer.reason);
         report.failed_iterations += report.minimizer.iterations;
         report.failed_attempts.push_back(report.minimizer);
-        if (step * 0.5 < parameters.minimum_time_step * (1.0 - 1e-12))
+        // A static problem whose data do not depend on t is the same
+        // minimization at any dt: retrying it would only repeat the failure.
+        const bool retry_is_useful = inertia || time_dependent_data;
+        if (!retry_is_useful ||
+            step * 0.5 < parameters.minimum_time_step * (1.0 - 1e-12))
           {
             report.time      = t_new;
             report.time_step = step;

@@ -62,6 +62,10 @@ namespace vbe
     std::vector<StepStatistics> steps;            // step 0 is the initial state
     std::vector<std::vector<double>> probe_displacements; // per step: dim * n_probes
     double                      wall_seconds = 0.0;
+    /** Work spent on the step that failed (iterations, E evaluations,
+     * Hessian setups over all its attempts); zero for a successful run. */
+    unsigned int failed_step_iterations = 0, failed_step_energy_evaluations = 0,
+                 failed_step_hessian_evaluations = 0;
   };
 
   /**

@@ -40,7 +40,8 @@ namespace vbe
                    const Discretization<dim>           &discretization,
                    const IncrementalPotential<dim>     &potential,
                    std::shared_ptr<InertiaTerm<dim>>    inertia,
-                   Minimizer<dim>                      &minimizer);
+                   Minimizer<dim>                      &minimizer,
+                   bool time_dependent_data = true);
 
     /** Sets x_0 and v_0 (owned vectors) at t = 0. */
     void
@@ -76,6 +77,7 @@ namespace vbe
     const IncrementalPotential<dim>  &potential;
     std::shared_ptr<InertiaTerm<dim>> inertia;
     Minimizer<dim>                   &minimizer;
+    bool                              time_dependent_data;
     double                            current_time = 0.0;
     double                            dt;
     VectorType                        u, v;
