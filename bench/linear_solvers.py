@@ -14,10 +14,16 @@ SOLVERS = [
     ("cg", "amg"), ("gmres", "amg"), ("cg", "ic"), ("gmres", "ilu"),
     ("cg", "ssor"), ("cg", "jacobi"),
 ]
+ALL = [s for s in SOLVERS]
+# One-level preconditioners (IC, SSOR, Jacobi) need thousands of CG
+# iterations on the refined mesh: a first attempt with cg+ic ran for more
+# than 10 minutes, so the refined case keeps the scalable ones.
+SCALABLE = [("klu", "amg"), ("mumps", "amg"), ("cg", "amg"), ("gmres", "amg"),
+            ("gmres", "ilu")]
 CASES = [
-    ("default, 16x2x2 Q2 (2475 dofs)", ["Mesh/Global refinements=0"]),
+    ("default, 16x2x2 Q2 (2475 dofs)", ["Mesh/Global refinements=0"], ALL),
     ("refined, 32x4x4 Q2 (15795 dofs)", ["Mesh/Global refinements=1",
-                                         "Time/End time=0.05"]),
+                                         "Time/End time=0.05"], SCALABLE),
 ]
 
 
@@ -31,15 +37,16 @@ def main():
              "(5 steps). Iterative solvers: relative tolerance 1e-8, "
              "rebuilt preconditioner every Newton iteration.", ""]
     with tempfile.TemporaryDirectory() as tmp:
-        for title, case in CASES:
+        for title, case, solvers in CASES:
             lines += [f"## {title}", "",
                       "| solver | preconditioner | Newton its | linear its / Newton it "
                       "| linear solve s / Newton it | assembly s / Newton it | total s | final state vs klu |",
                       "|---|---|---|---|---|---|---|---|"]
             reference = None
-            for solver, prec in SOLVERS:
+            for solver, prec in solvers:
                 out = os.path.join(tmp, f"{solver}-{prec}")
                 rows, timing, rc = run(scene, ["Time/End time=0.2"] + case + [
+                    "Linear solver/Maximum iterations=2000",
                     f"Linear solver/Solver={solver}",
                     f"Linear solver/Preconditioner={prec}"], out)
                 t = totals(rows)

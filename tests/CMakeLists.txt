@@ -17,3 +17,4 @@ add_test(NAME doc_parameter_reference_up_to_date
   COMMAND sh -c "'$<TARGET_FILE:vbe>' parameters --markdown | diff -u '${PROJECT_SOURCE_DIR}/doc/parameters.md' - > /dev/null || { echo 'doc/parameters.md is stale: run build/vbe parameters --markdown > doc/parameters.md'; exit 1; }")
 set_tests_properties(doc_parameter_reference_up_to_date PROPERTIES LABELS unit)
 add_subdirectory(solvers)
+add_subdirectory(hard)

@@ -864,7 +864,7 @@ namespace vbe
         {
           ParameterHandler prm;
           declare_parameters(prm, {});
-          prm.parse_input_from_string(scene.text, file_name, true);
+          prm.parse_input(file_name, "", true);
           for (const auto &o : overrides)
             if (o.rfind("Materials/Material ids", 0) == 0 ||
                 o.rfind("Dimension", 0) == 0)
@@ -884,7 +884,7 @@ namespace vbe
         // Pass 2: strict.
         ParameterHandler prm;
         declare_parameters(prm, ids);
-        prm.parse_input_from_string(scene.text, file_name, false);
+        prm.parse_input(file_name, "", false);
         for (const auto &o : overrides)
           apply_override(prm, file_name, o);
         scene.parse_parameters(prm);

@@ -105,7 +105,12 @@ namespace vbe
         report.failed_attempts.push_back(report.minimizer);
         // A static problem whose data do not depend on t is the same
         // minimization at any dt: retrying it would only repeat the failure.
-        const bool retry_is_useful = inertia || time_dependent_data;
+        // Nor does a smaller dt repair an infeasible x_n when nothing moves
+        // the boundary.
+        const bool retry_is_useful =
+          (inertia || time_dependent_data) &&
+          !(report.minimizer.infeasible_start &&
+            report.initial_guess == "previous" && !time_dependent_data);
         if (!retry_is_useful ||
             step * 0.5 < parameters.minimum_time_step * (1.0 - 1e-12))
           {

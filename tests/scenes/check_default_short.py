@@ -30,9 +30,9 @@ back carries a relative error <= 5e-13. In exact arithmetic every accepted
 Newton/line-search step lowers E; in floating point E carries the round-off
 of its sum, whose terms (and, inside psi, mu/2 (tr C - 3) and mu ln J)
 cancel: relative ~eps/strain^2. The line search of newton.cc accepts a
-full Newton step that halves |g| if E changed by less than a round-off band
-(1e-6 S since e989c6d, 1e-10 S before; S = max(|E|, |each term|)); that
-band is what the code permits, not what E may actually do. In this scene
+full Newton step that halves |g| if E changed by less than an estimate of
+its round-off (a band derived from the size of E's pieces); that band is
+what the code permits, not what E may actually do. In this scene
 the strains are 1e-2..1e-1, so the round-off of E is ~1e-13 S (measured:
 the largest rise of E within a step is 9e-13 S, at the CSV resolution);
 an allowance of 1e-10 S per iteration is three orders above it, and a

@@ -86,6 +86,7 @@ namespace vbe
       {
         report.reason = "the initial guess is infeasible (J <= 0 at a "
                         "quadrature point of a model undefined there)";
+        report.infeasible_start = true;
         report.final_energy = start.value;
         return report;
       }

@@ -105,6 +105,7 @@ namespace vbe
       {
         report.reason = "the initial guess is infeasible (J <= 0 at a "
                         "quadrature point of a model undefined there)";
+        report.infeasible_start = true;
         report.final_energy = current.value;
         return report;
       }
@@ -273,16 +274,30 @@ namespace vbe
               const bool armijo =
                 trial_value.value <=
                 current.value + parameters.armijo_constant * alpha * slope;
-              const bool within_noise =
-                k == 0 && trial_value.value - current.value <= noise &&
-                trial_gradient.l2_norm() <= 0.5 * gradient_norm;
-              if (armijo || within_noise)
+              if (armijo)
                 {
                   accepted = true;
                   if (k > 0)
                     potential.evaluate(trial, EvaluationLevel::gradient,
                                        &trial_gradient);
                   break;
+                }
+              // Where E cannot decide, |g| does: the full step if it halves
+              // |g| (the quadratic regime), a shorter one if it lowers |g|
+              // at all (e.g. with a projected Hessian, which is not the
+              // exact one, so convergence is only linear there).
+              if (trial_value.value - current.value <= noise)
+                {
+                  if (k > 0)
+                    potential.evaluate(trial, EvaluationLevel::gradient,
+                                       &trial_gradient);
+                  const double trial_norm = trial_gradient.l2_norm();
+                  if (trial_norm <= (k == 0 ? 0.5 : 1.0) * gradient_norm &&
+                      !(k > 0 && trial_norm >= gradient_norm))
+                    {
+                      accepted = true;
+                      break;
+                    }
                 }
               alpha *= parameters.backtracking_factor;
             }

@@ -31,6 +31,7 @@ namespace vbe
   struct MinimizerReport
   {
     bool         converged            = false;
+    bool         infeasible_start     = false; // E(initial guess) = +inf
     std::string  reason;
     unsigned int iterations           = 0;
     unsigned int linear_iterations    = 0;

@@ -1,0 +1,489 @@
+"""Cases, pass criteria and the report of bench/hard_cases (standard
+library; matplotlib only for the energy plot)."""
+import math
+import os
+
+KEEP = ("step", "time", "dt", "newton_iterations", "linear_iterations",
+        "retries", "gradient_norm", "elastic_energy", "kinetic_energy",
+        "gravitational_energy", "total_energy", "min_J", "converged",
+        "wall_seconds", "projected_fallbacks", "regularized_fallbacks",
+        "gradient_fallbacks", "feasibility_cuts")
+
+PROJ = "Nonlinear solver/Hessian projection=quadrature_point"
+BACKENDS = {
+    "newton": ["Nonlinear solver/Backend=newton", PROJ],
+    "kinsol-ls": ["Nonlinear solver/Backend=kinsol",
+                  "Nonlinear solver/KINSOL/Strategy=linesearch", PROJ],
+    "kinsol-fp-aa": ["Nonlinear solver/Backend=kinsol",
+                     "Nonlinear solver/KINSOL/Strategy=fixed_point",
+                     "Nonlinear solver/KINSOL/Anderson subspace size=5",
+                     PROJ],
+}
+MATERIALS = ("stable_neo_hookean", "fixed_corotated", "neo_hookean")
+# Failed steps are retried with dt halved at most 6 times in the matrix
+# (the scenes allow down to 1e-6 s), so that a hopeless run ends quickly.
+CASES = {
+    "inversion_mirror": {"scene": "inversion_mirror.prm", "kind": "recover",
+                         "sets": ["Time/Minimum time step=1.5e-4"]},
+    "inversion_flat": {"scene": "inversion_flat.prm", "kind": "recover",
+                       "sets": ["Time/Minimum time step=1.5e-4"]},
+    "inversion_point": {"scene": "inversion_point.prm", "kind": "recover",
+                        "sets": ["Time/Minimum time step=3e-4"]},
+    "inversion_near_flat": {"scene": "inversion_near_flat.prm",
+                            "kind": "recover",
+                            "sets": ["Time/Minimum time step=1.5e-4"]},
+    "random_start": {"scene": "random_start.prm", "kind": "recover",
+                     "sets": ["Time/Minimum time step=1.5e-4"]},
+    "huge_dt_0.05": {"scene": "huge_dt.prm", "kind": "bounded",
+                     "sets": ["Time/Time step=0.05",
+                              "Time/Minimum time step=8e-4"]},
+    "huge_dt_0.2": {"scene": "huge_dt.prm", "kind": "bounded",
+                    "sets": ["Time/Time step=0.2",
+                             "Time/Minimum time step=3e-3"]},
+    "huge_dt_1": {"scene": "huge_dt.prm", "kind": "bounded",
+                  "sets": ["Time/Time step=1", "Time/Minimum time step=0.015"]},
+    "incompressible_q1_nu0.499": {
+        "scene": "near_incompressible.prm", "kind": "static",
+        "sets": ["Discretization/Finite element degree=1"]},
+    "incompressible_q2_nu0.49": {
+        "scene": "near_incompressible.prm", "kind": "static",
+        "sets": ["Materials/Material 0/Poisson's ratio=0.49"]},
+    "incompressible_q2_nu0.499": {"scene": "near_incompressible.prm",
+                                  "kind": "static"},
+    "extreme_stretch": {"scene": "extreme_stretch.prm", "kind": "prescribed",
+                        "sets": ["Time/Minimum time step=8e-4"]},
+    "extreme_twist": {"scene": "extreme_twist.prm", "kind": "prescribed",
+                      "sets": ["Time/Minimum time step=5e-4"]},
+    "contrast_cg_amg": {"scene": "stiffness_contrast.prm", "kind": "contrast",
+                        "material_ids": [0, 1],
+                        "sets": ["Linear solver/Solver=cg",
+                                 "Linear solver/Preconditioner=amg",
+                                 "Time/Minimum time step=1.5e-4"]},
+    "contrast_gmres_ilu": {"scene": "stiffness_contrast.prm",
+                           "kind": "contrast", "material_ids": [0, 1],
+                           "sets": ["Linear solver/Solver=gmres",
+                                    "Linear solver/Preconditioner=ilu",
+                                    "Time/Minimum time step=1.5e-4"]},
+}
+INVERTED_START = ("inversion_mirror", "inversion_flat", "inversion_point",
+                  "random_start")
+
+CRITERIA = {
+    "recover": "exit 0, every step converged, W_end <= 1e-2 W_0, "
+               "0.5 < min J (last step) < 1.5; neo_hookean on an inverted "
+               "or flat start: exit 1 with 'the initial guess is infeasible'",
+    "bounded": "exit 0, every step converged without retries, total "
+               "energy <= E_0 + 1e-8 max|energy term| at every step",
+    "static": "exit 0, converged; tip deflection reported (Q2 nu 0.45: "
+              "13.78 mm with newton)",
+    "prescribed": "exit 0, every load step converged, min J > 0 throughout, "
+                  "final elastic energy not above newton's (relative 1e-6): "
+                  "a quasi-static load path must end in the same minimum",
+    "contrast": "exit 0, every step converged, tip u_z within 1e-6 m of "
+                "newton + klu (-0.0589163141 m for stable_neo_hookean)",
+}
+KLU_TIP = {"stable_neo_hookean": -0.0589163141}
+
+
+def energy_rises(stats, relative=1e-8):
+    scale = max([abs(r[k]) for r in stats for k in
+                 ("elastic_energy", "kinetic_energy", "gravitational_energy")]
+                + [1e-300])
+    E = [r["total_energy"] for r in stats]
+    return [(int(stats[n]["step"]), E[n] - E[n - 1]) for n in
+            range(1, len(E)) if E[n] > E[n - 1] + relative * scale], scale
+
+
+REFERENCE_W = {}   # (case, material) -> final W of newton, set by write()
+
+
+def judge(r):
+    """(passed, short reason) for one run."""
+    case, kind = r["case"], CASES[r["case"]]["kind"]
+    stats, rc = r["stats"], r["returncode"]
+    if (kind == "recover" and r["material"] == "neo_hookean" and
+            case in INVERTED_START):
+        ok = rc == 1 and "initial guess is infeasible" in r["error"]
+        return ok, "refused" if ok else "not refused: rc %s %s" % (
+            rc, r["error"])
+    if rc != 0:
+        return False, "exit %s" % rc
+    steps = stats[1:]
+    if any(s["converged"] != 1 for s in steps):
+        return False, "unconverged step"
+    if kind == "recover":
+        W0, W1 = stats[0]["elastic_energy"], stats[-1]["elastic_energy"]
+        if not W1 <= 1e-2 * W0:
+            return False, "W_end/W_0 = %.2g" % (W1 / W0)
+        if not 0.5 < stats[-1]["min_J"] < 1.5:
+            return False, "min J end %.3g" % stats[-1]["min_J"]
+        return True, "W_end/W_0 %.1e" % (W1 / W0)
+    if kind == "bounded":
+        retries = sum(s["retries"] for s in steps)
+        rises, scale = energy_rises(stats)
+        E0 = stats[0]["total_energy"]
+        if any(s["total_energy"] > E0 + 1e-8 * scale for s in stats):
+            return False, "energy above E_0"
+        if retries:
+            return False, "%d retries" % retries
+        return True, "%d rises" % len(rises)
+    if kind == "static":
+        return True, "tip %.2f mm" % (-1e3 * r["probe"]["uz"])
+    if kind == "prescribed":
+        if min(s["min_J"] for s in stats) <= 0:
+            return False, "min J <= 0"
+        ref = REFERENCE_W.get((case, r["material"]))
+        W = stats[-1]["elastic_energy"]
+        if ref is not None and W > ref * (1 + 1e-6):
+            return False, "W_end %.6g > newton's %.6g: another critical " \
+                "point" % (W, ref)
+        return True, "min J %.2f" % min(s["min_J"] for s in stats)
+    if kind == "contrast":
+        lin = sum(s["linear_iterations"] for s in steps)
+        ref = KLU_TIP.get(r["material"])
+        if ref is not None and abs(r["probe"]["uz"] - ref) > 1e-6:
+            return False, "tip %.9g vs klu %.9g" % (r["probe"]["uz"], ref)
+        return True, "%d lin. it." % lin
+    return False, "unknown case kind"
+
+
+def cell(r):
+    ok, why = judge(r)
+    steps = r["stats"][1:]
+    it = sum(int(s["newton_iterations"]) for s in steps)
+    # a failed run's statistics stop before the failed step: use the
+    # process time (includes start-up, ~2 s) for it
+    wall = (r["stats"][-1]["wall_seconds"] if r["stats"] and
+            r["returncode"] == 0 else r["elapsed"])
+    return "%s<br>%d it, %.1f s<br>%s" % ("pass" if ok else "**FAIL**", it,
+                                          wall, why)
+
+
+# Why each failure happened, written after reading the failure reports and
+# iteration logs of the run in matrix.json (key: case, backend, material;
+# None matches any).
+FC_KINK = ("fixed_corotated's energy mu |F - R|^2 has a gradient "
+           "2 mu (F - R) + ... that jumps where sigma_i + sigma_j = 0 (R = U V^T "
+           "flips there; doc/materials.md: the tangent is singular there). The "
+           "exact mirror (sigma = 1, 1, -1) and the collapsed point (F ~ 0, "
+           "every sigma ~ 0) start *on* that kink, so no small-gradient point "
+           "exists next to x_n: halving dt cannot help (the inertia term only "
+           "pins the minimizer closer to the kink). Newton's projected "
+           "direction clamps the twist eigenvalue 2 mu (1 - 2/(sigma_i + "
+           "sigma_j)) -> -inf to 0 and creeps (|g| 70 -> 63 over the last "
+           "iterations at dt = 1.6e-4); KINSOL stalls the same way. Not a "
+           "code bug: a limitation of the model at exactly degenerate "
+           "inverted states (flat and random starts, with sigma_i + sigma_j "
+           "!= 0, recover).")
+FP_STOP = ("KINSOL fixed_point stops by its own test, derived from the "
+           "common test through the first step's ratio |H0^-1 g0| / |g0| "
+           "(doc/solvers.md: 'so that KINSOL's test implies ours'), but here "
+           "it does not imply it: the iteration log shows attempts ending "
+           "after ~10 iterations at |g| = 6.2e-5, 1.8e-5, 1.6e-5 against a "
+           "target of 1.5e-5 (huge_dt_1, step 1), so the common measure "
+           "rejects the step and the integrator halves dt although a few more "
+           "iterations would have converged. Reported as a bug.")
+EXPLANATIONS = [
+    (("inversion_mirror", None, "fixed_corotated"), FC_KINK),
+    (("inversion_point", None, "fixed_corotated"), FC_KINK),
+    (("huge_dt_0.05", "newton", None),
+     "Newton stalls near the static sag: the quadrature-point projected "
+     "tangent clamps the slightly negative twist/geometric-stiffness "
+     "eigenvalues of the prestressed bar, so its direction is not the Newton "
+     "direction; the predicted decrease (~1e-12 J) is far below the "
+     "round-off of E (energy_noise 2e-7 J in the iteration log), Armijo "
+     "cannot be verified, the step shrinks to 2.9e-11 and |g| stays at "
+     "2.1e-5 N for 100 iterations (> 1e-6). The round-off-band rule "
+     "(accept a full step that halves |g|) does not fire because the "
+     "projected step does not halve |g|. The same run with Hessian "
+     "projection = none or element needs 1 iteration per step and no "
+     "retries. Reported as a bug (line search / projection near rest)."),
+    (("huge_dt_0.2", "newton", "neo_hookean"),
+     "Same stall as huge_dt_0.05 / newton (numerical quadrature-point "
+     "projection of neo_hookean near rest)."),
+    (("huge_dt_0.05", "kinsol-fp-aa", None), FP_STOP),
+    (("huge_dt_0.2", "kinsol-fp-aa", None), FP_STOP),
+    (("huge_dt_1", "kinsol-fp-aa", None), FP_STOP),
+    (("contrast_cg_amg", "kinsol-fp-aa", None),
+     "Every step converged, but two steps were retried with dt/2 (the "
+     "fixed_point stopping mismatch, see huge_dt_1 / kinsol-fp-aa), so the "
+     "run integrates a different dt sequence and its tip at t = 0.1 differs "
+     "by 1% from the uniform-dt klu reference: a time-discretization "
+     "difference, caused by the spurious retries."),
+    (("contrast_gmres_ilu", "kinsol-fp-aa", None),
+     "As contrast_cg_amg / kinsol-fp-aa: spurious retries change the dt "
+     "sequence."),
+    (("incompressible_q2_nu0.49", "kinsol-fp-aa", "neo_hookean"),
+     "Anderson-accelerated chord iteration on lambda/mu = 50: converges "
+     "linearly and slowly (|g| 6e-4 after 24 iterations), then the "
+     "stopping mismatch (FP_STOP) ends it; quasi-static, so no retry."),
+    (("incompressible_q2_nu0.49", "kinsol-fp-aa", None),
+     "KINSOL fixed_point reached |g| = 9e-6 (stable_neo_hookean) / 8e-6 "
+     "against the target 6.8e-6 (1e-6 |g_0|) and stopped by its own test: "
+     "the stopping mismatch described under huge_dt_1 / kinsol-fp-aa. "
+     "Quasi-static with constant load, so no retry."),
+    (("incompressible_q1_nu0.499", "kinsol-fp-aa", None),
+     "The chord iteration u <- u - H(u0)^-1 g(u) on a Q1 mesh at "
+     "lambda/mu = 500 (volumetric locking: the tangent is dominated by the "
+     "penalty-like lambda term) contracts slowly; KINSOL stopped after 12 "
+     "iterations at |g| = 6.5e-4 (target 1.2e-5)."),
+    (("incompressible_q2_nu0.499", "kinsol-fp-aa", None),
+     "The Anderson-accelerated chord iteration diverges at lambda/mu = 500: "
+     "extrapolated iterates invert elements (40+ evaluations at infeasible "
+     "states refused, |g| -> inf or 1e47). One Hessian per step is not "
+     "enough where H changes by O(lambda) within the step."),
+    (("extreme_stretch", "kinsol-fp-aa", None),
+     "Converged by the common measure at every step, but from t = 0.05 on "
+     "to a different equilibrium than newton: final W 31956 vs 31005 J "
+     "(stable_neo_hookean), 37579 vs 36854 J (fixed_corotated); neo_hookean "
+     "agrees to 12 digits. grad E = 0 is all a fixed-point iteration sees: "
+     "the Anderson-accelerated chord iteration lands on a critical point "
+     "of higher energy (a saddle or a worse local minimum of the stretched "
+     "bar), which no energy test rejects. A wrong answer that converges."),
+    (("extreme_stretch", "kinsol-ls", None),
+     "KINSOL's line search works on the merit 1/2 |D_F grad E|^2 and "
+     "assumes the exact Jacobian: -J^-1 F is then a descent direction for "
+     "it. With the quadrature-point *projected* Hessian (the tangent of the "
+     "stretched bar has clamped negative eigenvalues in the laterally "
+     "compressed directions) -J_p^-1 F need not be one, the line search "
+     "fails after 3 iterations and the step is rejected at every dt. The "
+     "same scene with Hessian projection = none passes with kinsol-ls."),
+]
+KINSOL_LS_INCOMPRESSIBLE = (
+    "KINSOL linesearch stagnates: the first full Newton step from the "
+    "undeformed bar raises |g| from 6.8 to 1.0e4 (lambda/mu = 50 to 500 "
+    "makes grad E strongly nonlinear along the step), KINSOL's line search "
+    "on the residual merit then accepts ever shorter steps, |g| sits at 6.3 "
+    "to 11 for 100 iterations and E even rises (-0.0690 -> -0.0679 J in the "
+    "iteration log): the merit function is the residual, not E. Not the "
+    "projection: Hessian projection = none fails the same way (|g| = 6.32). "
+    "vbe's Newton with the energy line search solves the same problem in 4 "
+    "to 11 iterations.")
+
+
+def explanation(r):
+    if r["case"].startswith("incompressible") and r["backend"] == "kinsol-ls":
+        return KINSOL_LS_INCOMPRESSIBLE
+    for (case, backend, material), text in EXPLANATIONS:
+        if text and ((case is None or case == r["case"]) and
+                     (backend is None or backend == r["backend"]) and
+                     (material is None or material == r["material"])):
+            return text
+    return "(not analysed yet: see the failure report above)"
+
+
+def plot(results, directory):
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        return None
+    cases = list(CASES)
+    cols = 4
+    rows = int(math.ceil(len(cases) / cols))
+    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.0 * rows))
+    styles = {"newton": "-", "kinsol-ls": "--", "kinsol-fp-aa": ":"}
+    colors = {"stable_neo_hookean": "C0", "fixed_corotated": "C1",
+              "neo_hookean": "C2"}
+    for ax, case in zip(axes.flat, cases):
+        for r in results:
+            if r["case"] != case or len(r["stats"]) < 2:
+                continue
+            t = [s["time"] for s in r["stats"]]
+            E = [s["total_energy"] for s in r["stats"]]
+            ax.plot(t, E, styles[r["backend"]], color=colors[r["material"]],
+                    label="%s %s" % (r["backend"], r["material"]))
+        ax.set_title(case, fontsize=9)
+        ax.set_xlabel("t [s]", fontsize=8)
+        ax.set_ylabel("total energy [J]", fontsize=8)
+        ax.tick_params(labelsize=7)
+        if CASES[case]["kind"] == "recover":
+            ax.set_yscale("symlog", linthresh=1e-2)
+    for ax in list(axes.flat)[len(cases):]:
+        ax.axis("off")
+    handles, labels = [], []
+    for ax in axes.flat:
+        for h, l in zip(*ax.get_legend_handles_labels()):
+            if l not in labels:
+                handles.append(h)
+                labels.append(l)
+    fig.legend(handles, labels, loc="lower right", fontsize=8, ncol=2)
+    fig.tight_layout()
+    path = os.path.join(directory, "energy.png")
+    fig.savefig(path, dpi=80)
+    plt.close(fig)
+    return path
+
+
+def write(results, root, directory, vbe):
+    by = {(r["case"], r["backend"], r["material"]): r for r in results}
+    for r in results:
+        if (r["backend"] == "newton" and r["returncode"] == 0 and r["stats"]
+                and CASES[r["case"]]["kind"] == "prescribed"):
+            REFERENCE_W[r["case"], r["material"]] = \
+                r["stats"][-1]["elastic_energy"]
+    cols = [(b, m) for b in BACKENDS for m in MATERIALS]
+    png = plot(results, directory)
+    L = []
+    L.append("# Robustness matrix: hard cases\n")
+    L.append("Generated by `bench/hard_cases` (the scenes are in "
+             "`parameters/hard/`, each documented in its header; the "
+             "reference configuration of each case is a ctest with label "
+             "`hard`, `tests/hard/`). Every backend uses "
+             "`Hessian projection = quadrature_point` (analytic eigensystem "
+             "for stable_neo_hookean and fixed_corotated, numerical for "
+             "neo_hookean), `relative_gradient` with Tolerance 1e-6. "
+             "kinsol-ls: KINSOL linesearch; kinsol-fp-aa: KINSOL "
+             "fixed_point with Anderson subspace size 5. The matrix lowers "
+             "`Minimum time step` so that at most about 6 halvings are tried"
+             " per failed step, and stops a run after %d s.\n" % 60)
+    L.append("Cell: pass/FAIL, Newton (or KINSOL) iterations summed over "
+             "the accepted steps (a run that fails in its first step shows "
+             "0), the run's wall time from statistics.csv, and the deciding "
+             "measurement.\n")
+    L.append("## Pass criteria\n")
+    for k, v in CRITERIA.items():
+        cs = ", ".join(c for c in CASES if CASES[c]["kind"] == k)
+        L.append("- **%s** (%s): %s." % (k, cs, v))
+    L.append("")
+    L.append("## Matrix\n")
+    L.append("| case | " + " | ".join("%s<br>%s" % (b, m) for b, m in cols)
+             + " |")
+    L.append("|---" * (len(cols) + 1) + "|")
+    for case in CASES:
+        row = [case]
+        for b, m in cols:
+            r = by.get((case, b, m))
+            row.append(cell(r) if r else "—")
+        L.append("| " + " | ".join(row) + " |")
+    L.append("")
+    n = len(results)
+    npass = sum(1 for r in results if judge(r)[0])
+    L.append("**%d of %d runs pass.**\n" % (npass, n))
+    if png:
+        L.append("![total energy per step](results/robustness/energy.png)\n")
+        L.append("Total energy per step (line style: backend, colour: "
+                 "material; recovery cases on a symlog axis).\n")
+    L.append("## Measured per case (reference: newton, stable_neo_hookean)\n")
+    L.append("| case | steps | retries | min J (run) | energy rises | "
+             "max rise / scale | wall s |")
+    L.append("|---|---|---|---|---|---|---|")
+    for case in CASES:
+        r = by.get((case, "newton", "stable_neo_hookean"))
+        if not r or not r["stats"]:
+            continue
+        rises, scale = energy_rises(r["stats"])
+        L.append("| %s | %d | %d | %.4g | %d | %.2g | %.1f |" % (
+            case, len(r["stats"]) - 1,
+            sum(int(s["retries"]) for s in r["stats"][1:]),
+            min(s["min_J"] for s in r["stats"]), len(rises),
+            max([x for _, x in rises] + [0]) / scale,
+            r["stats"][-1]["wall_seconds"]))
+    L.append("")
+    L.append("## Every failure, and why\n")
+    for r in results:
+        ok, why = judge(r)
+        if ok:
+            continue
+        L.append("- **%s / %s / %s** — %s; report: `%s`. %s" % (
+            r["case"], r["backend"], r["material"], why,
+            r["error"][:300] or "(none)", explanation(r)))
+    L.append("")
+    L.append(NOTES)
+    with open(os.path.join(root, "doc", "robustness.md"), "w") as f:
+        f.write("\n".join(L) + "\n")
+    print("wrote doc/robustness.md (%d of %d pass)" % (npass, n))
+
+
+# Hand-written findings appended to the generated document.
+NOTES = """## Near incompressibility: locking (ctest hard_near_incompressible)
+
+Static sag of the clamped bar under gravity (8x2x2 cells, E = 1e8, newton,
+stable_neo_hookean, quadrature-point projection), tip deflection in mm and
+Newton iterations (measured with `tests/hard/check_incompressible.py`):
+
+| nu | Q1 tip | Q1 it | Q2 tip | Q2 it | Q1/Q2 |
+|---|---|---|---|---|---|
+| 0.45 | 7.70 | 3 | 13.78 | 4 | 0.56 |
+| 0.49 | 5.57 | 3 | 13.02 | 8 | 0.43 |
+| 0.499 | 2.58 | 3 | 12.66 | 11 | 0.20 |
+
+Q1 locks (shear locking already at nu = 0.45 on this coarse mesh, plus
+volumetric locking: the deflection falls by 3x towards nu = 0.5); Q2 changes
+by 8% (beam theory predicts ~14.7 mm, independent of nu). Newton's
+iterations grow with lambda/mu for Q2 (4 -> 11): the first full step from
+the undeformed bar overshoots (|g| 6.8 -> 6.2e3 in the iteration log) and the
+energy line search recovers.
+
+## Energy rises (reference configuration)
+
+Backward Euler only guarantees E_{n+1} <= E_n for convex W; the inverted
+starts are far from convex, so a rise of the total energy is not by itself
+a solver error. Measured with newton / stable_neo_hookean: inversion_mirror
+1 rise, inversion_point 7 rises (while leaving the unstable F ~ 0 state),
+none in the other cases (table above). The huge-dt runs never exceed E_0.
+
+## Findings (bugs and weaknesses)
+
+1. **Newton stall with quadrature-point projection near rest** (bug,
+   line search / projection). `build/vbe run parameters/hard/huge_dt.prm
+   --set "Time/Time step=0.05"`: step 22 (and 24, 28) fail on the first
+   attempt: 100 iterations with step lengths 2.9e-11 and |g| fixed at
+   2.1e-5 N > 1e-6; retried with dt/2. `Hessian projection = none` or
+   `element`: 1 iteration per step. The ctest `hard_huge_dt_0.05` fails on
+   this (criterion: no retries).
+2. **KINSOL fixed_point stops before the common measure is met** (bug):
+   attempts end at |g| just above the target (huge_dt_1: 6.2e-5, 1.8e-5,
+   1.6e-5 vs 1.5e-5; near_incompressible nu 0.49: 9e-6 vs 6.8e-6), so
+   correct-but-unfinished steps are rejected and dt is halved for nothing
+   (huge_dt: 5 to 23 retries; contrast: 2 retries that change the answer
+   by 1%).
+3. **relative_gradient has no round-off floor** (weakness): when the
+   predictor is already at equilibrium, Tolerance |g_0| falls below the
+   gradient's round-off (~5e-10 N for the E = 1e8 bar), the step cannot
+   converge, and halving dt makes the predictor better and the target
+   smaller: with the default Absolute tolerance 1e-10, huge_dt at dt = 0.05
+   failed at the minimum time step ("no convergence in 100 iterations
+   (|g| = 0.000000)"). The hard scenes set Absolute tolerance = 1e-6 where
+   this happens (huge_dt, near_incompressible, stiffness_contrast).
+4. **Failing quasi-static steps with constant loads are retried** down to
+   the minimum dt although the problem does not change (near_incompressible
+   took 186 s to fail with Tolerance 1e-8; the scene sets Minimum time step
+   = Time step). A change in the working tree (time_integrator.cc,
+   `retry_is_useful`) addresses this.
+5. **An infeasible initial state is retried** too: neo_hookean on an
+   inverted start halves dt down to the minimum before reporting "the
+   initial guess is infeasible" (x_n itself is infeasible, no dt helps).
+   The message itself is clear.
+6. **Projected Newton converges linearly at extreme stretch/twist**: up to
+   60 (stretch) and 105 (twist) iterations per load step, because the
+   quadrature-point projection clamps the negative eigenvalues of the
+   laterally compressed/sheared tangent; the scenes allow 200 iterations.
+   KINSOL fixed_point with Anderson acceleration needs far fewer.
+7. **Too large a dt can trap an inverted start** (model behaviour, not a
+   bug): inversion_mirror with dt = 0.05 instead of 0.01 (newton,
+   stable_neo_hookean) converges every step but ends at rest in a tangled
+   local minimum, W = 24652 J (10% of W_0), min J = -0.27: backward Euler
+   at large dt is nearly a static minimization and stops in the nearest
+   local minimum; the resolved dynamics (dt = 0.01) carry the body
+   through to the rest shape. The scenes use dt = 0.01 (point: 0.02).
+8. **cg + amg is a direct solve on small meshes**: on 16x2x2 cells (459
+   dofs) ML's coarse level is the whole problem and cg reports 1 iteration
+   per solve; the contrast scene uses 32x4x4 cells (2475 dofs: 12 cg
+   iterations per Newton iteration, 65 for gmres + ilu).
+9. **KINSOL fixed_point converges to another critical point** (wrong
+   answer that passes the convergence test): extreme_stretch with
+   stable_neo_hookean / fixed_corotated ends 3% / 2% above newton's
+   energy (see the failure list). Any backend that solves grad E = 0
+   without looking at E can do this; only the energy comparison catches it.
+10. Wall-clock caveat: the matrix ran 2 jobs at a time on a 2-core machine
+   shared with other builds; a run's cell time is its own statistics.csv
+   wall time (failed runs: the process time, including ~2 s start-up).
+
+Reproduce: `bench/hard_cases` (about 6 minutes: 135 runs, 2 at a time; set
+`VBE` to another binary), `bench/hard_cases --from-json` rewrites this file
+from `doc/results/robustness/matrix.json`; `ctest -L hard` runs the
+reference configurations (13 tests, about 30 s on 2 cores).
+
+"""

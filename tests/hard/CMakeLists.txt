@@ -1,0 +1,58 @@
+# Hard cases (label `hard`): the scenes in parameters/hard/ with the
+# reference configuration (Newton, quadrature-point Hessian projection,
+# stable_neo_hookean; neo_hookean where the case is about it). Each test
+# works in its own folder ${CMAKE_CURRENT_BINARY_DIR}/<test name>.
+# bench/hard_cases runs the full backend x material matrix.
+
+find_program(VBE_HARD_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(VBE_HARD_PYTHON NAMES python3)
+if(NOT VBE_HARD_PYTHON)
+  message(WARNING "python3 not found: the hard-case tests are not added")
+  return()
+endif()
+
+set(VBE_HARD_SCENES ${PROJECT_SOURCE_DIR}/parameters/hard)
+
+# vbe_hard_test(NAME name SCRIPT checker.py SCENE scene.prm [TIMEOUT s]
+#               ARGS ...)
+function(vbe_hard_test)
+  cmake_parse_arguments(T "" "NAME;SCRIPT;SCENE;TIMEOUT" "ARGS" ${ARGN})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 120)
+  endif()
+  add_test(NAME ${T_NAME}
+    COMMAND ${VBE_HARD_PYTHON} -B ${CMAKE_CURRENT_SOURCE_DIR}/${T_SCRIPT}
+            --vbe $<TARGET_FILE:vbe>
+            --scene ${VBE_HARD_SCENES}/${T_SCENE}
+            --work-dir ${CMAKE_CURRENT_BINARY_DIR}/${T_NAME}
+            ${T_ARGS}
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(${T_NAME} PROPERTIES
+    LABELS hard
+    TIMEOUT ${T_TIMEOUT}
+    ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
+endfunction()
+
+foreach(case inversion_mirror inversion_flat inversion_point random_start)
+  vbe_hard_test(NAME hard_${case} SCRIPT check_recovery.py SCENE ${case}.prm)
+endforeach()
+# neo_hookean: an inverted start is refused, a near-flat one recovers.
+vbe_hard_test(NAME hard_inversion_mirror_neo_hookean_refused
+  SCRIPT check_recovery.py SCENE inversion_mirror.prm
+  ARGS --expect refuse --set "Materials/Material 0/Model=neo_hookean")
+vbe_hard_test(NAME hard_inversion_near_flat_neo_hookean
+  SCRIPT check_recovery.py SCENE inversion_near_flat.prm)
+
+foreach(dt 0.05 0.2 1)
+  vbe_hard_test(NAME hard_huge_dt_${dt} SCRIPT check_huge_dt.py
+    SCENE huge_dt.prm ARGS --dt ${dt})
+endforeach()
+
+vbe_hard_test(NAME hard_near_incompressible SCRIPT check_incompressible.py
+  SCENE near_incompressible.prm TIMEOUT 240)
+vbe_hard_test(NAME hard_extreme_stretch SCRIPT check_prescribed.py
+  SCENE extreme_stretch.prm)
+vbe_hard_test(NAME hard_extreme_twist SCRIPT check_prescribed.py
+  SCENE extreme_twist.prm)
+vbe_hard_test(NAME hard_stiffness_contrast SCRIPT check_contrast.py
+  SCENE stiffness_contrast.prm)
