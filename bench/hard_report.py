@@ -426,13 +426,14 @@ none in the other cases (table above). The huge-dt runs never exceed E_0.
 
 ## Findings (bugs and weaknesses)
 
-1. **Newton stall with quadrature-point projection near rest** (bug,
-   line search / projection). `build/vbe run parameters/hard/huge_dt.prm
-   --set "Time/Time step=0.05"`: step 22 (and 24, 28) fail on the first
-   attempt: 100 iterations with step lengths 2.9e-11 and |g| fixed at
-   2.1e-5 N > 1e-6; retried with dt/2. `Hessian projection = none` or
-   `element`: 1 iteration per step. The ctest `hard_huge_dt_0.05` fails on
-   this (criterion: no retries).
+1. **Newton stall with quadrature-point projection near rest** (fixed).
+   `build/vbe run parameters/hard/huge_dt.prm --set "Time/Time step=0.05"`
+   stalled at steps 22, 24, 28 (100 iterations, step lengths 2.9e-11, |g|
+   fixed at 2.1e-5 N > 1e-6): the predicted decrease was below the round-off
+   of E and the projected step did not halve |g|. The line search now
+   estimates E's round-off from the summed size of its pieces and, inside
+   that band, accepts a shorter step that lowers |g|; the ctest
+   `hard_huge_dt_0.05` (criterion: no retries) passes.
 2. **KINSOL fixed_point stops before the common measure is met** (bug):
    attempts end at |g| just above the target (huge_dt_1: 6.2e-5, 1.8e-5,
    1.6e-5 vs 1.5e-5; near_incompressible nu 0.49: 9e-6 vs 6.8e-6), so
@@ -447,15 +448,14 @@ none in the other cases (table above). The huge-dt runs never exceed E_0.
    failed at the minimum time step ("no convergence in 100 iterations
    (|g| = 0.000000)"). The hard scenes set Absolute tolerance = 1e-6 where
    this happens (huge_dt, near_incompressible, stiffness_contrast).
-4. **Failing quasi-static steps with constant loads are retried** down to
+4. **Failing quasi-static steps with constant loads were retried** down to
    the minimum dt although the problem does not change (near_incompressible
-   took 186 s to fail with Tolerance 1e-8; the scene sets Minimum time step
-   = Time step). A change in the working tree (time_integrator.cc,
-   `retry_is_useful`) addresses this.
-5. **An infeasible initial state is retried** too: neo_hookean on an
-   inverted start halves dt down to the minimum before reporting "the
-   initial guess is infeasible" (x_n itself is infeasible, no dt helps).
-   The message itself is clear.
+   took 186 s to fail with Tolerance 1e-8). Fixed: a static problem without
+   prescribed motion is not retried.
+5. **An infeasible initial state was retried** too (neo_hookean on an
+   inverted start halved dt down to the minimum before reporting "the
+   initial guess is infeasible"). Fixed: when the minimizer starts from an
+   infeasible x_n and nothing moves the boundary, the step is not retried.
 6. **Projected Newton converges linearly at extreme stretch/twist**: up to
    60 (stretch) and 105 (twist) iterations per load step, because the
    quadrature-point projection clamps the negative eigenvalues of the

@@ -79,8 +79,10 @@ namespace vbe
                        expressions,
                        {{"pi", M_PI}},
                        variables.find('t') != std::string::npos);
+          // FunctionParser parses lazily: evaluate every component once.
           dealii::Point<dim> p;
-          f.value(p, 0);
+          for (unsigned int c = 0; c < dim; ++c)
+            f.value(p, c);
         }
       catch (const std::exception &e)
         {

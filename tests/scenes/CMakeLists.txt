@@ -71,7 +71,12 @@ endif()
 # One test per bad input, so that a failure names the case
 # (check_bad_input.py --list prints the same names).
 foreach(case
+    bad_expression
     fe_degree_out_of_range
+    gravity_wrong_length
+    material_id_not_listed
+    material_region_malformed
+    override_without_value
     missing_mesh_file
     poisson_ratio_half
     probe_outside_mesh

@@ -228,6 +228,36 @@ namespace vbe
           }
         disc.homogeneous_constraints.distribute(direction);
         const double slope = gradient * direction;
+
+        // A Newton correction at the round-off of the coordinates means
+        // the iterate is the minimizer to machine precision, whatever |g|
+        // says: on stiff bodies the round-off of g itself can exceed the
+        // tolerance, and no further iteration can lower it.
+        if (record.direction != "gradient" && record.direction != "regularized" &&
+            direction.linfty_norm() <=
+              1e-13 * std::max(convergence.length_scale, u.linfty_norm()))
+          {
+            u.add(1.0, direction);
+            auto scope = time_section(timer, "assembly");
+            current = potential.evaluate(u, EvaluationLevel::gradient,
+                                         &gradient);
+            ++report.energy_evaluations;
+            record.step_length = 1.0;
+            record.max_step    = direction.linfty_norm();
+            record.gradient_norm = gradient.l2_norm();
+            record.energy        = current.value;
+            report.history.push_back(record);
+            report.iterations       = iteration + 1;
+            report.gradient_norm    = record.gradient_norm;
+            report.final_energy     = current.value;
+            report.max_step_over_dt = record.max_step / time_step;
+            report.linear_iterations += record.linear_iterations;
+            report.converged = current.feasible;
+            report.reason    = current.feasible ?
+                                 "converged (Newton correction at round-off)" :
+                                 "infeasible at round-off";
+            return report;
+          }
         report.linear_iterations += record.linear_iterations;
 
         // Filter: never step to J <= 0 where a model is undefined there.
