@@ -40,7 +40,7 @@ def main():
         for title, case, solvers in CASES:
             lines += [f"## {title}", "",
                       "| solver | preconditioner | Newton its | linear its / Newton it "
-                      "| linear solve s / Newton it | assembly s / Newton it | total s | final state vs klu |",
+                      "| linear solve s / Newton it | assembly s / Newton it | total s | rel. end-energy difference vs klu (12-digit CSV) |",
                       "|---|---|---|---|---|---|---|---|"]
             reference = None
             for solver, prec in solvers:
@@ -61,7 +61,7 @@ def main():
                 lines.append(
                     f"| {solver} | {prec if solver in ('cg', 'gmres') else '-'} | "
                     f"{t['newton']}{status} | {t['linear'] / n:.1f} | {lin / n:.4f} | "
-                    f"{asm / n:.4f} | {t['wall']:.2f} | {diff:.1e} (energy) |")
+                    f"{asm / n:.4f} | {t['wall']:.2f} | {diff:.1e} |")
             lines.append("")
     with open(os.path.join(ROOT, "doc", "linear_solvers.md"), "w") as f:
         f.write("\n".join(lines) + "\n")

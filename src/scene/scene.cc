@@ -11,6 +11,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -72,6 +73,17 @@ namespace vbe
                    const std::string &expressions,
                    const std::string &variables)
     {
+      // muparser writes its diagnosis to std::cerr before deal.II throws:
+      // keep it, and report it in our one line instead.
+      std::ostringstream parser_output;
+      struct RestoreCerr
+      {
+        std::streambuf *previous;
+        ~RestoreCerr()
+        {
+          std::cerr.rdbuf(previous);
+        }
+      } restore{std::cerr.rdbuf(parser_output.rdbuf())};
       try
         {
           dealii::FunctionParser<dim> f(dim);
