@@ -10,16 +10,6 @@ namespace vbe
 {
   namespace
   {
-    std::optional<dealii::TimerOutput::Scope>
-    time_section(dealii::TimerOutput *timer, const std::string &name)
-    {
-      if (timer == nullptr)
-        return std::nullopt;
-      return std::optional<dealii::TimerOutput::Scope>(std::in_place,
-                                                       *timer,
-                                                       name);
-    }
-
     using Kinsol = dealii::SUNDIALS::KINSOL<VectorType>;
 
     typename Kinsol::AdditionalData::SolutionStrategy
@@ -34,15 +24,6 @@ namespace vbe
       return Kinsol::AdditionalData::linesearch;
     }
 
-    HessianProjection
-    projection_from_name(const std::string &name)
-    {
-      if (name == "quadrature_point")
-        return HessianProjection::quadrature_point;
-      if (name == "element")
-        return HessianProjection::element;
-      return HessianProjection::none;
-    }
   } // namespace
 
   template <int dim>
@@ -71,7 +52,7 @@ namespace vbe
         hessian_ready = true;
       }
     const auto &settings   = parameters.kinsol;
-    const auto  projection = projection_from_name(parameters.hessian_projection);
+    const auto  projection = hessian_projection_from_name(parameters.hessian_projection);
 
     MinimizerReport report;
     VectorType      gradient;

@@ -6,29 +6,6 @@
 
 namespace vbe
 {
-  namespace
-  {
-    std::optional<dealii::TimerOutput::Scope>
-    time_section(dealii::TimerOutput *timer, const std::string &name)
-    {
-      if (timer == nullptr)
-        return std::nullopt;
-      return std::optional<dealii::TimerOutput::Scope>(std::in_place,
-                                                       *timer,
-                                                       name);
-    }
-
-    HessianProjection
-    projection_from_name(const std::string &name)
-    {
-      if (name == "quadrature_point")
-        return HessianProjection::quadrature_point;
-      if (name == "element")
-        return HessianProjection::element;
-      return HessianProjection::none;
-    }
-  } // namespace
-
   template <int dim>
   NewtonMinimizer<dim>::NewtonMinimizer(
     const NonlinearSolverParameters &parameters_,
@@ -43,7 +20,7 @@ namespace vbe
     , linear_solver(linear_parameters_, std::move(rigid_body_modes))
     , mass_matrix(mass_matrix_)
     , timer(timer_)
-    , projection(projection_from_name(parameters_.hessian_projection))
+    , projection(hessian_projection_from_name(parameters_.hessian_projection))
   {}
 
   template <int dim>

@@ -5,6 +5,7 @@
 
 #include <deal.II/base/timer.h>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -66,6 +67,14 @@ namespace vbe
     bool
     step_converged(double max_step, double time_step) const;
   };
+
+  /** The scene's 'Hessian projection' name as the enum. */
+  HessianProjection
+  hessian_projection_from_name(const std::string &name);
+
+  /** A TimerOutput section if @p timer is set, nothing otherwise. */
+  std::optional<dealii::TimerOutput::Scope>
+  time_section(dealii::TimerOutput *timer, const std::string &name);
 
   /** @brief A nonlinear backend: minimizes E over u (constraints kept). */
   template <int dim>

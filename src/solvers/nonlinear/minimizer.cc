@@ -25,4 +25,23 @@ namespace vbe
   {
     return test == "step" && max_step / time_step <= tolerance * length_scale;
   }
+  HessianProjection
+  hessian_projection_from_name(const std::string &name)
+  {
+    if (name == "quadrature_point")
+      return HessianProjection::quadrature_point;
+    if (name == "element")
+      return HessianProjection::element;
+    return HessianProjection::none;
+  }
+
+  std::optional<dealii::TimerOutput::Scope>
+  time_section(dealii::TimerOutput *timer, const std::string &name)
+  {
+    if (timer == nullptr)
+      return std::nullopt;
+    return std::optional<dealii::TimerOutput::Scope>(std::in_place,
+                                                     *timer,
+                                                     name);
+  }
 } // namespace vbe
