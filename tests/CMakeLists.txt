@@ -10,11 +10,61 @@ gtest_discover_tests(vbe_unit_tests
   PROPERTIES LABELS unit
   DISCOVERY_TIMEOUT 60)
 
-add_subdirectory(scenes)
+# Scene tests (scenes/, solvers/, hard/) run the `vbe` executable through
+# Python checkers (Debian's /usr/bin/python3, standard library only); each
+# works in its own folder <build>/tests/<dir>/<test name>, which the checker
+# empties first, so they can run in parallel (ctest -j).
+find_program(VBE_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(VBE_PYTHON NAMES python3)
+if(MPIEXEC_EXECUTABLE)
+  set(VBE_MPIEXEC ${MPIEXEC_EXECUTABLE})
+elseif(DEAL_II_MPIEXEC)
+  set(VBE_MPIEXEC ${DEAL_II_MPIEXEC})
+else()
+  find_program(VBE_MPIEXEC NAMES mpirun mpiexec)
+endif()
+set(VBE_DEFAULT_SCENE ${PROJECT_SOURCE_DIR}/parameters/default.prm)
+# OpenMPI refuses to run as root (CI containers) unless told; the checkers
+# also set these for the processes they start.
+set(VBE_TEST_ENVIRONMENT
+  OMPI_ALLOW_RUN_AS_ROOT=1
+  OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+  PYTHONDONTWRITEBYTECODE=1)
+
+# vbe_python_test(NAME name SCRIPT checker.py LABELS ... [TIMEOUT s]
+#                 [PROCESSORS n] ARGS ...): the checker in the calling
+# folder, with --vbe and --work-dir given.
+function(vbe_python_test)
+  cmake_parse_arguments(T "" "NAME;SCRIPT;TIMEOUT;PROCESSORS" "LABELS;ARGS"
+                        ${ARGN})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 120)
+  endif()
+  if(NOT T_PROCESSORS)
+    set(T_PROCESSORS 1)
+  endif()
+  add_test(NAME ${T_NAME}
+    COMMAND ${VBE_PYTHON} -B ${CMAKE_CURRENT_SOURCE_DIR}/${T_SCRIPT}
+            --vbe $<TARGET_FILE:vbe>
+            --work-dir ${CMAKE_CURRENT_BINARY_DIR}/${T_NAME}
+            ${T_ARGS}
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(${T_NAME} PROPERTIES
+    LABELS "${T_LABELS}"
+    TIMEOUT ${T_TIMEOUT}
+    PROCESSORS ${T_PROCESSORS}
+    ENVIRONMENT "${VBE_TEST_ENVIRONMENT}")
+endfunction()
+
+if(VBE_PYTHON)
+  add_subdirectory(scenes)
+  add_subdirectory(solvers)
+  add_subdirectory(hard)
+else()
+  message(WARNING "python3 not found: the scene tests are not added")
+endif()
 
 # The parameter reference in doc/ is generated from the code: it must match.
 add_test(NAME doc_parameter_reference_up_to_date
   COMMAND sh -c "'$<TARGET_FILE:vbe>' parameters --markdown | diff -u '${PROJECT_SOURCE_DIR}/doc/parameters.md' - > /dev/null || { echo 'doc/parameters.md is stale: run build/vbe parameters --markdown > doc/parameters.md'; exit 1; }")
 set_tests_properties(doc_parameter_reference_up_to_date PROPERTIES LABELS unit)
-add_subdirectory(solvers)
-add_subdirectory(hard)

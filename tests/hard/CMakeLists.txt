@@ -4,13 +4,6 @@
 # works in its own folder ${CMAKE_CURRENT_BINARY_DIR}/<test name>.
 # bench/hard_cases runs the full backend x material matrix.
 
-find_program(VBE_HARD_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
-find_program(VBE_HARD_PYTHON NAMES python3)
-if(NOT VBE_HARD_PYTHON)
-  message(WARNING "python3 not found: the hard-case tests are not added")
-  return()
-endif()
-
 set(VBE_HARD_SCENES ${PROJECT_SOURCE_DIR}/parameters/hard)
 
 # vbe_hard_test(NAME name SCRIPT checker.py SCENE scene.prm [TIMEOUT s]
@@ -20,17 +13,9 @@ function(vbe_hard_test)
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 120)
   endif()
-  add_test(NAME ${T_NAME}
-    COMMAND ${VBE_HARD_PYTHON} -B ${CMAKE_CURRENT_SOURCE_DIR}/${T_SCRIPT}
-            --vbe $<TARGET_FILE:vbe>
-            --scene ${VBE_HARD_SCENES}/${T_SCENE}
-            --work-dir ${CMAKE_CURRENT_BINARY_DIR}/${T_NAME}
-            ${T_ARGS}
-    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  set_tests_properties(${T_NAME} PROPERTIES
-    LABELS hard
+  vbe_python_test(NAME ${T_NAME} SCRIPT ${T_SCRIPT} LABELS hard
     TIMEOUT ${T_TIMEOUT}
-    ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
+    ARGS --scene ${VBE_HARD_SCENES}/${T_SCENE} ${T_ARGS})
 endfunction()
 
 foreach(case inversion_mirror inversion_flat inversion_point random_start)
