@@ -13,19 +13,6 @@
 
 namespace vbe
 {
-  namespace
-  {
-    std::string
-    message_of(const std::exception &e)
-    {
-      std::ostringstream info;
-      if (const auto *d = dynamic_cast<const dealii::ExceptionBase *>(&e))
-        d->print_info(info);
-      else
-        info << e.what();
-      return std::regex_replace(info.str(), std::regex("\\s+"), " ");
-    }
-  } // namespace
 
   template <int dim>
   void
@@ -46,7 +33,7 @@ namespace vbe
             throw InputError(file,
                              "Mesh/Generator arguments",
                              "generator '" + scene.mesh.generator_name +
-                               "' failed: " + message_of(e));
+                               "' failed: " + exception_message(e));
           }
       }
     else
@@ -63,7 +50,7 @@ namespace vbe
             throw InputError(file,
                              "Mesh/File",
                              "cannot read gmsh mesh '" + scene.mesh.file +
-                               "': " + message_of(e));
+                               "': " + exception_message(e));
           }
       }
     if (scene.mesh.source == "generator")

@@ -21,32 +21,25 @@ namespace vbe
   using dealii::ParameterHandler;
   namespace Patterns = dealii::Patterns;
 
+  std::string
+  exception_message(const std::exception &e)
+  {
+    std::ostringstream info;
+    if (const auto *d = dynamic_cast<const dealii::ExceptionBase *>(&e))
+      d->print_info(info); // the reason only, not where deal.II threw
+    else
+      info << e.what();
+    // deal.II exception texts span several lines; a user wants one.
+    std::string out = std::regex_replace(info.str(), std::regex("\\s+"), " ");
+    while (!out.empty() && out.back() == ' ')
+      out.pop_back();
+    while (!out.empty() && out.front() == ' ')
+      out.erase(0, 1);
+    return out;
+  }
+
   namespace
   {
-    // deal.II exception texts span several lines; a user wants one.
-    std::string
-    one_line(const std::string &text)
-    {
-      std::string out = std::regex_replace(text, std::regex("\\s+"), " ");
-      while (!out.empty() && out.back() == ' ')
-        out.pop_back();
-      while (!out.empty() && out.front() == ' ')
-        out.erase(0, 1);
-      return out;
-    }
-
-    std::string
-    exception_text(const std::exception &e)
-    {
-      if (const auto *d = dynamic_cast<const dealii::ExceptionBase *>(&e))
-        {
-          std::ostringstream info;
-          d->print_info(info);
-          return one_line(info.str());
-        }
-      return one_line(e.what());
-    }
-
     std::vector<double>
     parse_doubles(const std::string &text)
     {
@@ -102,7 +95,7 @@ namespace vbe
                            entry,
                            "needs " + std::to_string(dim) +
                              " expressions separated by ';' in the variables " +
-                             variables + ": " + exception_text(e));
+                             variables + ": " + exception_message(e));
         }
     }
   } // namespace
@@ -848,7 +841,7 @@ namespace vbe
             prm.leave_subsection();
           throw InputError(file_name,
                            "--set " + assignment,
-                           exception_text(e));
+                           exception_message(e));
         }
       for (; depth > 0; --depth)
         prm.leave_subsection();
@@ -920,7 +913,7 @@ namespace vbe
       }
     catch (const std::exception &e)
       {
-        throw InputError(file_name, "", exception_text(e));
+        throw InputError(file_name, "", exception_message(e));
       }
     return scene;
   }

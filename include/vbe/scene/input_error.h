@@ -20,4 +20,8 @@ namespace vbe
                            reason)
     {}
   };
+
+  /** The reason an exception carries, on one line (deal.II's print_info). */
+  std::string
+  exception_message(const std::exception &e);
 } // namespace vbe
