@@ -159,47 +159,103 @@ namespace vbe
               std::to_string(s.feasibility_cuts), N::number(s.wall_seconds)};
     }
 
+    /** One run of a scene, in named phases: everything is checked before
+     * anything is written, then steps are taken and recorded. */
     template <int dim>
-    RunResult
-    run(const Scene &scene, MPI_Comm comm, const RunOptions &options)
+    class SceneRun
     {
-      const auto start   = Clock::now();
-      const bool root    = dealii::Utilities::MPI::this_mpi_process(comm) == 0;
-      dealii::ConditionalOStream out(std::cout, root && !scene.output.quiet);
+    public:
+      SceneRun(const Scene &scene, MPI_Comm comm, const RunOptions &options)
+        : scene(scene)
+        , comm(comm)
+        , options(options)
+        , start(Clock::now())
+        , root(dealii::Utilities::MPI::this_mpi_process(comm) == 0)
+        , out(std::cout, root && !scene.output.quiet)
+        , sim(scene, comm) // every check happens here
+        , dir(scene.output.directory)
+        , timer(timing_text, dealii::TimerOutput::never,
+                dealii::TimerOutput::wall_times)
+      {
+        prepare_output_directory(); // only now, with the scene known good
+        minimizer  = make_minimizer();
+        integrator = std::make_unique<TimeIntegrator<dim>>(
+          scene.time, scene.nonlinear.initial_guess, sim.disc, sim.potential,
+          sim.inertia, *minimizer, !scene.boundary.prescribed_ids.empty());
+        set_initial_state();
+        open_outputs();
+      }
 
-      Simulation<dim> sim(scene, comm); // every check happens here
+      RunResult
+      execute()
+      {
+        result.planned_steps = static_cast<unsigned int>(
+          std::ceil(scene.time.end_time / scene.time.time_step - 1e-9));
+        record_initial_state();
+        result.success = true;
+        while (!integrator->finished())
+          if (!take_step())
+            break;
+        if (!result.success && last_written != step)
+          writer->write(step, integrator->time(), integrator->displacement(),
+                        integrator->velocity()); // keep the last good state
+        result.wall_seconds = seconds_since(start);
+        result.section_seconds =
+          timer.get_summary_data(dealii::TimerOutput::total_wall_time);
+        sample_final_state();
+        report_end();
+        return result;
+      }
 
-      // Only now, with the scene known to be good, is anything written.
-      const std::string dir = scene.output.directory;
-      if (root)
-        {
-          std::filesystem::create_directories(dir);
-          for (const auto &entry : std::filesystem::directory_iterator(dir))
-            if (entry.path().filename().string().rfind("solution-", 0) == 0)
-              std::filesystem::remove(entry.path()); // a previous run's frames
-          std::ofstream(dir + "/parameters.prm") << scene.text;
-        }
-      MPI_Barrier(comm);
+    private:
+      const Scene                          &scene;
+      MPI_Comm                              comm;
+      const RunOptions                     &options;
+      const Clock::time_point               start;
+      const bool                            root;
+      dealii::ConditionalOStream            out;
+      Simulation<dim>                       sim;
+      const std::string                     dir;
+      std::ostringstream                    timing_text;
+      dealii::TimerOutput                   timer;
+      std::unique_ptr<Minimizer<dim>>       minimizer;
+      std::unique_ptr<TimeIntegrator<dim>>  integrator;
+      std::unique_ptr<SolutionWriter<dim>>  writer;
+      CsvWriter                             statistics, probes, iterations;
+      RunResult                             result;
+      unsigned int                          step         = 0;
+      unsigned int                          last_written = 0;
 
-      std::ostringstream  timing_text;
-      dealii::TimerOutput timer(timing_text, dealii::TimerOutput::never,
-                                dealii::TimerOutput::wall_times);
+      void
+      prepare_output_directory()
+      {
+        if (root)
+          {
+            std::filesystem::create_directories(dir);
+            for (const auto &entry : std::filesystem::directory_iterator(dir))
+              if (entry.path().filename().string().rfind("solution-", 0) == 0)
+                std::filesystem::remove(entry.path()); // a previous run's frames
+            std::ofstream(dir + "/parameters.prm") << scene.text;
+          }
+        MPI_Barrier(comm);
+      }
 
-      auto modes = scene.linear.preconditioner == "amg" ?
-                     sim.disc.rigid_body_modes() :
-                     std::vector<VectorType>();
-      std::unique_ptr<Minimizer<dim>> minimizer;
-      if (scene.nonlinear.backend == "kinsol")
-        minimizer = std::make_unique<KinsolMinimizer<dim>>(
-          scene.nonlinear, scene.linear, sim.convergence, modes, &timer);
-      else
-        minimizer = std::make_unique<NewtonMinimizer<dim>>(
+      std::unique_ptr<Minimizer<dim>>
+      make_minimizer()
+      {
+        auto modes = scene.linear.preconditioner == "amg" ?
+                       sim.disc.rigid_body_modes() :
+                       std::vector<VectorType>();
+        if (scene.nonlinear.backend == "kinsol")
+          return std::make_unique<KinsolMinimizer<dim>>(
+            scene.nonlinear, scene.linear, sim.convergence, modes, &timer);
+        return std::make_unique<NewtonMinimizer<dim>>(
           scene.nonlinear, scene.linear, sim.convergence, modes,
           &sim.mass_matrix, &timer);
-      TimeIntegrator<dim> integrator(scene.time, scene.nonlinear.initial_guess,
-                                     sim.disc, sim.potential, sim.inertia,
-                                     *minimizer,
-                                     !scene.boundary.prescribed_ids.empty());
+      }
+
+      void
+      set_initial_state()
       {
         VectorType u0, v0;
         sim.disc.reinit_vector(u0);
@@ -208,30 +264,36 @@ namespace vbe
         sim.disc.apply_boundary_values(0.0, u0);
         if (!scene.time.quasi_static)
           sim.disc.interpolate(scene.initial.velocity, v0);
-        integrator.set_initial_state(u0, v0);
+        integrator->set_initial_state(u0, v0);
       }
 
-      SolutionWriter<dim> writer(dir, sim.disc, *sim.elastic);
-      CsvWriter statistics(dir + "/statistics.csv", statistics_columns(), root);
-      std::vector<std::string> probe_columns = {"step", "time", "probe"};
-      for (unsigned int d = 0; d < dim; ++d)
-        probe_columns.push_back(std::string("u") + "xyz"[d]);
-      CsvWriter probes(dir + "/probes.csv", probe_columns, root);
-      CsvWriter iterations;
-      if (!scene.nonlinear.iteration_log.empty())
-        iterations = CsvWriter(dir + "/" + scene.nonlinear.iteration_log,
-                               {"step", "attempt", "iteration", "energy", "gradient_norm",
-                                "step_length", "max_step", "linear_iterations",
-                                "direction", "energy_noise"},
-                               root);
+      void
+      open_outputs()
+      {
+        writer = std::make_unique<SolutionWriter<dim>>(dir, sim.disc,
+                                                       *sim.elastic);
+        statistics =
+          CsvWriter(dir + "/statistics.csv", statistics_columns(), root);
+        std::vector<std::string> probe_columns = {"step", "time", "probe"};
+        for (unsigned int d = 0; d < dim; ++d)
+          probe_columns.push_back(std::string("u") + "xyz"[d]);
+        probes = CsvWriter(dir + "/probes.csv", probe_columns, root);
+        if (!scene.nonlinear.iteration_log.empty())
+          iterations =
+            CsvWriter(dir + "/" + scene.nonlinear.iteration_log,
+                      {"step", "attempt", "iteration", "energy",
+                       "gradient_norm", "step_length", "max_step",
+                       "linear_iterations", "direction", "energy_noise"},
+                      root);
+      }
 
-      RunResult result;
-      result.planned_steps = static_cast<unsigned int>(
-        std::ceil(scene.time.end_time / scene.time.time_step - 1e-9));
-      const auto record = [&](const StepStatistics &row) {
+      // One row of statistics.csv and of probes.csv per accepted state.
+      void
+      record(const StepStatistics &row)
+      {
         result.steps.push_back(row);
         statistics.row(statistics_cells(row));
-        const auto values = sim.probes.evaluate(integrator.displacement());
+        const auto          values = sim.probes.evaluate(integrator->displacement());
         std::vector<double> flat;
         for (std::size_t k = 0; k < values.size(); ++k)
           {
@@ -246,156 +308,195 @@ namespace vbe
             probes.row(cells);
           }
         result.probe_displacements.push_back(flat);
-      };
-
-      StepStatistics initial;
-      sim.measure(integrator.displacement(), integrator.velocity(), initial);
-      initial.wall_seconds = seconds_since(start);
-      record(initial);
-      {
-        dealii::TimerOutput::Scope scope(timer, "output");
-        writer.write(0, 0.0, integrator.displacement(), integrator.velocity());
       }
-      out << "vbe: " << scene.file << ", " << dim << "D, "
-          << sim.disc.triangulation.n_global_active_cells() << " cells, "
-          << sim.disc.dof_handler.n_dofs() << " dofs, "
-          << dealii::Utilities::MPI::n_mpi_processes(comm) << " rank(s)\n"
-          << " step       time         dt  its  lin        |grad|"
-             "        energy    min J  wall s\n";
 
-      unsigned int step           = 0;
-      unsigned int last_written   = 0;
-      result.success              = true;
-      while (!integrator.finished())
+      void
+      record_initial_state()
+      {
+        StepStatistics initial;
+        sim.measure(integrator->displacement(), integrator->velocity(), initial);
+        initial.wall_seconds = seconds_since(start);
+        record(initial);
         {
-          const StepReport report = integrator.advance();
-          const auto log_attempt = [&](const MinimizerReport &attempt,
-                                       const unsigned int     k) {
-            for (const auto &it : attempt.history)
-              iterations.row(
-                {std::to_string(step + 1), std::to_string(k),
-                 std::to_string(it.iteration), CsvWriter::number(it.energy),
-                 CsvWriter::number(it.gradient_norm),
-                 CsvWriter::number(it.step_length),
-                 CsvWriter::number(it.max_step),
-                 std::to_string(it.linear_iterations), it.direction,
-                 CsvWriter::number(it.energy_noise)});
-          };
-          for (unsigned int k = 0; k < report.failed_attempts.size(); ++k)
-            log_attempt(report.failed_attempts[k], k);
-          log_attempt(report.minimizer, report.failed_attempts.size());
-
-          for (const auto &f : report.failures)
-            out << "      retry: " << f << '\n';
-          if (!report.accepted)
-            {
-              for (const auto &attempt : report.failed_attempts)
-                {
-                  result.failed_step_iterations += attempt.iterations;
-                  result.failed_step_energy_evaluations +=
-                    attempt.energy_evaluations;
-                  result.failed_step_hessian_evaluations +=
-                    attempt.hessian_evaluations;
-                }
-              result.success = false;
-              std::ostringstream why;
-              why << "step " << step + 1 << " at t = " << report.time
-                  << " failed at the minimum time step: "
-                  << report.minimizer.reason;
-              result.failure = why.str();
-              break;
-            }
-          ++step;
-          StepStatistics row;
-          row.step                = step;
-          row.time                = report.time;
-          row.time_step           = report.time_step;
-          row.newton_iterations   = report.minimizer.iterations;
-          row.linear_iterations   = report.minimizer.linear_iterations;
-          row.retries             = report.retries;
-          row.energy_evaluations  = report.minimizer.energy_evaluations;
-          row.hessian_evaluations = report.minimizer.hessian_evaluations;
-          row.failed_iterations   = report.failed_iterations;
-          row.projected_fallbacks   = report.minimizer.projected_fallbacks;
-          row.regularized_fallbacks = report.minimizer.regularized_fallbacks;
-          row.gradient_fallbacks    = report.minimizer.gradient_fallbacks;
-          row.feasibility_cuts      = report.minimizer.feasibility_cuts;
-          for (const auto &attempt : report.failed_attempts)
-            {
-              row.energy_evaluations += attempt.energy_evaluations;
-              row.hessian_evaluations += attempt.hessian_evaluations;
-              row.projected_fallbacks += attempt.projected_fallbacks;
-              row.regularized_fallbacks += attempt.regularized_fallbacks;
-              row.gradient_fallbacks += attempt.gradient_fallbacks;
-              row.feasibility_cuts += attempt.feasibility_cuts;
-            }
-          if (step == options.history_step)
-            for (const auto &it : report.minimizer.history)
-              result.history.push_back(it.gradient_norm);
-          row.gradient_norm       = report.minimizer.gradient_norm;
-          row.max_step_over_dt    = report.minimizer.max_step_over_dt;
-          row.potential_start     = report.potential_start;
-          row.potential_predictor = report.potential_predictor;
-          row.potential_final     = report.minimizer.final_energy;
-          sim.measure(integrator.displacement(), integrator.velocity(), row);
-          row.wall_seconds = seconds_since(start);
-          record(row);
-          out << std::setw(5) << step << std::scientific << std::setprecision(3)
-              << std::setw(11) << row.time << std::setw(11) << row.time_step
-              << std::setw(5) << row.newton_iterations << std::setw(5)
-              << row.linear_iterations << std::setw(14) << row.gradient_norm
-              << std::setw(14) << row.total_energy << std::fixed
-              << std::setprecision(3) << std::setw(9) << row.min_J
-              << std::setprecision(2) << std::setw(8) << row.wall_seconds
-              << '\n';
-
-          const bool last = integrator.finished();
-          if ((scene.output.interval > 0 &&
-               step % scene.output.interval == 0) ||
-              last)
-            {
-              dealii::TimerOutput::Scope scope(timer, "output");
-              writer.write(step, row.time, integrator.displacement(),
-                           integrator.velocity());
-              last_written = step;
-            }
+          dealii::TimerOutput::Scope scope(timer, "output");
+          writer->write(0, 0.0, integrator->displacement(),
+                        integrator->velocity());
         }
-      if (!result.success && last_written != step)
-        writer.write(step, integrator.time(), integrator.displacement(),
-                     integrator.velocity()); // keep the last good state
+        out << "vbe: " << scene.file << ", " << dim << "D, "
+            << sim.disc.triangulation.n_global_active_cells() << " cells, "
+            << sim.disc.dof_handler.n_dofs() << " dofs, "
+            << dealii::Utilities::MPI::n_mpi_processes(comm) << " rank(s)\n"
+            << " step       time         dt  its  lin        |grad|"
+               "        energy    min J  wall s\n";
+      }
 
-      result.wall_seconds = seconds_since(start);
-      result.section_seconds =
-        timer.get_summary_data(dealii::TimerOutput::total_wall_time);
-      if (!options.sample_points.empty())
-        {
-          std::vector<dealii::Point<dim>> points;
-          for (std::size_t i = 0; i + dim <= options.sample_points.size();
-               i += dim)
-            {
-              dealii::Point<dim> p;
-              for (unsigned int d = 0; d < dim; ++d)
-                p[d] = options.sample_points[i + d];
-              points.push_back(p);
-            }
-          VectorType ghosted;
-          sim.disc.reinit_ghosted_vector(ghosted);
-          ghosted = integrator.displacement();
-          dealii::Utilities::MPI::RemotePointEvaluation<dim> cache;
-          const auto values = dealii::VectorTools::point_values<dim>(
-            sim.disc.mapping, sim.disc.dof_handler, ghosted, points, cache);
-          for (const auto &v : values)
+      void
+      log_iterations(const StepReport &report)
+      {
+        const auto log_attempt = [&](const MinimizerReport &attempt,
+                                     const unsigned int     k) {
+          for (const auto &it : attempt.history)
+            iterations.row(
+              {std::to_string(step + 1), std::to_string(k),
+               std::to_string(it.iteration), CsvWriter::number(it.energy),
+               CsvWriter::number(it.gradient_norm),
+               CsvWriter::number(it.step_length),
+               CsvWriter::number(it.max_step),
+               std::to_string(it.linear_iterations), it.direction,
+               CsvWriter::number(it.energy_noise)});
+        };
+        for (unsigned int k = 0; k < report.failed_attempts.size(); ++k)
+          log_attempt(report.failed_attempts[k], k);
+        log_attempt(report.minimizer, report.failed_attempts.size());
+      }
+
+      // The run stops: count the failed step's work and say why.
+      void
+      record_failure(const StepReport &report)
+      {
+        for (const auto &attempt : report.failed_attempts)
+          {
+            result.failed_step_iterations += attempt.iterations;
+            result.failed_step_energy_evaluations += attempt.energy_evaluations;
+            result.failed_step_hessian_evaluations +=
+              attempt.hessian_evaluations;
+          }
+        result.success = false;
+        std::ostringstream why;
+        why << "step " << step + 1 << " at t = " << report.time
+            << " failed at the minimum time step: " << report.minimizer.reason;
+        result.failure = why.str();
+      }
+
+      // The statistics row of an accepted step, work of retries included.
+      StepStatistics
+      statistics_of(const StepReport &report) const
+      {
+        StepStatistics row;
+        row.step                  = step;
+        row.time                  = report.time;
+        row.time_step             = report.time_step;
+        row.newton_iterations     = report.minimizer.iterations;
+        row.linear_iterations     = report.minimizer.linear_iterations;
+        row.retries               = report.retries;
+        row.energy_evaluations    = report.minimizer.energy_evaluations;
+        row.hessian_evaluations   = report.minimizer.hessian_evaluations;
+        row.failed_iterations     = report.failed_iterations;
+        row.projected_fallbacks   = report.minimizer.projected_fallbacks;
+        row.regularized_fallbacks = report.minimizer.regularized_fallbacks;
+        row.gradient_fallbacks    = report.minimizer.gradient_fallbacks;
+        row.feasibility_cuts      = report.minimizer.feasibility_cuts;
+        for (const auto &attempt : report.failed_attempts)
+          {
+            row.energy_evaluations += attempt.energy_evaluations;
+            row.hessian_evaluations += attempt.hessian_evaluations;
+            row.projected_fallbacks += attempt.projected_fallbacks;
+            row.regularized_fallbacks += attempt.regularized_fallbacks;
+            row.gradient_fallbacks += attempt.gradient_fallbacks;
+            row.feasibility_cuts += attempt.feasibility_cuts;
+          }
+        row.gradient_norm       = report.minimizer.gradient_norm;
+        row.max_step_over_dt    = report.minimizer.max_step_over_dt;
+        row.potential_start     = report.potential_start;
+        row.potential_predictor = report.potential_predictor;
+        row.potential_final     = report.minimizer.final_energy;
+        return row;
+      }
+
+      void
+      print_step(const StepStatistics &row)
+      {
+        out << std::setw(5) << step << std::scientific << std::setprecision(3)
+            << std::setw(11) << row.time << std::setw(11) << row.time_step
+            << std::setw(5) << row.newton_iterations << std::setw(5)
+            << row.linear_iterations << std::setw(14) << row.gradient_norm
+            << std::setw(14) << row.total_energy << std::fixed
+            << std::setprecision(3) << std::setw(9) << row.min_J
+            << std::setprecision(2) << std::setw(8) << row.wall_seconds
+            << '\n';
+      }
+
+      // Advances, records and writes one step; false when the run failed.
+      bool
+      take_step()
+      {
+        const StepReport report = integrator->advance();
+        log_iterations(report);
+        for (const auto &f : report.failures)
+          out << "      retry: " << f << '\n';
+        if (!report.accepted)
+          {
+            record_failure(report);
+            return false;
+          }
+        ++step;
+        StepStatistics row = statistics_of(report);
+        if (step == options.history_step)
+          for (const auto &it : report.minimizer.history)
+            result.history.push_back(it.gradient_norm);
+        sim.measure(integrator->displacement(), integrator->velocity(), row);
+        row.wall_seconds = seconds_since(start);
+        record(row);
+        print_step(row);
+
+        const bool last = integrator->finished();
+        if ((scene.output.interval > 0 && step % scene.output.interval == 0) ||
+            last)
+          {
+            dealii::TimerOutput::Scope scope(timer, "output");
+            writer->write(step, row.time, integrator->displacement(),
+                          integrator->velocity());
+            last_written = step;
+          }
+        return true;
+      }
+
+      // The final displacement at the points a comparison asked for.
+      void
+      sample_final_state()
+      {
+        if (options.sample_points.empty())
+          return;
+        std::vector<dealii::Point<dim>> points;
+        for (std::size_t i = 0; i + dim <= options.sample_points.size();
+             i += dim)
+          {
+            dealii::Point<dim> p;
             for (unsigned int d = 0; d < dim; ++d)
-              result.samples.push_back(v[d]);
-        }
-      timer.print_summary();
-      if (root)
-        std::ofstream(dir + "/timings.txt") << timing_text.str();
-      out << timing_text.str();
-      if (!result.success)
-        out << "vbe: " << result.failure << '\n';
-      out << "vbe: output in " << dir << "/ (open solution.pvd in ParaView)\n";
-      return result;
+              p[d] = options.sample_points[i + d];
+            points.push_back(p);
+          }
+        VectorType ghosted;
+        sim.disc.reinit_ghosted_vector(ghosted);
+        ghosted = integrator->displacement();
+        dealii::Utilities::MPI::RemotePointEvaluation<dim> cache;
+        const auto values = dealii::VectorTools::point_values<dim>(
+          sim.disc.mapping, sim.disc.dof_handler, ghosted, points, cache);
+        for (const auto &v : values)
+          for (unsigned int d = 0; d < dim; ++d)
+            result.samples.push_back(v[d]);
+      }
+
+      void
+      report_end()
+      {
+        timer.print_summary();
+        if (root)
+          std::ofstream(dir + "/timings.txt") << timing_text.str();
+        out << timing_text.str();
+        if (!result.success)
+          out << "vbe: " << result.failure << '\n';
+        out << "vbe: output in " << dir
+            << "/ (open solution.pvd in ParaView)\n";
+      }
+    };
+
+    template <int dim>
+    RunResult
+    run(const Scene &scene, MPI_Comm comm, const RunOptions &options)
+    {
+      SceneRun<dim> scene_run(scene, comm, options);
+      return scene_run.execute();
     }
   } // namespace
 

@@ -1,6 +1,15 @@
 #pragma once
 
-#include <vbe/material/material.h>
+#include <vbe/energy/load_parameters.h>
+#include <vbe/experiment/comparison_parameters.h>
+#include <vbe/fem/discretization_parameters.h>
+#include <vbe/io/output_parameters.h>
+#include <vbe/material/material_parameters.h>
+#include <vbe/scene/mesh_parameters.h>
+#include <vbe/scene/parameter_tools.h>
+#include <vbe/solvers/linear/linear_solver_parameters.h>
+#include <vbe/solvers/nonlinear/nonlinear_solver_parameters.h>
+#include <vbe/time/time_parameters.h>
 
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/types.h>
@@ -10,144 +19,11 @@
 
 namespace vbe
 {
-  /** Where the coarse mesh comes from and how often it is refined. */
-  struct MeshParameters
-  {
-    std::string  source; // "generator" or "file"
-    std::string  generator_name;
-    std::string  generator_arguments;
-    std::string  file; // resolved against the scene file's folder
-    unsigned int global_refinements = 0;
-    /** A box whose cells get a material id. */
-    struct MaterialRegion
-    {
-      unsigned int        id = 0;
-      std::vector<double> lower, upper;
-    };
-    std::vector<MaterialRegion> material_regions;
-  };
-
-  /** Finite element and quadrature choices. */
-  struct DiscretizationParameters
-  {
-    unsigned int fe_degree          = 1;
-    unsigned int quadrature_points  = 0; // per direction; 0 means degree + 1
-    bool         lumped_mass        = false;
-  };
-
-  /** The model and constants of one material id. */
-  struct MaterialParameters
-  {
-    dealii::types::material_id id = 0;
-    std::string                model;
-    ElasticConstants           constants;
-  };
-
-  /** Clamped and prescribed-motion boundaries. */
-  struct BoundaryParameters
-  {
-    std::vector<dealii::types::boundary_id> clamped_ids;
-    std::vector<dealii::types::boundary_id> prescribed_ids;
-    std::string prescribed_displacement; // dim expressions of x, y, z, t
-  };
-
-  /** Body forces. */
-  struct LoadParameters
-  {
-    std::vector<double> gravity; // dim components; all zero means no term
-    bool
-    has_gravity() const;
-  };
-
-  /** Initial displacement and velocity fields. */
-  struct InitialConditionParameters
-  {
-    std::string displacement; // dim expressions of x, y, z
-    std::string velocity;     // dim expressions of x, y, z
-  };
-
-  /** Time stepping. */
-  struct TimeParameters
-  {
-    bool   quasi_static      = false;
-    double time_step         = 0.01;
-    double end_time          = 1.0;
-    double minimum_time_step = 1e-6;
-    double growth_factor     = 2.0;
-  };
-
-  /** Nonlinear solver (minimizer backend) choices. */
-  struct NonlinearSolverParameters
-  {
-    std::string  backend          = "newton";
-    std::string  convergence_test = "relative_gradient";
-    double       tolerance        = 1e-8;
-    double       absolute_tolerance = 1e-10;
-    unsigned int max_iterations   = 50;
-    std::string  initial_guess    = "predictor";
-    std::string  hessian_projection = "none";
-    double       armijo_constant  = 1e-4;
-    double       backtracking_factor = 0.5;
-    unsigned int max_backtracking_steps = 40;
-    std::string  iteration_log; // empty: no per-iteration CSV
-    unsigned int regularization_attempts = 4;
-    /** KINSOL backend settings. */
-    struct Kinsol
-    {
-      std::string  strategy            = "linesearch";
-      unsigned int anderson_subspace   = 0;
-      unsigned int maximum_setup_calls = 1;
-      double       function_tolerance  = 0; // 0: from the convergence test
-      double       step_tolerance      = 1e-14;
-      double       maximum_newton_step = 0; // 0: KINSOL's default
-      bool         physical_scaling    = true;
-      unsigned int maximum_beta_failures = 0;
-    } kinsol;
-  };
-
-  /** Linear solver choices (Trilinos). */
-  struct LinearSolverParameters
-  {
-    std::string  solver         = "klu";
-    std::string  preconditioner = "amg";
-    double       relative_tolerance = 1e-10;
-    unsigned int max_iterations = 1000;
-    std::string  forcing_term   = "fixed"; // or "eisenstat_walker"
-    unsigned int amg_rebuild_interval = 1;
-  };
-
-  /** What is written where. */
-  struct OutputParameters
-  {
-    std::string  directory = "output";
-    unsigned int interval  = 1; // every n-th step; 0: only the last
-    std::vector<std::vector<double>> probe_points;
-    bool         quiet     = false;
-  };
-
-  /** Variants of a scene to compare, and the reference they are judged by. */
-  struct ComparisonParameters
-  {
-    struct Variant
-    {
-      std::string              label;
-      std::vector<std::string> overrides; // "Subsection/Entry=value"
-    };
-    std::vector<Variant> variants;
-    double               reference_tolerance = 1e-11;
-    unsigned int         reference_time_step_divisor = 1;
-    unsigned int         reference_refinements       = 0;
-    unsigned int         history_step                = 1;
-    std::string          directory; // empty: <Output/Directory>/comparison
-
-    /** Parses "label: A/B=v & C/D=w" into a Variant; throws std::invalid_argument. */
-    static Variant
-    parse_variant(const std::string &text);
-  };
-
   /**
    * @brief A parsed, validated scene: every entry of a scene file.
    *
+   * Scene only composes the sections; each section's struct (declared in
+   * the module that uses it) declares, parses and checks its own entries.
    * Parsing is done in two passes: the first reads only the dimension and
    * the list of material ids, the second declares one "Material <id>"
    * subsection per listed id and parses the whole file strictly. Every error

@@ -3,6 +3,7 @@
 #include <vbe/energy/incremental_potential.h>
 #include <vbe/energy/inertia_term.h>
 #include <vbe/solvers/nonlinear/minimizer.h>
+#include <vbe/time/time_parameters.h>
 
 #include <memory>
 

@@ -1,7 +1,7 @@
 #pragma once
 
 #include <vbe/fem/discretization.h>
-#include <vbe/scene/scene.h>
+#include <vbe/solvers/linear/linear_solver_parameters.h>
 
 #include <deal.II/lac/trilinos_precondition.h>
 

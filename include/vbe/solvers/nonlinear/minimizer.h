@@ -1,7 +1,8 @@
 #pragma once
 
 #include <vbe/energy/incremental_potential.h>
-#include <vbe/scene/scene.h>
+#include <vbe/solvers/linear/linear_solver_parameters.h>
+#include <vbe/solvers/nonlinear/nonlinear_solver_parameters.h>
 
 #include <deal.II/base/timer.h>
 

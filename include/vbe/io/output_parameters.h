@@ -1,0 +1,24 @@
+#pragma once
+
+#include <vbe/scene/parameter_tools.h>
+
+#include <string>
+#include <vector>
+
+namespace vbe
+{
+  /** Section "Output": what is written where. */
+  struct OutputParameters
+  {
+    std::string  directory = "output";
+    unsigned int interval  = 1; // every n-th step; 0: only the last
+    std::vector<std::vector<double>> probe_points;
+    bool         quiet = false;
+
+    static void
+    declare_parameters(dealii::ParameterHandler &prm);
+    /** Also checks that every probe point has dim coordinates. */
+    void
+    parse_parameters(dealii::ParameterHandler &prm, const ParseContext &context);
+  };
+} // namespace vbe

@@ -1,0 +1,35 @@
+#pragma once
+
+#include <vbe/scene/parameter_tools.h>
+
+#include <string>
+#include <vector>
+
+namespace vbe
+{
+  /** Section "Mesh": where the coarse mesh comes from and how often it is
+   * refined. */
+  struct MeshParameters
+  {
+    std::string  source; // "generator" or "file"
+    std::string  generator_name;
+    std::string  generator_arguments;
+    std::string  file; // resolved against the scene file's folder
+    unsigned int global_refinements = 0;
+    /** A box whose cells get a material id. */
+    struct MaterialRegion
+    {
+      unsigned int        id = 0;
+      std::vector<double> lower, upper;
+    };
+    std::vector<MaterialRegion> material_regions;
+
+    /** Declares subsection "Mesh" in the current one. */
+    static void
+    declare_parameters(dealii::ParameterHandler &prm);
+
+    /** Reads subsection "Mesh"; checks the regions and that File exists. */
+    void
+    parse_parameters(dealii::ParameterHandler &prm, const ParseContext &context);
+  };
+} // namespace vbe

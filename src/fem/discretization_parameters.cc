@@ -1,0 +1,91 @@
+#include <vbe/fem/discretization_parameters.h>
+
+namespace vbe
+{
+  namespace Patterns = dealii::Patterns;
+
+  void
+  DiscretizationParameters::declare_parameters(dealii::ParameterHandler &prm)
+  {
+    in_subsection(prm, "Discretization", [&]() {
+      prm.declare_entry("Finite element degree",
+                        "1",
+                        Patterns::Integer(1, 4),
+                        "Polynomial degree p of the FE_Q(p)^dim displacement "
+                        "element.");
+      prm.declare_entry(
+        "Quadrature points",
+        "0",
+        Patterns::Integer(0, 8),
+        "Gauss points per direction; 0 means p+1. Fewer than p+1 makes the "
+        "tangent rank deficient (hourglass modes).");
+      prm.declare_entry("Lumped mass",
+                        "false",
+                        Patterns::Bool(),
+                        "Use the row-sum lumped mass matrix instead of the "
+                        "consistent one in the inertia term.");
+    });
+  }
+
+  void
+  DiscretizationParameters::parse_parameters(dealii::ParameterHandler &prm,
+                                             const ParseContext &)
+  {
+    in_subsection(prm, "Discretization", [&]() {
+      fe_degree         = prm.get_integer("Finite element degree");
+      quadrature_points = prm.get_integer("Quadrature points");
+      lumped_mass       = prm.get_bool("Lumped mass");
+    });
+  }
+
+  void
+  BoundaryParameters::declare_parameters(dealii::ParameterHandler &prm)
+  {
+    in_subsection(prm, "Boundary conditions", [&]() {
+      prm.declare_entry("Clamped boundary ids",
+                        "0",
+                        Patterns::List(Patterns::Integer(0, 255), 0),
+                        "Boundary ids with zero displacement.");
+      prm.declare_entry("Prescribed boundary ids",
+                        "",
+                        Patterns::List(Patterns::Integer(0, 255), 0),
+                        "Boundary ids whose displacement is given by "
+                        "'Prescribed displacement'.");
+      prm.declare_entry(
+        "Prescribed displacement",
+        "0; 0; 0",
+        Patterns::Anything(),
+        "Displacement u(x, t) on the prescribed boundary ids: dim expressions "
+        "separated by ';' in the reference coordinates x, y (, z) and time "
+        "t (muparser syntax; pi is defined).");
+    });
+  }
+
+  void
+  BoundaryParameters::parse_parameters(dealii::ParameterHandler &prm,
+                                       const ParseContext       &context)
+  {
+    in_subsection(prm, "Boundary conditions", [&]() {
+      clamped_ids =
+        parse_ids<dealii::types::boundary_id>(prm.get("Clamped boundary ids"));
+      prescribed_ids = parse_ids<dealii::types::boundary_id>(
+        prm.get("Prescribed boundary ids"));
+      prescribed_displacement = prm.get("Prescribed displacement");
+    });
+    for (const auto id : prescribed_ids)
+      for (const auto c : clamped_ids)
+        if (id == c)
+          context.fail("Boundary conditions/Prescribed boundary ids",
+                       "boundary id " + std::to_string(id) +
+                         " is also clamped");
+  }
+
+  void
+  BoundaryParameters::check_expressions(const ParseContext &context) const
+  {
+    vbe::check_expressions(context,
+                           "Boundary conditions/Prescribed displacement",
+                           prescribed_displacement,
+                           context.space_time_variables());
+  }
+} // namespace vbe

@@ -1,0 +1,92 @@
+#include <vbe/scene/input_error.h>
+#include <vbe/scene/parameter_tools.h>
+
+#include <deal.II/base/function_parser.h>
+#include <deal.II/base/types.h>
+#include <deal.II/base/utilities.h>
+
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+namespace vbe
+{
+  std::string
+  ParseContext::space_variables() const
+  {
+    return dimension == 2 ? "x,y" : "x,y,z";
+  }
+
+  std::string
+  ParseContext::space_time_variables() const
+  {
+    return space_variables() + ",t";
+  }
+
+  void
+  ParseContext::fail(const std::string &entry, const std::string &reason) const
+  {
+    throw InputError(file, entry, reason);
+  }
+
+  std::vector<double>
+  parse_doubles(const std::string &text)
+  {
+    return dealii::Utilities::string_to_double(
+      dealii::Utilities::split_string_list(text, ','));
+  }
+
+  namespace
+  {
+    template <int dim>
+    void
+    check_expressions_in_dim(const ParseContext &context,
+                             const std::string  &entry,
+                             const std::string  &expressions,
+                             const std::string  &variables)
+    {
+      // muparser writes its diagnosis to std::cerr before deal.II throws:
+      // keep it, and report it in our one line instead.
+      std::ostringstream parser_output;
+      struct RestoreCerr
+      {
+        std::streambuf *previous;
+        ~RestoreCerr()
+        {
+          std::cerr.rdbuf(previous);
+        }
+      } restore{std::cerr.rdbuf(parser_output.rdbuf())};
+      try
+        {
+          dealii::FunctionParser<dim> f(dim);
+          f.initialize(variables,
+                       expressions,
+                       {{"pi", M_PI}},
+                       variables.find('t') != std::string::npos);
+          // FunctionParser parses lazily: evaluate every component once.
+          dealii::Point<dim> p;
+          for (unsigned int c = 0; c < dim; ++c)
+            f.value(p, c);
+        }
+      catch (const std::exception &e)
+        {
+          context.fail(entry,
+                       "needs " + std::to_string(dim) +
+                         " expressions separated by ';' in the variables " +
+                         variables + ": " + exception_message(e));
+        }
+    }
+  } // namespace
+
+  void
+  check_expressions(const ParseContext &context,
+                    const std::string  &entry,
+                    const std::string  &expressions,
+                    const std::string  &variables)
+  {
+    if (context.dimension == 2)
+      check_expressions_in_dim<2>(context, entry, expressions, variables);
+    else
+      check_expressions_in_dim<3>(context, entry, expressions, variables);
+  }
+} // namespace vbe

@@ -1,0 +1,122 @@
+#include <vbe/solvers/nonlinear/nonlinear_solver_parameters.h>
+
+namespace vbe
+{
+  namespace Patterns = dealii::Patterns;
+
+  namespace
+  {
+    // Entries every backend uses: the stopping test and the start.
+    void
+    declare_common_entries(dealii::ParameterHandler &prm)
+    {
+      prm.declare_entry(
+        "Convergence test",
+        "relative_gradient",
+        Patterns::Selection("gradient|relative_gradient|step"),
+        "The solver's own stopping test: 'gradient': |g| <= Tolerance; "
+        "'relative_gradient': |g| <= Tolerance * |g_0| (g_0 at the initial "
+        "guess); 'step': max|dx| / dt <= Tolerance * (size of the body). "
+        "In every case |g| <= Absolute tolerance also stops. |g| is the "
+        "Euclidean norm of the gradient over the free dofs, in N.");
+      prm.declare_entry("Tolerance",
+                        "1e-8",
+                        Patterns::Double(0),
+                        "Tolerance of the convergence test.");
+      prm.declare_entry("Absolute tolerance",
+                        "1e-10",
+                        Patterns::Double(0),
+                        "Gradient norm (N) below which every test stops.");
+      prm.declare_entry("Maximum iterations",
+                        "50",
+                        Patterns::Integer(1),
+                        "Iterations per step before the step counts as "
+                        "failed (and is retried with a smaller dt).");
+      prm.declare_entry("Initial guess",
+                        "predictor",
+                        Patterns::Selection("previous|predictor"),
+                        "Start of each minimization: 'previous' x_n or "
+                        "'predictor' chi_n = x_n + dt v_n (falls back to "
+                        "x_n where chi_n is infeasible).");
+      prm.declare_entry(
+        "Hessian projection",
+        "none",
+        Patterns::Selection("none|quadrature_point|element"),
+        "Make the elastic tangent positive semi-definite before Newton "
+        "solves with it: 'none' (exact Hessian); 'quadrature_point' (clamp "
+        "the negative eigenvalues of the dim^2 x dim^2 tangent dP/dF, with "
+        "the analytic eigensystem where the model has one); 'element' "
+        "(clamp those of each assembled elastic cell matrix). Without "
+        "projection, an indefinite Hessian triggers the fallback chain: "
+        "projected Hessian, then H + w M with growing w, then -g.");
+      prm.declare_entry("Iteration log",
+                        "",
+                        Patterns::Anything(),
+                        "File name (in the output directory) of a CSV with "
+                        "one row per Newton iteration; empty: none.");
+    }
+
+    // Newton's own: fallback chain and backtracking line search.
+    void
+    declare_newton_entries(dealii::ParameterHandler &prm)
+    {
+      prm.declare_entry("Regularization attempts",
+                        "4",
+                        Patterns::Integer(0, 20),
+                        "Fallback: how many times to try H + w M (M the mass "
+                        "matrix, w growing by 10 from 1e-3 |H|/|M|) before "
+                        "taking the gradient direction.");
+      prm.declare_entry("Armijo constant",
+                        "1e-4",
+                        Patterns::Double(0, 0.5),
+                        "Sufficient decrease constant c of the backtracking "
+                        "line search: E(x + a dx) <= E(x) + c a g.dx.");
+      prm.declare_entry("Backtracking factor",
+                        "0.5",
+                        Patterns::Double(0.01, 0.99),
+                        "Factor by which the line search shrinks the step.");
+      prm.declare_entry("Maximum backtracking steps",
+                        "40",
+                        Patterns::Integer(1),
+                        "Line-search reductions before the iteration fails.");
+    }
+  } // namespace
+
+  void
+  NonlinearSolverParameters::declare_parameters(dealii::ParameterHandler &prm)
+  {
+    in_subsection(prm, "Nonlinear solver", [&]() {
+      prm.declare_entry("Backend",
+                        "newton",
+                        Patterns::Selection("newton|kinsol"),
+                        "Minimizer of the incremental potential: 'newton' "
+                        "(Newton with an energy line search, the reference) "
+                        "or 'kinsol' (SUNDIALS KINSOL on grad E = 0; see the "
+                        "KINSOL subsection).");
+      KinsolParameters::declare_parameters(prm);
+      declare_common_entries(prm);
+      declare_newton_entries(prm);
+    });
+  }
+
+  void
+  NonlinearSolverParameters::parse_parameters(dealii::ParameterHandler &prm,
+                                              const ParseContext &context)
+  {
+    in_subsection(prm, "Nonlinear solver", [&]() {
+      backend                 = prm.get("Backend");
+      convergence_test        = prm.get("Convergence test");
+      tolerance               = prm.get_double("Tolerance");
+      absolute_tolerance      = prm.get_double("Absolute tolerance");
+      max_iterations          = prm.get_integer("Maximum iterations");
+      initial_guess           = prm.get("Initial guess");
+      hessian_projection      = prm.get("Hessian projection");
+      armijo_constant         = prm.get_double("Armijo constant");
+      backtracking_factor     = prm.get_double("Backtracking factor");
+      max_backtracking_steps  = prm.get_integer("Maximum backtracking steps");
+      iteration_log           = prm.get("Iteration log");
+      regularization_attempts = prm.get_integer("Regularization attempts");
+      kinsol.parse_parameters(prm, context);
+    });
+  }
+} // namespace vbe
