@@ -55,7 +55,7 @@ def main():
                     reference = tip
                 diff = abs(tip[0] - reference[0]) / max(abs(reference[0]), 1e-300)
                 n = max(t["newton"], 1)
-                lin = timing.get("linear solve", (0, 0.0))[1]
+                lin = sum(timing.get(s, (0, 0.0))[1] for s in ("linear setup", "linear solve"))
                 asm = timing.get("assembly", (0, 0.0))[1]
                 status = "" if rc == 0 else " (failed)"
                 lines.append(

@@ -128,10 +128,17 @@ namespace vbe
                 w[i][k] = row;
               }
           }
+        // K is symmetric (a Hessian): the upper triangle, mirrored below.
         for (unsigned int i = 0; i < n_dofs; ++i)
-          for (unsigned int j = 0; j < n_dofs; ++j)
+          for (unsigned int j = i; j < n_dofs; ++j)
             K(i, j) += w[i][component[j]] * fe_values.shape_grad(j, q);
       }
+    // Every term's Hessian is symmetric, so what K held before this term
+    // is too, and the lower triangle is the mirror of the upper one.
+    if (level == EvaluationLevel::hessian)
+      for (unsigned int i = 0; i < n_dofs; ++i)
+        for (unsigned int j = i + 1; j < n_dofs; ++j)
+          K(j, i) = K(i, j);
     if (project_element)
       {
         project_matrix_to_psd(elastic_matrix);

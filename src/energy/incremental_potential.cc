@@ -2,6 +2,10 @@
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/tensor.h>
+#include <deal.II/base/work_stream.h>
+#include <deal.II/grid/filtered_iterator.h>
+
+#include <atomic>
 
 #include <limits>
 
@@ -24,6 +28,66 @@ namespace vbe
     energy_terms.push_back(std::move(term));
   }
 
+  namespace
+  {
+    // Per-thread scratch of one evaluation pass.
+    template <int dim>
+    struct EvaluationScratch
+    {
+      EvaluationScratch(const Discretization<dim> &disc,
+                        const dealii::UpdateFlags  flags)
+        : fe_values(disc.mapping, disc.fe, disc.quadrature, flags)
+        , local_u(disc.fe.n_dofs_per_cell())
+        , term_scratch(disc.fe.n_dofs_per_cell())
+        , F(disc.quadrature.size())
+      {}
+      EvaluationScratch(const EvaluationScratch &other)
+        : fe_values(other.fe_values.get_mapping(),
+                    other.fe_values.get_fe(),
+                    other.fe_values.get_quadrature(),
+                    other.fe_values.get_update_flags())
+        , local_u(other.local_u.size())
+        , term_scratch(other.term_scratch.size())
+        , F(other.F.size())
+      {}
+
+      dealii::FEValues<dim>               fe_values;
+      dealii::Vector<double>              local_u;
+      dealii::Vector<double>              term_scratch;
+      std::vector<dealii::Tensor<2, dim>> F;
+    };
+
+    template <int dim>
+    using OwnedCellIterator = dealii::FilteredIterator<
+      typename dealii::DoFHandler<dim>::active_cell_iterator>;
+
+    template <int dim>
+    OwnedCellIterator<dim>
+    owned_cells_begin(const Discretization<dim> &disc)
+    {
+      return OwnedCellIterator<dim>(dealii::IteratorFilters::LocallyOwnedCell(),
+                                    disc.dof_handler.begin_active());
+    }
+
+    template <int dim>
+    OwnedCellIterator<dim>
+    owned_cells_end(const Discretization<dim> &disc)
+    {
+      return OwnedCellIterator<dim>(dealii::IteratorFilters::LocallyOwnedCell(),
+                                    disc.dof_handler.end());
+    }
+
+    // What one cell hands to the serial copier.
+    struct EvaluationCopy
+    {
+      CellContribution                             local;
+      std::vector<double>                          term_values;
+      std::vector<dealii::types::global_dof_index> dof_indices;
+      double                                       min_J   = 0.0;
+      bool                                         skipped = true;
+    };
+  } // namespace
+
   template <int dim>
   PotentialValue
   IncrementalPotential<dim>::evaluate(const VectorType     &u,
@@ -43,86 +107,100 @@ namespace vbe
     if (need_hessian)
       *hessian = 0.0;
 
-    const auto        &fe     = disc.fe;
-    const unsigned int n_dofs = fe.n_dofs_per_cell();
-    dealii::FEValues<dim> fe_values(disc.mapping,
-                                    fe,
-                                    disc.quadrature,
-                                    dealii::update_values |
-                                      dealii::update_gradients |
-                                      dealii::update_JxW_values);
-    const unsigned int n_q = disc.quadrature.size();
-
-    dealii::Vector<double>                       local_u(n_dofs);
-    std::vector<dealii::Tensor<2, dim>>          F(n_q);
-    std::vector<dealii::types::global_dof_index> dof_indices(n_dofs);
-    CellContribution                             local;
-    if (need_gradient)
-      local.gradient.reinit(n_dofs);
-    if (need_hessian)
-      local.hessian.reinit(n_dofs, n_dofs);
+    const unsigned int n_dofs  = disc.fe.n_dofs_per_cell();
+    const unsigned int n_q     = disc.quadrature.size();
+    const unsigned int n_terms = energy_terms.size();
 
     PotentialValue result;
-    result.term_values.assign(energy_terms.size(), 0.0);
+    result.term_values.assign(n_terms, 0.0);
     double min_J = std::numeric_limits<double>::max();
+    // Once a cell is infeasible E is +infinity: the rest is skipped.
+    std::atomic<bool> infeasible{false};
 
-    CellData<dim> data;
-    data.fe_values     = &fe_values;
-    data.dof_component = &disc.dof_component;
-    data.local_u       = &local_u;
-    data.F             = &F;
-    data.projection    = projection;
+    const auto worker = [&](const auto                 &cell,
+                            EvaluationScratch<dim>   &scratch,
+                            EvaluationCopy           &copy) {
+      copy.skipped = infeasible.load(std::memory_order_relaxed);
+      if (copy.skipped)
+        return;
+      auto &fe_values = scratch.fe_values;
+      fe_values.reinit(cell);
+      cell->get_dof_values(ghosted_u, scratch.local_u);
+      copy.min_J = std::numeric_limits<double>::max();
+      for (unsigned int q = 0; q < n_q; ++q)
+        {
+          auto &F = scratch.F[q];
+          F       = dealii::unit_symmetric_tensor<dim>();
+          for (unsigned int i = 0; i < n_dofs; ++i)
+            F[disc.dof_component[i]] +=
+              scratch.local_u(i) * fe_values.shape_grad(i, q);
+          copy.min_J = std::min(copy.min_J, dealii::determinant(F));
+        }
 
-    for (const auto &cell : disc.dof_handler.active_cell_iterators())
-      {
-        if (!cell->is_locally_owned())
-          continue;
-        fe_values.reinit(cell);
-        cell->get_dof_values(ghosted_u, local_u);
-        for (unsigned int q = 0; q < n_q; ++q)
-          {
-            F[q] = dealii::unit_symmetric_tensor<dim>();
-            for (unsigned int i = 0; i < n_dofs; ++i)
-              F[q][disc.dof_component[i]] +=
-                local_u(i) * fe_values.shape_grad(i, q);
-            min_J = std::min(min_J, dealii::determinant(F[q]));
-          }
+      CellData<dim> data;
+      data.cell          = cell;
+      data.fe_values     = &fe_values;
+      data.dof_component = &disc.dof_component;
+      data.local_u       = &scratch.local_u;
+      data.F             = &scratch.F;
+      data.projection    = projection;
+      data.scratch       = &scratch.term_scratch;
 
-        data.cell    = cell;
-        local.value     = 0.0;
-        local.magnitude = 0.0;
-        local.feasible  = true;
-        if (need_gradient)
-          local.gradient = 0.0;
-        if (need_hessian)
-          local.hessian = 0.0;
-        for (unsigned int t = 0; t < energy_terms.size(); ++t)
-          {
-            const double before = local.value;
-            energy_terms[t]->add_cell_contribution(data, level, local);
-            result.term_values[t] += local.value - before;
-            if (!local.feasible)
-              break;
-          }
-        if (!local.feasible)
-          {
-            result.feasible = false;
-            break;
-          }
-        result.value += local.value;
-        result.magnitude += local.magnitude;
+      CellContribution &local = copy.local;
+      local.value     = 0.0;
+      local.magnitude = 0.0;
+      local.feasible  = true;
+      if (need_gradient)
+        {
+          local.gradient.reinit(n_dofs);
+          cell->get_dof_indices(copy.dof_indices);
+        }
+      if (need_hessian)
+        local.hessian.reinit(n_dofs, n_dofs);
+      copy.term_values.assign(n_terms, 0.0);
+      for (unsigned int t = 0; t < n_terms; ++t)
+        {
+          const double before = local.value;
+          energy_terms[t]->add_cell_contribution(data, level, local);
+          copy.term_values[t] = local.value - before;
+          if (!local.feasible)
+            {
+              infeasible = true;
+              return;
+            }
+        }
+    };
 
-        if (need_gradient)
-          {
-            cell->get_dof_indices(dof_indices);
-            if (need_hessian)
-              disc.homogeneous_constraints.distribute_local_to_global(
-                local.hessian, local.gradient, dof_indices, *hessian, *gradient);
-            else
-              disc.homogeneous_constraints.distribute_local_to_global(
-                local.gradient, dof_indices, *gradient);
-          }
-      }
+    // Serial, in cell order: the sums are the same on every run.
+    const auto copier = [&](const EvaluationCopy &copy) {
+      if (copy.skipped || !result.feasible)
+        return;
+      min_J = std::min(min_J, copy.min_J);
+      if (!copy.local.feasible)
+        {
+          result.feasible = false;
+          return;
+        }
+      result.value += copy.local.value;
+      result.magnitude += copy.local.magnitude;
+      for (unsigned int t = 0; t < n_terms; ++t)
+        result.term_values[t] += copy.term_values[t];
+      if (need_hessian)
+        disc.homogeneous_constraints.distribute_local_to_global(
+          copy.local.hessian, copy.local.gradient, copy.dof_indices, *hessian,
+          *gradient);
+      else if (need_gradient)
+        disc.homogeneous_constraints.distribute_local_to_global(
+          copy.local.gradient, copy.dof_indices, *gradient);
+    };
+
+    const auto flags = dealii::update_values | dealii::update_gradients |
+                       dealii::update_JxW_values;
+    EvaluationCopy copy_prototype;
+    copy_prototype.dof_indices.resize(n_dofs);
+    dealii::WorkStream::run(
+      owned_cells_begin(disc), owned_cells_end(disc),
+      worker, copier, EvaluationScratch<dim>(disc, flags), copy_prototype);
 
     // Collective calls: every rank takes part, feasible or not.
     if (need_gradient)
@@ -153,42 +231,56 @@ namespace vbe
   {
     ghosted_u  = u;
     ghosted_dx = dx;
-    const auto        &fe     = disc.fe;
-    const unsigned int n_dofs = fe.n_dofs_per_cell();
+    const unsigned int n_dofs = disc.fe.n_dofs_per_cell();
     const unsigned int n_q    = disc.quadrature.size();
-    dealii::FEValues<dim> fe_values(disc.mapping, fe, disc.quadrature,
-                                    dealii::update_gradients);
-    dealii::Vector<double>              local_u(n_dofs), local_dx(n_dofs);
-    std::vector<dealii::Tensor<2, dim>> F(n_q), dF(n_q);
-    CellData<dim>                       data;
-    data.fe_values     = &fe_values;
-    data.dof_component = &disc.dof_component;
-    data.local_u       = &local_u;
-    data.F             = &F;
 
-    double step = std::numeric_limits<double>::infinity();
-    for (const auto &cell : disc.dof_handler.active_cell_iterators())
-      {
-        if (!cell->is_locally_owned())
-          continue;
-        fe_values.reinit(cell);
-        cell->get_dof_values(ghosted_u, local_u);
-        cell->get_dof_values(ghosted_dx, local_dx);
-        for (unsigned int q = 0; q < n_q; ++q)
-          {
-            F[q]  = dealii::unit_symmetric_tensor<dim>();
-            dF[q] = 0;
-            for (unsigned int i = 0; i < n_dofs; ++i)
-              {
-                const auto &grad = fe_values.shape_grad(i, q);
-                F[q][disc.dof_component[i]] += local_u(i) * grad;
-                dF[q][disc.dof_component[i]] += local_dx(i) * grad;
-              }
-          }
-        data.cell = cell;
-        for (const auto &term : energy_terms)
-          step = std::min(step, term->max_feasible_step(data, dF));
-      }
+    struct StepScratch
+    {
+      EvaluationScratch<dim>              base;
+      dealii::Vector<double>              local_dx;
+      std::vector<dealii::Tensor<2, dim>> dF;
+    };
+    const auto worker = [&](const auto &cell, StepScratch &scratch,
+                            double &cell_step) {
+      auto &fe_values = scratch.base.fe_values;
+      auto &local_u   = scratch.base.local_u;
+      auto &F         = scratch.base.F;
+      fe_values.reinit(cell);
+      cell->get_dof_values(ghosted_u, local_u);
+      cell->get_dof_values(ghosted_dx, scratch.local_dx);
+      for (unsigned int q = 0; q < n_q; ++q)
+        {
+          F[q]          = dealii::unit_symmetric_tensor<dim>();
+          scratch.dF[q] = 0;
+          for (unsigned int i = 0; i < n_dofs; ++i)
+            {
+              const auto &grad = fe_values.shape_grad(i, q);
+              F[q][disc.dof_component[i]] += local_u(i) * grad;
+              scratch.dF[q][disc.dof_component[i]] += scratch.local_dx(i) * grad;
+            }
+        }
+      CellData<dim> data;
+      data.cell          = cell;
+      data.fe_values     = &fe_values;
+      data.dof_component = &disc.dof_component;
+      data.local_u       = &local_u;
+      data.F             = &F;
+      data.scratch       = &scratch.base.term_scratch;
+      cell_step          = std::numeric_limits<double>::infinity();
+      for (const auto &term : energy_terms)
+        cell_step = std::min(cell_step, term->max_feasible_step(data, scratch.dF));
+    };
+    double     step   = std::numeric_limits<double>::infinity();
+    const auto copier = [&](const double &cell_step) {
+      step = std::min(step, cell_step);
+    };
+    dealii::WorkStream::run(
+      owned_cells_begin(disc), owned_cells_end(disc),
+      worker, copier,
+      StepScratch{EvaluationScratch<dim>(disc, dealii::update_gradients),
+                  dealii::Vector<double>(n_dofs),
+                  std::vector<dealii::Tensor<2, dim>>(n_q)},
+      std::numeric_limits<double>::infinity());
     return dealii::Utilities::MPI::min(step, disc.communicator());
   }
 

@@ -11,7 +11,6 @@ namespace vbe
     , lumped(lumped_)
   {
     discretization.reinit_ghosted_vector(chi);
-    local_difference.reinit(discretization.fe.n_dofs_per_cell());
   }
 
   template <int dim>
@@ -34,6 +33,7 @@ namespace vbe
     const double       factor =
       densities.at(cell.cell->material_id()) * inverse_dt_squared;
 
+    dealii::Vector<double> &local_difference = *cell.scratch;
     cell.cell->get_dof_values(chi, local_difference);
     for (unsigned int i = 0; i < n_dofs; ++i)
       local_difference(i) = (*cell.local_u)(i) - local_difference(i);

@@ -200,8 +200,9 @@ namespace vbe
       const auto &sections = run.result.section_seconds;
       if (sections.count("assembly"))
         row.assembly_seconds = sections.at("assembly");
-      if (sections.count("linear solve"))
-        row.linear_seconds = sections.at("linear solve");
+      for (const char *section : {"linear setup", "linear solve"})
+        if (sections.count(section))
+          row.linear_seconds += sections.at(section);
       for (const auto &s : run.result.steps)
         {
           row.iterations += s.newton_iterations + s.failed_iterations;

@@ -15,6 +15,7 @@
 
 #include <deal.II/base/conditional_ostream.h>
 #include <deal.II/base/mpi.h>
+#include <deal.II/base/multithread_info.h>
 #include <deal.II/base/timer.h>
 #include <deal.II/numerics/vector_tools_evaluate.h>
 #include <deal.II/base/mpi_remote_point_evaluation.h>
@@ -159,6 +160,25 @@ namespace vbe
               std::to_string(s.feasibility_cuts), N::number(s.wall_seconds)};
     }
 
+    /** The scene's thread count for the run, the previous one after. */
+    class ThreadLimit
+    {
+    public:
+      explicit ThreadLimit(const unsigned int n)
+        : previous(dealii::MultithreadInfo::n_threads())
+      {
+        if (n > 0)
+          dealii::MultithreadInfo::set_thread_limit(n);
+      }
+      ~ThreadLimit()
+      {
+        dealii::MultithreadInfo::set_thread_limit(previous);
+      }
+
+    private:
+      const unsigned int previous;
+    };
+
     /** One run of a scene, in named phases: everything is checked before
      * anything is written, then steps are taken and recorded. */
     template <int dim>
@@ -172,6 +192,7 @@ namespace vbe
         , start(Clock::now())
         , root(dealii::Utilities::MPI::this_mpi_process(comm) == 0)
         , out(std::cout, root && !scene.output.quiet)
+        , threads(scene.discretization.assembly_threads)
         , sim(scene, comm) // every check happens here
         , dir(scene.output.directory)
         , timer(timing_text, dealii::TimerOutput::never,
@@ -214,10 +235,12 @@ namespace vbe
       const Clock::time_point               start;
       const bool                            root;
       dealii::ConditionalOStream            out;
+      ThreadLimit                           threads;
       Simulation<dim>                       sim;
       const std::string                     dir;
       std::ostringstream                    timing_text;
       dealii::TimerOutput                   timer;
+      LinearSolverParameters                linear; // 'auto' resolved
       std::unique_ptr<Minimizer<dim>>       minimizer;
       std::unique_ptr<TimeIntegrator<dim>>  integrator;
       std::unique_ptr<SolutionWriter<dim>>  writer;
@@ -243,15 +266,22 @@ namespace vbe
       std::unique_ptr<Minimizer<dim>>
       make_minimizer()
       {
-        auto modes = scene.linear.preconditioner == "amg" ?
+        LinearProblemSize size;
+        size.dimension = dim;
+        size.degree    = scene.discretization.fe_degree;
+        size.n_dofs    = sim.disc.dof_handler.n_dofs();
+        size.n_ranks   = dealii::Utilities::MPI::n_mpi_processes(comm);
+        linear = resolve_linear_solver(scene.linear, size);
+        auto modes = linear.preconditioner == "amg" && linear.solver != "klu" &&
+                         linear.solver != "mumps" ?
                        sim.disc.rigid_body_modes() :
                        std::vector<VectorType>();
         if (scene.nonlinear.backend == "kinsol")
           return std::make_unique<KinsolMinimizer<dim>>(
-            scene.nonlinear, scene.linear, sim.convergence, modes, &timer);
+            scene.nonlinear, linear, sim.convergence, modes, &timer);
         return std::make_unique<NewtonMinimizer<dim>>(
-          scene.nonlinear, scene.linear, sim.convergence, modes,
-          &sim.mass_matrix, &timer);
+          scene.nonlinear, linear, sim.convergence, modes, &sim.mass_matrix,
+          &timer);
       }
 
       void
@@ -325,7 +355,13 @@ namespace vbe
         out << "vbe: " << scene.file << ", " << dim << "D, "
             << sim.disc.triangulation.n_global_active_cells() << " cells, "
             << sim.disc.dof_handler.n_dofs() << " dofs, "
-            << dealii::Utilities::MPI::n_mpi_processes(comm) << " rank(s)\n"
+            << dealii::Utilities::MPI::n_mpi_processes(comm) << " rank(s) x "
+            << dealii::MultithreadInfo::n_threads() << " thread(s), linear solver "
+            << linear.solver
+            << (linear.solver == "cg" || linear.solver == "gmres" ?
+                  "+" + linear.preconditioner :
+                  std::string())
+            << (scene.linear.solver == "auto" ? " (auto)" : "") << "\n"
             << " step       time         dt  its  lin        |grad|"
                "        energy    min J  wall s\n";
       }

@@ -24,6 +24,14 @@ namespace vbe
                         Patterns::Bool(),
                         "Use the row-sum lumped mass matrix instead of the "
                         "consistent one in the inertia term.");
+      prm.declare_entry("Assembly threads",
+                        "0",
+                        Patterns::Integer(0, 1024),
+                        "Threads per MPI rank for the passes over the cells "
+                        "(value, gradient, Hessian, feasible step); 0: the "
+                        "cores of the node divided by the ranks on it, so "
+                        "that ranks x threads never oversubscribes. Results "
+                        "do not depend on it (cells are summed in order).");
     });
   }
 
@@ -35,6 +43,7 @@ namespace vbe
       fe_degree         = prm.get_integer("Finite element degree");
       quadrature_points = prm.get_integer("Quadrature points");
       lumped_mass       = prm.get_bool("Lumped mass");
+      assembly_threads  = prm.get_integer("Assembly threads");
     });
   }
 

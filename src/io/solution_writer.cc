@@ -106,6 +106,9 @@ namespace vbe
     dealii::DataOutBase::VtkFlags flags;
     flags.time  = time;
     flags.cycle = step;
+    // zlib's best compression cost 1 s per file at 70k dofs; best_speed
+    // writes the same data at a fraction of the time (doc/performance.md).
+    flags.compression_level = dealii::DataOutBase::VtkFlags::best_speed;
     data_out.set_flags(flags);
 
     const MPI_Comm     comm    = disc.communicator();

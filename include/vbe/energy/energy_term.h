@@ -45,6 +45,9 @@ namespace vbe
     const dealii::Vector<double>                          *local_u;
     const std::vector<dealii::Tensor<2, dim>>             *F; // per q point
     HessianProjection projection = HessianProjection::none;
+    /** Per-thread work space of n_dofs entries that a term may overwrite
+     * (terms are shared between threads and must not keep such state). */
+    dealii::Vector<double> *scratch = nullptr;
   };
 
   /**

@@ -42,6 +42,5 @@ namespace vbe
     bool                                         lumped;
     double                                       inverse_dt_squared = 1.0;
     VectorType                                   chi; // ghosted
-    mutable dealii::Vector<double>               local_difference;
   };
 } // namespace vbe

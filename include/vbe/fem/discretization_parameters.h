@@ -15,6 +15,7 @@ namespace vbe
     unsigned int fe_degree         = 1;
     unsigned int quadrature_points = 0; // per direction; 0 means degree + 1
     bool         lumped_mass       = false;
+    unsigned int assembly_threads  = 0; // 0: cores / MPI ranks on the node
 
     static void
     declare_parameters(dealii::ParameterHandler &prm);

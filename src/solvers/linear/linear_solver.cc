@@ -25,6 +25,41 @@ namespace vbe
     }
   } // namespace
 
+  dealii::types::global_dof_index
+  auto_direct_dof_limit(const LinearProblemSize &size)
+  {
+    // Measured crossovers (bench/performance, doc/performance.md): above
+    // these, CG with a reused AMG hierarchy beats MUMPS per Newton
+    // iteration. In 2D the fill of a direct factorization grows slowly.
+    // CG with a reused AMG hierarchy and Eisenstat-Walker forcing was
+    // faster per step than MUMPS at every size measured (from 300 dofs in
+    // 3D, 2.7k in 2D, Q1 and Q2; doc/performance.md). Below 1000 dofs
+    // both take milliseconds and the factorization also handles an
+    // indefinite Hessian without the fallback chain.
+    (void)size;
+    return 1000;
+  }
+
+  LinearSolverParameters
+  resolve_linear_solver(const LinearSolverParameters &parameters,
+                        const LinearProblemSize      &size)
+  {
+    if (parameters.solver != "auto")
+      return parameters;
+    LinearSolverParameters resolved = parameters;
+    const dealii::types::global_dof_index limit =
+      parameters.auto_direct_limit > 0 ? parameters.auto_direct_limit :
+                                         auto_direct_dof_limit(size);
+    if (size.n_dofs < limit)
+      resolved.solver = "mumps";
+    else
+      {
+        resolved.solver         = "cg";
+        resolved.preconditioner = "amg";
+      }
+    return resolved;
+  }
+
   LinearSolver::LinearSolver(const LinearSolverParameters &parameters_,
                              std::vector<VectorType>       modes)
     : parameters(parameters_)
@@ -49,7 +84,9 @@ namespace vbe
       {
         if (!same_matrix || !direct)
           {
-            // A new matrix object may have a new sparsity: start over.
+            // A new matrix object may have a new sparsity: start over. The
+            // old solver goes first: its destructor reads its problem.
+            direct.reset();
             problem = std::make_unique<Epetra_LinearProblem>();
             problem->SetOperator(
               const_cast<Epetra_CrsMatrix *>(&new_matrix.trilinos_matrix()));
@@ -80,17 +117,34 @@ namespace vbe
         return report;
       }
 
-    // Iterative: (re)build the preconditioner.
-    const std::string &p       = parameters.preconditioner;
-    const bool         rebuild = !preconditioner || !same_matrix || p != "amg" ||
-                         parameters.amg_rebuild_interval <= 1 ||
-                         n_setups % parameters.amg_rebuild_interval == 0;
+    // Iterative: (re)build the preconditioner, or keep the lagged one.
+    const bool amg      = parameters.preconditioner == "amg";
+    const bool adaptive = parameters.amg_reuse == "adaptive";
+    bool       rebuild  = !preconditioner || !same_matrix || !amg;
+    if (!rebuild && adaptive)
+      rebuild = rebuild_requested;
+    else if (!rebuild)
+      rebuild = parameters.amg_rebuild_interval <= 1 ||
+                n_setups % parameters.amg_rebuild_interval == 0;
     ++n_setups;
     if (!rebuild)
       {
-        report.success = true;
+        preconditioner_lagged = true;
+        report.success        = true;
         return report;
       }
+    return build_preconditioner(new_matrix);
+  }
+
+  LinearSolveReport
+  LinearSolver::build_preconditioner(const MatrixType &new_matrix)
+  {
+    LinearSolveReport  report;
+    const std::string &p = parameters.preconditioner;
+    ++n_builds;
+    preconditioner_lagged = false;
+    rebuild_requested     = false;
+    reference_iterations_per_decade = 0;
     try
       {
         if (p == "amg")
@@ -99,8 +153,9 @@ namespace vbe
             TW::PreconditionAMG::AdditionalData data;
             data.elliptic              = true;
             data.higher_order_elements = true;
-            data.smoother_sweeps       = 2;
-            data.aggregation_threshold = 0.02;
+            data.smoother_sweeps       = parameters.amg_smoother_sweeps;
+            data.aggregation_threshold = parameters.amg_aggregation_threshold;
+            data.smoother_type         = parameters.amg_smoother_type.c_str();
             Teuchos::ParameterList              ml;
             std::unique_ptr<Epetra_MultiVector> constant_modes;
             data.set_parameters(ml, constant_modes, new_matrix);
@@ -182,6 +237,39 @@ namespace vbe
 
     const double tolerance =
       relative_tolerance > 0 ? relative_tolerance : parameters.relative_tolerance;
+    report = iterative_solve(x, b, tolerance);
+    if (!report.success && preconditioner_lagged)
+      {
+        // A hierarchy from an older matrix may be what failed: rebuild.
+        const unsigned int lagged_iterations = report.iterations;
+        report = build_preconditioner(*matrix);
+        if (report.success)
+          report = iterative_solve(x, b, tolerance);
+        report.iterations += lagged_iterations;
+        return report;
+      }
+    if (report.success && parameters.amg_reuse == "adaptive")
+      {
+        // CG iterations per decade of residual reduction: comparable
+        // between solves of different tolerance (Eisenstat-Walker).
+        const double per_decade =
+          std::max(report.iterations, 1u) /
+          std::max(1.0, -std::log10(std::max(tolerance, 1e-16)));
+        if (reference_iterations_per_decade == 0)
+          reference_iterations_per_decade = per_decade;
+        else if (per_decade >
+                 parameters.amg_rebuild_factor * reference_iterations_per_decade)
+          rebuild_requested = true;
+      }
+    return report;
+  }
+
+  LinearSolveReport
+  LinearSolver::iterative_solve(VectorType       &x,
+                                const VectorType &b,
+                                const double      tolerance)
+  {
+    LinearSolveReport     report;
     dealii::SolverControl control(parameters.max_iterations,
                                   tolerance * b.l2_norm(), false, false);
     x = 0.0;

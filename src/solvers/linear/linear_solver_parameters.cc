@@ -9,9 +9,12 @@ namespace vbe
   {
     in_subsection(prm, "Linear solver", [&]() {
       prm.declare_entry("Solver",
-                        "klu",
-                        Patterns::Selection("klu|mumps|cg|gmres"),
-                        "Trilinos solver of the Newton systems: 'klu' "
+                        "auto",
+                        Patterns::Selection("auto|klu|mumps|cg|gmres"),
+                        "Trilinos solver of the Newton systems: 'auto' "
+                        "(the measured fastest: 'mumps' below 'Direct solver "
+                        "limit' dofs, 'cg' with 'amg' above; see "
+                        "doc/performance.md), 'klu' "
                         "(Amesos KLU, sparse direct; gathers the matrix on "
                         "one rank), 'mumps' (Amesos MUMPS, parallel sparse "
                         "direct), 'cg' (AztecOO conjugate gradients: needs a "
@@ -37,19 +40,57 @@ namespace vbe
                         "failed (Newton then falls back).");
       prm.declare_entry(
         "Forcing term",
-        "fixed",
+        "eisenstat_walker",
         Patterns::Selection("fixed|eisenstat_walker"),
         "Inexact Newton: 'fixed' uses Relative tolerance in every solve; "
         "'eisenstat_walker' ties it to the Newton residual (Eisenstat & "
         "Walker 1996, choice 2: eta_k = 0.9 (|g_k| / |g_k-1|)^2, safeguarded, "
         "in [Relative tolerance, 0.1]).");
+      prm.declare_entry("AMG reuse",
+                        "adaptive",
+                        Patterns::Selection("adaptive|interval"),
+                        "When the AMG hierarchy is rebuilt: 'adaptive' keeps "
+                        "it across Newton iterations and time steps until a "
+                        "solve needs more than 'AMG rebuild factor' times "
+                        "the CG iterations per decade of residual reduction "
+                        "of the first solve after the last rebuild (or "
+                        "fails, which rebuilds and retries at once); "
+                        "'interval' rebuilds every 'AMG rebuild interval' "
+                        "setups.");
       prm.declare_entry("AMG rebuild interval",
                         "1",
                         Patterns::Integer(1),
-                        "Rebuild the AMG hierarchy every n-th Newton "
-                        "iteration (counted over the whole run); in between, "
-                        "the previous hierarchy preconditions the new "
-                        "matrix.");
+                        "With AMG reuse = interval: rebuild the AMG hierarchy "
+                        "every n-th Newton iteration (counted over the whole "
+                        "run); in between, the previous hierarchy "
+                        "preconditions the new matrix.");
+      prm.declare_entry("AMG rebuild factor",
+                        "1.5",
+                        Patterns::Double(1),
+                        "With AMG reuse = adaptive: the growth of the CG "
+                        "iterations per decade that triggers a rebuild.");
+      prm.declare_entry("AMG aggregation threshold",
+                        "0",
+                        Patterns::Double(0, 1),
+                        "ML smoothed aggregation drops couplings weaker than "
+                        "this (relative to the diagonal) when it forms "
+                        "aggregates.");
+      prm.declare_entry("AMG smoother sweeps",
+                        "2",
+                        Patterns::Integer(1, 10),
+                        "Degree of the Chebyshev smoother (or number of "
+                        "sweeps of the other smoothers) on each level.");
+      prm.declare_entry(
+        "AMG smoother type",
+        "Chebyshev",
+        Patterns::Selection("Chebyshev|symmetric Gauss-Seidel|Jacobi"),
+        "ML smoother on each level.");
+      prm.declare_entry("Direct solver limit",
+                        "0",
+                        Patterns::Integer(0),
+                        "Solver = auto: direct (MUMPS) below this many dofs, "
+                        "CG with AMG from there on. 0: the measured default "
+                        "(1000 dofs; doc/performance.md).");
     });
   }
 
@@ -63,7 +104,13 @@ namespace vbe
       relative_tolerance   = prm.get_double("Relative tolerance");
       max_iterations       = prm.get_integer("Maximum iterations");
       forcing_term         = prm.get("Forcing term");
+      amg_reuse            = prm.get("AMG reuse");
       amg_rebuild_interval = prm.get_integer("AMG rebuild interval");
+      amg_rebuild_factor   = prm.get_double("AMG rebuild factor");
+      amg_aggregation_threshold = prm.get_double("AMG aggregation threshold");
+      amg_smoother_sweeps  = prm.get_integer("AMG smoother sweeps");
+      amg_smoother_type    = prm.get("AMG smoother type");
+      auto_direct_limit    = prm.get_integer("Direct solver limit");
     });
   }
 } // namespace vbe

@@ -147,7 +147,7 @@ namespace vbe
           ++infeasible_calls;
           return 1;
         }
-      auto                    scope = time_section(timer, "linear solve");
+      auto                    scope = time_section(timer, "linear setup");
       const LinearSolveReport r     = linear_solver.setup(hessian);
       if (!r.success)
         {

@@ -31,10 +31,15 @@ namespace vbe
                                       VectorType       &direction,
                                       IterationRecord  &record)
   {
-    auto              scope = time_section(timer, "linear solve");
-    LinearSolveReport solve = linear_solver.setup(matrix);
+    LinearSolveReport solve;
+    {
+      // Factorization or preconditioner build, apart from the solve.
+      auto scope = time_section(timer, "linear setup");
+      solve      = linear_solver.setup(matrix);
+    }
     if (solve.success)
       {
+        auto scope = time_section(timer, "linear solve");
         VectorType rhs(gradient);
         rhs *= -1.0;
         direction = 0.0;

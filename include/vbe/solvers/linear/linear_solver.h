@@ -23,6 +23,32 @@ namespace vbe
     std::string  message;
   };
 
+  /** What 'Solver = auto' decides from. */
+  struct LinearProblemSize
+  {
+    unsigned int                    dimension = 3;
+    unsigned int                    degree    = 1;
+    dealii::types::global_dof_index n_dofs    = 0;
+    unsigned int                    n_ranks   = 1;
+  };
+
+  /**
+   * The dof count below which 'auto' picks the direct solver: the
+   * crossover of MUMPS and CG+AMG seconds per Newton iteration measured by
+   * bench/performance (doc/performance.md) for this dimension and degree.
+   */
+  dealii::types::global_dof_index
+  auto_direct_dof_limit(const LinearProblemSize &size);
+
+  /**
+   * @p parameters with 'auto' replaced by the concrete choice for @p size
+   * (anything else is returned as it is): the one place that decides it,
+   * so that no minimizer branches on solver names.
+   */
+  LinearSolverParameters
+  resolve_linear_solver(const LinearSolverParameters &parameters,
+                        const LinearProblemSize      &size);
+
   /**
    * @brief The Trilinos solver of the Newton systems H dx = -g.
    *
@@ -30,8 +56,11 @@ namespace vbe
    * long as the matrix object (and so its sparsity) stays the same, and the
    * matrix is refactored numerically at every setup(). Iterative (AztecOO
    * CG, GMRES) with ML AMG (near-null space: rigid-body modes), ILU, IC,
-   * SSOR or Jacobi; the AMG hierarchy is rebuilt every 'AMG rebuild
-   * interval' setups and reused (lagged) in between.
+   * SSOR or Jacobi. The AMG hierarchy is reused (lagged) across setups
+   * with the same matrix object: adaptively (rebuilt when the CG iterations
+   * per decade of residual reduction grow past 'AMG rebuild factor' times
+   * those of the first solve after the last rebuild, or when a lagged solve
+   * fails) or every 'AMG rebuild interval' setups.
    */
   class LinearSolver
   {
@@ -59,11 +88,34 @@ namespace vbe
     bool
     is_direct() const;
 
+    /** AMG hierarchies built so far (for statistics and tests). */
+    unsigned int
+    n_preconditioner_builds() const
+    {
+      return n_builds;
+    }
+
   private:
+    /** Builds the preconditioner of the iterative solvers for @p matrix. */
+    LinearSolveReport
+    build_preconditioner(const MatrixType &matrix);
+
+    /** The AztecOO solve with the current preconditioner. */
+    LinearSolveReport
+    iterative_solve(VectorType &x, const VectorType &b, double tolerance);
+
     LinearSolverParameters                parameters;
     std::vector<VectorType>               rigid_body_modes;
     const MatrixType                     *matrix = nullptr;
     unsigned int                          n_setups = 0;
+    unsigned int                          n_builds = 0;
+    // Adaptive AMG reuse: CG iterations per decade of residual reduction
+    // of the first solve after the last rebuild, whether the current
+    // hierarchy is from an older matrix, and whether the next setup must
+    // rebuild.
+    double                                reference_iterations_per_decade = 0;
+    bool                                  preconditioner_lagged = false;
+    bool                                  rebuild_requested     = false;
     std::unique_ptr<Epetra_LinearProblem> problem;
     std::unique_ptr<Amesos_BaseSolver>    direct;
     std::unique_ptr<dealii::TrilinosWrappers::PreconditionBase> preconditioner;

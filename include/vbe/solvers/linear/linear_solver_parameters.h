@@ -9,12 +9,20 @@ namespace vbe
   /** Section "Linear solver": the Trilinos solver of the Newton systems. */
   struct LinearSolverParameters
   {
-    std::string  solver               = "klu";
+    std::string  solver               = "auto";
     std::string  preconditioner       = "amg";
-    double       relative_tolerance   = 1e-10;
+    double       relative_tolerance   = 1e-8;
     unsigned int max_iterations       = 1000;
-    std::string  forcing_term         = "fixed"; // or "eisenstat_walker"
+    std::string  forcing_term         = "eisenstat_walker"; // or "fixed"
+    std::string  amg_reuse            = "adaptive"; // or "interval"
     unsigned int amg_rebuild_interval = 1;
+    double       amg_rebuild_factor   = 1.5;
+    double       amg_aggregation_threshold = 0;
+    unsigned int amg_smoother_sweeps  = 2;
+    std::string  amg_smoother_type    = "Chebyshev";
+    /** 'auto' uses a direct solver below this many dofs (per dimension,
+     * degree); see auto_direct_dof_limit(). 0: the measured default. */
+    unsigned int auto_direct_limit    = 0;
 
     static void
     declare_parameters(dealii::ParameterHandler &prm);

@@ -39,9 +39,9 @@ namespace vbe
   private:
     NonlinearSolverParameters parameters;
     ConvergenceTest           convergence;
+    MatrixType                hessian; // outlives linear_solver (see newton.h)
     LinearSolver              linear_solver;
     dealii::TimerOutput      *timer;
-    MatrixType                hessian;
     bool                      hessian_ready = false;
   };
 } // namespace vbe

@@ -49,11 +49,14 @@ namespace vbe
     NonlinearSolverParameters parameters;
     LinearSolverParameters    linear_parameters;
     ConvergenceTest           convergence;
+    // The matrices come before the solver that keeps pointers to them:
+    // members die in reverse order, and Amesos_Mumps' destructor reads its
+    // matrix (a use after free that crashed large MUMPS runs at exit).
+    MatrixType                hessian, regularized;
     LinearSolver              linear_solver;
     const MatrixType         *mass_matrix;
     dealii::TimerOutput      *timer;
     HessianProjection         projection;
-    MatrixType                hessian, regularized;
     bool                      matrices_ready = false;
   };
 } // namespace vbe

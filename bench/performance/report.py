@@ -1,0 +1,146 @@
+#!/usr/bin/python3
+"""Writes doc/performance.md and doc/performance.png from the JSON that
+bench/performance/run.py measured.
+
+    /usr/bin/python3 bench/performance/report.py RESULTS.json DOC_DIR "machine"
+"""
+import json
+import math
+import os
+import sys
+
+
+def fmt(x, digits=3):
+    if x is None or (isinstance(x, float) and math.isnan(x)):
+        return "—"
+    return f"{x:.{digits}g}"
+
+
+def main():
+    path, doc, machine = sys.argv[1], sys.argv[2], sys.argv[3]
+    with open(path) as f:
+        results = json.load(f)
+    ok = [r for r in results if r.get("rc") == 0]
+
+    def find(label, k, degree, ranks=1):
+        for r in ok:
+            if (r["label"], r["k"], r["degree"], r["ranks"]) == (label, k, degree, ranks):
+                return r
+        return None
+
+    cases = sorted({(r["degree"], r["dofs"], r["k"]) for r in results})
+    labels = []
+    for r in results:
+        if r["label"] not in labels:
+            labels.append(r["label"])
+    lines = ["# Performance: vbe against FEniCSx", "",
+             "Made by `/usr/bin/python3 bench/performance/run.py` on "
+             f"{machine}, OpenBLAS (serial). The bench cantilever "
+             "(`bench/performance/cantilever.prm`; FEniCSx: "
+             "`bench/performance/fenicsx_cantilever.py`, the same energy, mesh, "
+             "quadrature, consistent mass, predictor and stopping test "
+             "|g| <= 1e-8 |g_0|): 1 x 0.2 x 0.2 m, 5k x k x k hexahedra, "
+             "compressible Neo-Hookean E = 1e6 Pa, nu = 0.3, rho = 1000 kg/m^3, "
+             "gravity, dt = 0.01 s, 3 steps, runs interleaved in one session. "
+             "Seconds per step exclude the setup (mesh, sparsity; for FEniCSx "
+             "also the first step, which holds the JIT compilation) and include "
+             "everything a step does; wall times of this machine.", ""]
+    for degree in sorted({c[0] for c in cases}):
+        lines += [f"## Q{degree}: seconds per step (Newton iterations in 3 steps)", ""]
+        header = "| dofs | " + " | ".join(labels) + " |"
+        lines += [header, "|" + "---|" * (len(labels) + 1)]
+        for d, n, k in cases:
+            if d != degree:
+                continue
+            cells = []
+            for label in labels:
+                entries = []
+                for ranks in (1, 2):
+                    r = find(label, k, degree, ranks)
+                    if r:
+                        entries.append(f"{fmt(r['seconds_per_step'])} ({r['newton']})"
+                                       + (" np2" if ranks == 2 else ""))
+                failed = [x for x in results if (x["label"], x["k"], x["degree"]) ==
+                          (label, k, degree) and x.get("rc") != 0]
+                if failed:
+                    entries.append("failed")
+                cells.append("<br>".join(entries) if entries else "")
+            lines.append(f"| {n:,} | " + " | ".join(cells) + " |")
+        lines.append("")
+
+    lines += ["## Targets", "",
+              "| dofs | degree | vbe default s/step | FEniCSx cg+gamg s/step | ratio (target <= 0.5) | vbe np2 speed-up (target >= 1.7 at 70k) |",
+              "|---|---|---|---|---|---|"]
+    for d, n, k in cases:
+        v = find("vbe default (auto)", k, d)
+        f = find("FEniCSx cg+gamg", k, d)
+        v2 = find("vbe default (auto)", k, d, 2)
+        ratio = v["seconds_per_step"] / f["seconds_per_step"] if v and f else None
+        speedup = v["seconds_per_step"] / v2["seconds_per_step"] if v and v2 else None
+        lines.append(f"| {n:,} | Q{d} | {fmt(v and v['seconds_per_step'])} | "
+                     f"{fmt(f and f['seconds_per_step'])} | {fmt(ratio, 2)} | {fmt(speedup, 2)} |")
+    lines.append("")
+
+    lines += ["## Where vbe's time goes (seconds per Newton iteration, one rank)", "",
+              "| run | dofs | Newton its | CG its / Newton it | assembly | linear setup (factorization / AMG) | linear solve | line search | output (whole run) | peak RSS MB | bytes / dof |",
+              "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in ok:
+        if not r["label"].startswith("vbe") or r["ranks"] != 1:
+            continue
+        p = r["per_iteration"]
+        lines.append(f"| {r['label']} Q{r['degree']} | {r['dofs']:,} | {r['newton']} | "
+                     f"{fmt(r['linear'] / max(r['newton'], 1), 3)} | {fmt(p['assembly'])} | "
+                     f"{fmt(p['linear setup'])} | {fmt(p['linear solve'])} | {fmt(p['line search'])} | {fmt(r['output'])} | "
+                     f"{fmt(r['peak_rss_mb'], 4)} | {fmt(r['peak_rss_mb'] * 2**20 / r['dofs'], 3)} |")
+    lines.append("")
+
+    lines += ["## Same answer", "",
+              "Tip displacement u_z at (1, 0.1, 0.1) after 3 steps; the "
+              "difference is relative to FEniCSx cg+gamg.", "",
+              "| dofs | degree | vbe default | FEniCSx | relative difference |",
+              "|---|---|---|---|---|"]
+    for d, n, k in cases:
+        v = find("vbe default (auto)", k, d)
+        f = find("FEniCSx cg+gamg", k, d)
+        if v and f:
+            rel = abs(v["tip"][2] - f["tip"][2]) / abs(f["tip"][2])
+            lines.append(f"| {n:,} | Q{d} | {v['tip'][2]:.10e} | {f['tip'][2]:.10e} | {rel:.1e} |")
+    lines.append("")
+    failures = [r for r in results if r.get("rc") != 0]
+    if failures:
+        lines += ["## Runs that failed", ""]
+        for r in failures:
+            lines.append(f"- {r['label']} Q{r['degree']} {r['dofs']:,} dofs np{r['ranks']}: "
+                         f"exit {r['rc']}: {' '.join(r.get('error', []))}")
+        lines.append("")
+
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        fig, axes = plt.subplots(1, 2, figsize=(11, 4.5), sharey=True)
+        for ax, degree in zip(axes, (1, 2)):
+            for label in labels:
+                for ranks in (1, 2):
+                    pts = sorted((r["dofs"], r["seconds_per_step"]) for r in ok
+                                 if r["label"] == label and r["degree"] == degree
+                                 and r["ranks"] == ranks)
+                    if pts:
+                        ax.loglog(*zip(*pts), "o-" if ranks == 1 else "s--",
+                                  label=label + (" np2" if ranks == 2 else ""))
+            ax.set_title(f"Q{degree} cantilever")
+            ax.set_xlabel("dofs")
+            ax.grid(True, which="both", alpha=0.3)
+        axes[0].set_ylabel("seconds per step")
+        axes[1].legend(fontsize=7)
+        fig.tight_layout()
+        fig.savefig(os.path.join(doc, "performance.png"), dpi=110)
+        lines += ["![seconds per step against dofs](performance.png)", ""]
+    except ImportError:
+        pass
+    with open(os.path.join(doc, "performance.md"), "w") as f:
+        f.write("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()

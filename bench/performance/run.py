@@ -1,0 +1,176 @@
+#!/usr/bin/python3
+"""vbe against FEniCSx on the bench cantilever, side by side in one run.
+
+    /usr/bin/python3 bench/performance/run.py            (after scripts/build)
+    /usr/bin/python3 bench/performance/run.py --sizes 4,8 --no-q2   (quick)
+
+For each size (Q1 with 5k x k x k cells, and Q2 on k/2 with about the same
+dofs) it runs, interleaved: vbe with its defaults and with each solver, and
+FEniCSx 0.5 (python3-dolfinx, installed here with apt if missing) with
+CG+GAMG and MUMPS; 3 backward Euler steps each. Writes doc/performance.md
+and doc/performance.png (seconds per step against dofs), with the time
+breakdown per Newton iteration, the peak memory and the tip displacement of
+both codes.
+"""
+import argparse
+import csv
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+from vbe_bench import ROOT, VBE, machine_note, read_timings  # noqa: E402
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SCENE = os.path.join(HERE, "cantilever.prm")
+PEER = os.path.join(HERE, "fenicsx_cantilever.py")
+MPI = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np"]
+STEPS = 3
+# vbe variants: label -> overrides (the default is what a new user gets).
+VBE_VARIANTS = [
+    ("vbe default (auto)", []),
+    ("vbe mumps", ["Linear solver/Solver=mumps"]),
+    ("vbe cg+amg", ["Linear solver/Solver=cg", "Linear solver/Preconditioner=amg"]),
+    ("vbe klu", ["Linear solver/Solver=klu"]),
+]
+PEER_VARIANTS = [("FEniCSx cg+gamg", "gamg"), ("FEniCSx mumps", "mumps")]
+
+
+def ensure_fenicsx():
+    try:
+        subprocess.run(["/usr/bin/python3", "-c", "import dolfinx"], check=True,
+                       capture_output=True)
+    except subprocess.CalledProcessError:
+        sudo = [] if os.geteuid() == 0 else ["sudo"]
+        env = dict(os.environ, DEBIAN_FRONTEND="noninteractive")
+        subprocess.run(sudo + ["apt-get", "install", "-y", "-qq",
+                               "--no-install-recommends", "python3-dolfinx"],
+                       check=True, env=env)
+
+
+def timed(cmd):
+    """Runs cmd under GNU time; returns (stdout, peak RSS in MB, return code)."""
+    with tempfile.NamedTemporaryFile(mode="r") as rss:
+        done = subprocess.run(["/usr/bin/time", "-f", "%M", "-o", rss.name] + cmd,
+                              capture_output=True, text=True)
+        try:
+            peak = float(rss.read().strip().splitlines()[-1]) / 1024.0
+        except (ValueError, IndexError):
+            peak = float("nan")
+    return done, peak
+
+
+def run_vbe(k, degree, overrides, ranks, out_dir):
+    cells = f"{5 * k}, {k}, {k} : 0, 0, 0 : 1, 0.2, 0.2 : true"
+    cmd = [VBE, "run", SCENE, "--set", f"Mesh/Generator arguments={cells}",
+           "--set", f"Discretization/Finite element degree={degree}",
+           "--set", f"Output/Directory={out_dir}"]
+    for o in overrides:
+        cmd += ["--set", o]
+    if ranks > 1:
+        cmd = MPI + [str(ranks)] + cmd
+    done, peak = timed(cmd)
+    result = {"rc": done.returncode, "peak_rss_mb": peak}
+    if done.returncode != 0:
+        result["error"] = (done.stderr or done.stdout).strip().splitlines()[-1:] 
+        return result
+    with open(os.path.join(out_dir, "statistics.csv")) as f:
+        rows = list(csv.DictReader(f))
+    with open(os.path.join(out_dir, "probes.csv")) as f:
+        probes = list(csv.DictReader(f))
+    timings = read_timings(os.path.join(out_dir, "timings.txt"))
+    steps = rows[1:]
+    newton = sum(int(r["newton_iterations"]) for r in steps)
+    result.update({
+        "seconds_per_step": (float(rows[-1]["wall_seconds"]) -
+                             float(rows[0]["wall_seconds"])) / len(steps),
+        "newton": newton,
+        "linear": sum(int(r["linear_iterations"]) for r in steps),
+        "tip": [float(probes[-1][c]) for c in ("ux", "uy", "uz")],
+        "per_iteration": {s: timings.get(s, (0, 0.0))[1] / max(newton, 1)
+                          for s in ("assembly", "linear setup", "linear solve",
+                                    "line search")},
+        "output": timings.get("output", (0, 0.0))[1],
+        "steps": len(steps),
+    })
+    return result
+
+
+def run_peer(k, degree, solver, ranks):
+    cmd = ["/usr/bin/python3", PEER, "--k", str(k), "--degree", str(degree),
+           "--solver", solver, "--steps", str(STEPS)]
+    if ranks > 1:
+        cmd = MPI + [str(ranks)] + cmd
+    done, peak = timed(cmd)
+    lines = [l for l in done.stdout.splitlines() if l.startswith("{")]
+    if done.returncode != 0 or not lines:
+        return {"rc": done.returncode or 1, "peak_rss_mb": peak,
+                "error": done.stderr.strip().splitlines()[-1:]}
+    data = json.loads(lines[-1])
+    # The first step includes FFCx's form compilation (cached after the
+    # first run): steps 2 and 3 are the fair measure, as for vbe's setup.
+    times = data["seconds_per_step"][1:] or data["seconds_per_step"]
+    return {"rc": 0, "peak_rss_mb": peak, "dofs": data["dofs"],
+            "seconds_per_step": sum(times) / len(times),
+            "newton": sum(data["newton_iterations"]), "tip": data["tip"]}
+
+
+def dofs_of(k, degree):
+    n = degree * k
+    return 3 * (5 * n + 1) * (n + 1) ** 2
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--sizes", default="4,8,16,32",
+                        help="Q1 k values (5k x k x k cells)")
+    parser.add_argument("--no-q2", action="store_true")
+    parser.add_argument("--no-peer", action="store_true")
+    parser.add_argument("--output", default=os.path.join(ROOT, "doc"))
+    args = parser.parse_args()
+    if not args.no_peer:
+        ensure_fenicsx()
+        # Compile the FEniCSx forms once, outside the measurement.
+        for degree in (1, 2):
+            run_peer(2, degree, "gamg", 1)
+    cases = [(k, 1) for k in map(int, args.sizes.split(","))]
+    if not args.no_q2:
+        cases += [(k // 2, 2) for k, _ in list(cases) if k >= 4]
+    results = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for k, degree in cases:
+            n = dofs_of(k, degree)
+            big = n > 200000
+            for label, overrides in VBE_VARIANTS:
+                # KLU and MUMPS fill grows too fast in 3D to finish there.
+                if big and ("klu" in label or "mumps" in label):
+                    continue
+                if n > 20000 and "klu" in label:
+                    continue
+                for ranks in ([1, 2] if label.endswith("(auto)") and n > 5000 else [1]):
+                    out = os.path.join(tmp, f"{k}-{degree}-{len(results)}")
+                    r = run_vbe(k, degree, overrides, ranks, out)
+                    r.update(label=label, k=k, degree=degree, dofs=n, ranks=ranks)
+                    results.append(r)
+                    print(json.dumps(r), flush=True)
+            if args.no_peer:
+                continue
+            for label, solver in PEER_VARIANTS:
+                if big and solver == "mumps":
+                    continue
+                for ranks in ([1, 2] if solver == "gamg" and n > 5000 else [1]):
+                    r = run_peer(k, degree, solver, ranks)
+                    r.update(label=label, k=k, degree=degree, dofs=n, ranks=ranks)
+                    results.append(r)
+                    print(json.dumps(r), flush=True)
+    with open(os.path.join(args.output, "results", "performance.json"), "w") as f:
+        json.dump(results, f, indent=1)
+    subprocess.run(["/usr/bin/python3", os.path.join(HERE, "report.py"),
+                    os.path.join(args.output, "results", "performance.json"),
+                    args.output, machine_note()], check=True)
+
+
+if __name__ == "__main__":
+    main()
