@@ -29,10 +29,10 @@ PEER = os.path.join(HERE, "fenicsx_cantilever.py")
 MPI = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np"]
 STEPS = 3
 # vbe variants: label -> overrides (the default is what a new user gets).
+# (At these sizes 'auto' is cg + amg, so that variant is the default row.)
 VBE_VARIANTS = [
     ("vbe default (auto)", []),
     ("vbe mumps", ["Linear solver/Solver=mumps"]),
-    ("vbe cg+amg", ["Linear solver/Solver=cg", "Linear solver/Preconditioner=amg"]),
     ("vbe klu", ["Linear solver/Solver=klu"]),
 ]
 PEER_VARIANTS = [("FEniCSx cg+gamg", "gamg"), ("FEniCSx mumps", "mumps")]

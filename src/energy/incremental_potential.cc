@@ -171,7 +171,8 @@ namespace vbe
         }
     };
 
-    // Serial, in cell order: the sums are the same on every run.
+    // Serial, in cell order: a rerun with the same threads gives the same
+    // bits, another thread count the same numbers to round-off.
     const auto copier = [&](const EvaluationCopy &copy) {
       if (copy.skipped || !result.feasible)
         return;

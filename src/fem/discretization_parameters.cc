@@ -30,8 +30,9 @@ namespace vbe
                         "Threads per MPI rank for the passes over the cells "
                         "(value, gradient, Hessian, feasible step); 0: the "
                         "cores of the node divided by the ranks on it, so "
-                        "that ranks x threads never oversubscribes. Results "
-                        "do not depend on it (cells are summed in order).");
+                        "that ranks x threads never oversubscribes. Cells "
+                        "are summed in order, so results agree to round-off "
+                        "for any thread count.");
     });
   }
 

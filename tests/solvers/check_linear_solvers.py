@@ -3,8 +3,10 @@
 
 The default cantilever (its own 16 x 2 x 2 Q2 mesh, 5 steps of dt = 0.01 s,
 Newton, relative_gradient 1e-9) solved with Linear solver/Solver = klu,
-mumps, cg + amg, gmres + ilu and cg + jacobi (Relative tolerance 1e-8, the
-default). Not the coarse 8 x 1 x 1 mesh of the other tests: its 459 dofs
+mumps, cg + amg (adaptive hierarchy reuse with Eisenstat-Walker forcing,
+the default, and a fresh hierarchy every iteration with fixed forcing),
+auto (cg + amg at this size), gmres + ilu and cg + jacobi (Relative
+tolerance 1e-8, the default). Not the coarse 8 x 1 x 1 mesh of the other tests: its 459 dofs
 are below ML's coarse-grid size (2000 in deal.II's PreconditionAMG), so
 there AMG is a direct solve and CG stops after 1 iteration; with 2400 dofs
 the hierarchy has two levels (measured ~17 CG iterations per solve). Checks
@@ -28,8 +30,19 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import solver_common as common  # noqa: E402
 from solver_common import sc  # noqa: E402
 
-SOLVERS = (("klu", None), ("mumps", None), ("cg", "amg"), ("gmres", "ilu"),
-           ("cg", "jacobi"))
+# (label, solver, preconditioner, extra overrides). cg-amg is the default
+# iterative setting (adaptive AMG reuse, Eisenstat-Walker forcing);
+# cg-amg-rebuild is the wave-1 one (fresh hierarchy every Newton iteration,
+# fixed forcing), so reuse and forcing must give the same run; auto resolves
+# to cg + amg on these 2475 dofs.
+SOLVERS = (("klu", "klu", None, []), ("mumps", "mumps", None, []),
+           ("cg-amg", "cg", "amg", []),
+           ("cg-amg-rebuild", "cg", "amg",
+            ["Linear solver/AMG reuse=interval",
+             "Linear solver/AMG rebuild interval=1",
+             "Linear solver/Forcing term=fixed"]),
+           ("auto", "auto", "amg", []),
+           ("gmres-ilu", "gmres", "ilu", []), ("cg-jacobi", "cg", "jacobi", []))
 LINEAR_TOLERANCE = 1e-8
 
 
@@ -39,11 +52,11 @@ def main():
     c = sc.Checker("linear_solvers_same_state")
     work = sc.fresh_directory(os.path.abspath(args.work_dir))
     runs = []
-    for solver, preconditioner in SOLVERS:
-        label = solver + ("-" + preconditioner if preconditioner else "")
+    for label, solver, preconditioner, extra in SOLVERS:
         overrides = ["Time/End time=%g" % common.END_TIME,
                      "Linear solver/Solver=" + solver,
                      "Linear solver/Relative tolerance=%g" % LINEAR_TOLERANCE]
+        overrides += extra
         if preconditioner:
             overrides.append("Linear solver/Preconditioner=" + preconditioner)
         run = common.run_vbe(c, vbe, args.scene, work, label, overrides)
