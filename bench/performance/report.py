@@ -42,9 +42,13 @@ def main():
              "|g| <= 1e-8 |g_0|): 1 x 0.2 x 0.2 m, 5k x k x k hexahedra, "
              "compressible Neo-Hookean E = 1e6 Pa, nu = 0.3, rho = 1000 kg/m^3, "
              "gravity, dt = 0.01 s, 3 steps, runs interleaved in one session. "
-             "Seconds per step exclude the setup (mesh, sparsity; for FEniCSx "
-             "also the first step, which holds the JIT compilation) and include "
-             "everything a step does; wall times of this machine.", ""]
+             "Seconds per step are the mean of steps 2 and 3 for both codes "
+             "(the steady state of a long run: step 1 also holds vbe's first "
+             "AMG hierarchy or factorization and FEniCSx's first-time setup; "
+             "FEniCSx's forms are compiled before any measurement); each is "
+             "the fastest of the interleaved rounds, because wall times on "
+             "this machine vary by tens of percent between identical runs. "
+             "Wall times of this machine.", ""]
     for degree in sorted({c[0] for c in cases}):
         lines += [f"## Q{degree}: seconds per step (Newton iterations in 3 steps)", ""]
         header = "| dofs | " + " | ".join(labels) + " |"
@@ -69,16 +73,21 @@ def main():
         lines.append("")
 
     lines += ["## Targets", "",
-              "| dofs | degree | vbe default s/step | FEniCSx cg+gamg s/step | ratio (target <= 0.5) | vbe np2 speed-up (target >= 1.7 at 70k) |",
-              "|---|---|---|---|---|---|"]
+              "| dofs | degree | vbe default s/step | FEniCSx cg+gamg s/step | ratio (target <= 0.5) | vbe np2 / np1 x 1 thread (target >= 1.7 at 70k) | vbe np2 / np1 x 2 threads | FEniCSx np2 / np1 |",
+              "|---|---|---|---|---|---|---|---|"]
     for d, n, k in cases:
         v = find("vbe default (auto)", k, d)
+        v1 = find("vbe default, 1 thread", k, d)
         f = find("FEniCSx cg+gamg", k, d)
+        f2 = find("FEniCSx cg+gamg", k, d, 2)
         v2 = find("vbe default (auto)", k, d, 2)
         ratio = v["seconds_per_step"] / f["seconds_per_step"] if v and f else None
         speedup = v["seconds_per_step"] / v2["seconds_per_step"] if v and v2 else None
+        speedup1 = v1["seconds_per_step"] / v2["seconds_per_step"] if v1 and v2 else None
+        peer = f["seconds_per_step"] / f2["seconds_per_step"] if f and f2 else None
         lines.append(f"| {n:,} | Q{d} | {fmt(v and v['seconds_per_step'])} | "
-                     f"{fmt(f and f['seconds_per_step'])} | {fmt(ratio, 2)} | {fmt(speedup, 2)} |")
+                     f"{fmt(f and f['seconds_per_step'])} | {fmt(ratio, 2)} | {fmt(speedup1, 2)} | "
+                     f"{fmt(speedup, 2)} | {fmt(peer, 2)} |")
     lines.append("")
 
     lines += ["## Where vbe's time goes (seconds per Newton iteration, one rank)", "",

@@ -83,9 +83,12 @@ def run_vbe(k, degree, overrides, ranks, out_dir):
     timings = read_timings(os.path.join(out_dir, "timings.txt"))
     steps = rows[1:]
     newton = sum(int(r["newton_iterations"]) for r in steps)
+    wall = [float(r["wall_seconds"]) for r in rows]
     result.update({
-        "seconds_per_step": (float(rows[-1]["wall_seconds"]) -
-                             float(rows[0]["wall_seconds"])) / len(steps),
+        # Steps 2..n: the steady state (step 1 also builds vbe's first AMG
+        # hierarchy or factorization); all steps reported too.
+        "seconds_per_step": (wall[-1] - wall[1]) / (len(steps) - 1),
+        "seconds_per_step_all": (wall[-1] - wall[0]) / len(steps),
         "newton": newton,
         "linear": sum(int(r["linear_iterations"]) for r in steps),
         "tip": [float(probes[-1][c]) for c in ("ux", "uy", "uz")],
@@ -109,11 +112,13 @@ def run_peer(k, degree, solver, ranks):
         return {"rc": done.returncode or 1, "peak_rss_mb": peak,
                 "error": done.stderr.strip().splitlines()[-1:]}
     data = json.loads(lines[-1])
-    # The first step includes FFCx's form compilation (cached after the
-    # first run): steps 2 and 3 are the fair measure, as for vbe's setup.
+    # Steps 2..n, as for vbe (the forms are compiled before the
+    # measurement, so step 1 holds only first-time setup).
     times = data["seconds_per_step"][1:] or data["seconds_per_step"]
     return {"rc": 0, "peak_rss_mb": peak, "dofs": data["dofs"],
             "seconds_per_step": sum(times) / len(times),
+            "seconds_per_step_all": sum(data["seconds_per_step"]) /
+            len(data["seconds_per_step"]),
             "newton": sum(data["newton_iterations"]), "tip": data["tip"]}
 
 
@@ -129,6 +134,9 @@ def main():
     parser.add_argument("--no-q2", action="store_true")
     parser.add_argument("--no-peer", action="store_true")
     parser.add_argument("--output", default=os.path.join(ROOT, "doc"))
+    parser.add_argument("--repeat", type=int, default=2,
+                        help="interleaved rounds; the fastest of each is kept "
+                             "(this machine's wall times vary by tens of %%)")
     args = parser.parse_args()
     if not args.no_peer:
         ensure_fenicsx()
@@ -138,33 +146,47 @@ def main():
     cases = [(k, 1) for k in map(int, args.sizes.split(","))]
     if not args.no_q2:
         cases += [(k // 2, 2) for k, _ in list(cases) if k >= 4]
-    results = []
-    with tempfile.TemporaryDirectory() as tmp:
-        for k, degree in cases:
-            n = dofs_of(k, degree)
-            big = n > 200000
-            for label, overrides in VBE_VARIANTS:
-                # KLU and MUMPS fill grows too fast in 3D to finish there.
-                if big and ("klu" in label or "mumps" in label):
-                    continue
-                if n > 20000 and "klu" in label:
-                    continue
-                for ranks in ([1, 2] if label.endswith("(auto)") and n > 5000 else [1]):
-                    out = os.path.join(tmp, f"{k}-{degree}-{len(results)}")
-                    r = run_vbe(k, degree, overrides, ranks, out)
-                    r.update(label=label, k=k, degree=degree, dofs=n, ranks=ranks)
-                    results.append(r)
-                    print(json.dumps(r), flush=True)
-            if args.no_peer:
+    plan = []
+    for k, degree in cases:
+        n = dofs_of(k, degree)
+        big = n > 200000
+        for label, overrides in VBE_VARIANTS:
+            # KLU's and MUMPS' fill grows too fast in 3D to finish there.
+            if (big and "mumps" in label) or (n > 20000 and "klu" in label):
                 continue
-            for label, solver in PEER_VARIANTS:
-                if big and solver == "mumps":
+            for ranks in ([1, 2] if label.endswith("(auto)") and n > 5000 else [1]):
+                plan.append(("vbe", label, overrides, k, degree, n, ranks))
+            if label.endswith("(auto)") and n > 5000:
+                # One core in all, for the MPI speed-up (np 1 uses both
+                # cores through its threads).
+                plan.append(("vbe", "vbe default, 1 thread",
+                             ["Discretization/Assembly threads=1"], k, degree, n, 1))
+        if args.no_peer:
+            continue
+        for label, solver in PEER_VARIANTS:
+            if big and solver == "mumps":
+                continue
+            for ranks in ([1, 2] if solver == "gamg" and n > 5000 else [1]):
+                plan.append(("peer", label, solver, k, degree, n, ranks))
+    best = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        for round_ in range(args.repeat):
+            for i, (code, label, what, k, degree, n, ranks) in enumerate(plan):
+                # The slowest runs once: their noise is small against them.
+                if round_ > 0 and i in best and best[i].get("seconds_per_step", 0) > 20:
                     continue
-                for ranks in ([1, 2] if solver == "gamg" and n > 5000 else [1]):
-                    r = run_peer(k, degree, solver, ranks)
-                    r.update(label=label, k=k, degree=degree, dofs=n, ranks=ranks)
-                    results.append(r)
-                    print(json.dumps(r), flush=True)
+                if code == "vbe":
+                    r = run_vbe(k, degree, what, ranks, os.path.join(tmp, str(i)))
+                else:
+                    r = run_peer(k, degree, what, ranks)
+                r.update(label=label, k=k, degree=degree, dofs=n, ranks=ranks,
+                         rounds=round_ + 1)
+                print(json.dumps(r), flush=True)
+                old = best.get(i)
+                if old is None or (r["rc"] == 0 and (old["rc"] != 0 or
+                                   r["seconds_per_step"] < old["seconds_per_step"])):
+                    best[i] = r
+    results = [best[i] for i in sorted(best)]
     with open(os.path.join(args.output, "results", "performance.json"), "w") as f:
         json.dump(results, f, indent=1)
     subprocess.run(["/usr/bin/python3", os.path.join(HERE, "report.py"),

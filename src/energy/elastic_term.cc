@@ -30,13 +30,15 @@ namespace vbe
   double
   ElasticTerm<dim>::max_feasible_step(
     const CellData<dim>                       &cell,
-    const std::vector<dealii::Tensor<2, dim>> &dF) const
+    const std::vector<dealii::Tensor<2, dim>> &dF,
+    const double                               limit) const
   {
     double step = std::numeric_limits<double>::infinity();
     if (material(cell.cell->material_id()).defined_for_inverted())
       return step;
     for (unsigned int q = 0; q < dF.size(); ++q)
-      step = std::min(step, step_to_zero_jacobian((*cell.F)[q], dF[q]));
+      step = std::min(step,
+                      step_to_zero_jacobian_below((*cell.F)[q], dF[q], limit));
     return step;
   }
 

@@ -32,6 +32,37 @@ namespace vbe
     return step;
   }
 
+  template <int dim>
+  double
+  step_to_zero_jacobian_below(const dealii::Tensor<2, dim> &F,
+                              const dealii::Tensor<2, dim> &dF,
+                              const double                  limit)
+  {
+    const dealii::Tensor<2, dim> B     = dealii::invert(F) * dF;
+    const double                 trace = dealii::trace(B);
+    // Coefficients of det(I + a B): the invariants of B.
+    double bound = 1.0 - std::abs(trace) * limit;
+    if (dim == 2)
+      bound -= std::abs(dealii::determinant(B)) * limit * limit;
+    else
+      bound -= std::abs(0.5 * (trace * trace - dealii::trace(B * B))) * limit *
+                 limit +
+               std::abs(dealii::determinant(B)) * limit * limit * limit;
+    if (bound > 0)
+      return std::numeric_limits<double>::infinity();
+    const double step = step_to_zero_jacobian(F, dF);
+    return step < limit ? step : std::numeric_limits<double>::infinity();
+  }
+
+  template double
+  step_to_zero_jacobian_below<2>(const dealii::Tensor<2, 2> &,
+                                 const dealii::Tensor<2, 2> &,
+                                 double);
+  template double
+  step_to_zero_jacobian_below<3>(const dealii::Tensor<2, 3> &,
+                                 const dealii::Tensor<2, 3> &,
+                                 double);
+
   template double
   step_to_zero_jacobian<2>(const dealii::Tensor<2, 2> &,
                            const dealii::Tensor<2, 2> &);

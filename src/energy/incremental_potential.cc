@@ -228,7 +228,8 @@ namespace vbe
   template <int dim>
   double
   IncrementalPotential<dim>::max_feasible_step(const VectorType &u,
-                                               const VectorType &dx) const
+                                               const VectorType &dx,
+                                               const double      limit) const
   {
     ghosted_u  = u;
     ghosted_dx = dx;
@@ -269,7 +270,8 @@ namespace vbe
       data.scratch       = &scratch.base.term_scratch;
       cell_step          = std::numeric_limits<double>::infinity();
       for (const auto &term : energy_terms)
-        cell_step = std::min(cell_step, term->max_feasible_step(data, scratch.dF));
+        cell_step =
+          std::min(cell_step, term->max_feasible_step(data, scratch.dF, limit));
     };
     double     step   = std::numeric_limits<double>::infinity();
     const auto copier = [&](const double &cell_step) {

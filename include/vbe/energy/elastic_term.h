@@ -36,7 +36,8 @@ namespace vbe
     /** Keeps J > 0 at every quadrature point for models undefined at J <= 0. */
     double
     max_feasible_step(const CellData<dim>                       &cell,
-                      const std::vector<dealii::Tensor<2, dim>> &dF) const override;
+                      const std::vector<dealii::Tensor<2, dim>> &dF,
+                      double limit) const override;
 
     /** The material of a cell's id. */
     const Material<dim> &

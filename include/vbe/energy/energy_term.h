@@ -90,14 +90,18 @@ namespace vbe
     /**
      * The largest a in (0, infinity] such that u + s dx stays in the
      * term's domain for all s < a, given dF = grad dx at the quadrature
-     * points. Terms defined everywhere return infinity.
+     * points, where that a is below @p limit; infinity otherwise (so a
+     * caller that only cuts steps below 1 lets the term skip exact work).
+     * Terms defined everywhere return infinity.
      */
     virtual double
     max_feasible_step(const CellData<dim>                       &cell,
-                      const std::vector<dealii::Tensor<2, dim>> &dF) const
+                      const std::vector<dealii::Tensor<2, dim>> &dF,
+                      const double                               limit) const
     {
       (void)cell;
       (void)dF;
+      (void)limit;
       return std::numeric_limits<double>::infinity();
     }
   };

@@ -16,4 +16,17 @@ namespace vbe
   double
   step_to_zero_jacobian(const dealii::Tensor<2, dim> &F,
                         const dealii::Tensor<2, dim> &dF);
+
+  /**
+   * step_to_zero_jacobian() where it is below @p limit, infinity where it
+   * is not. Cheaper: det(I + a B) = 1 + c_1 a + c_2 a^2 (+ c_3 a^3), B =
+   * F^{-1} dF, stays positive on [0, limit] when 1 - sum |c_k| limit^k > 0,
+   * and then no eigenvalue problem is solved (the usual case for a Newton
+   * step, where only a cut below 1 matters).
+   */
+  template <int dim>
+  double
+  step_to_zero_jacobian_below(const dealii::Tensor<2, dim> &F,
+                              const dealii::Tensor<2, dim> &dF,
+                              double                        limit);
 } // namespace vbe

@@ -3,6 +3,7 @@
 #include <vbe/energy/energy_term.h>
 #include <vbe/fem/discretization.h>
 
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -53,10 +54,14 @@ namespace vbe
 
     /**
      * The largest a such that u + s dx is feasible for every term at every
-     * quadrature point for all s < a (infinity if no term restricts it).
+     * quadrature point for all s < a, if it is below @p limit; infinity if
+     * no term restricts the step below @p limit.
      */
     double
-    max_feasible_step(const VectorType &u, const VectorType &dx) const;
+    max_feasible_step(const VectorType &u,
+                      const VectorType &dx,
+                      double            limit =
+                        std::numeric_limits<double>::infinity()) const;
 
     /** E(u) only: the line search's call. */
     double

@@ -246,7 +246,8 @@ namespace vbe
         double alpha = 1.0;
         {
           auto         scope    = time_section(timer, "line search");
-          const double feasible = potential.max_feasible_step(u, direction);
+          // Only a cut below the full step matters here.
+          const double feasible = potential.max_feasible_step(u, direction, 1.0);
           if (feasible <= 1.0)
             {
               alpha = 0.9 * feasible;
