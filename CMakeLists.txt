@@ -42,3 +42,11 @@ deal_ii_setup_target(vbe)
 
 enable_testing()
 add_subdirectory(tests)
+
+# Micro-benchmark of the cell passes (bench/assembly/run.py); not a test.
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(vbe_assembly_benchmark bench/assembly/assembly_benchmark.cc)
+  target_link_libraries(vbe_assembly_benchmark vbe_core benchmark::benchmark)
+  deal_ii_setup_target(vbe_assembly_benchmark)
+endif()

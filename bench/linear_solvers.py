@@ -34,8 +34,10 @@ def main():
              f"{machine_note()}, 1 MPI rank, OpenBLAS (serial). Each run is "
              "the default cantilever (Newton, relative gradient 1e-9); the "
              "default case runs 0.2 s (20 steps), the refined one 0.05 s "
-             "(5 steps). Iterative solvers: relative tolerance 1e-8, "
-             "rebuilt preconditioner every Newton iteration.", ""]
+             "(5 steps). Iterative solvers: relative tolerance 1e-8 with the "
+             "default Eisenstat-Walker forcing and adaptive AMG reuse "
+             "(doc/solvers.md); `linear solve` is setup (factorization, "
+             "preconditioner) plus solve.", ""]
     with tempfile.TemporaryDirectory() as tmp:
         for title, case, solvers in CASES:
             lines += [f"## {title}", "",

@@ -103,6 +103,32 @@ def main():
                      f"{fmt(r['peak_rss_mb'], 4)} | {fmt(r['peak_rss_mb'] * 2**20 / r['dofs'], 3)} |")
     lines.append("")
 
+    # Computed readings, so that the words cannot drift from the numbers.
+    lines += ["## Reading (computed from the tables above)", ""]
+    for degree in sorted({c[0] for c in cases}):
+        auto_rows = sorted((r["dofs"], r) for r in ok if r["label"] == "vbe default (auto)"
+                           and r["degree"] == degree and r["ranks"] == 1)
+        mumps_rows = {r["dofs"]: r for r in ok if r["label"] == "vbe mumps"
+                      and r["degree"] == degree}
+        faster = [n for n, r in auto_rows if n in mumps_rows and
+                  r["seconds_per_step"] < mumps_rows[n]["seconds_per_step"]]
+        if faster:
+            lines.append(f"- Q{degree}: the default (CG + AMG above 1000 dofs) is faster "
+                         f"than MUMPS at {len(faster)} of {len([n for n, _ in auto_rows if n in mumps_rows])} "
+                         f"sizes where both ran, from {min(faster):,} dofs.")
+        its = [(n, r["linear"] / max(r["newton"], 1)) for n, r in auto_rows if n >= 9000]
+        if len(its) >= 2:
+            spread = max(i for _, i in its) / min(i for _, i in its)
+            lines.append(f"- Q{degree}: CG iterations per Newton iteration from "
+                         f"{its[0][0]:,} to {its[-1][0]:,} dofs: "
+                         + ", ".join(f"{i:.1f}" for _, i in its)
+                         + f" (largest / smallest = {spread:.2f}; flat within 30% "
+                         + ("holds" if spread <= 1.3 else "does not hold") + ").")
+        if auto_rows:
+            n, r = auto_rows[-1]
+            lines.append(f"- Q{degree}: at {n:,} dofs the default run peaks at "
+                         f"{r['peak_rss_mb']:.0f} MB, {r['peak_rss_mb'] * 2**20 / n:.0f} bytes per dof.")
+    lines.append("")
     lines += ["## Same answer", "",
               "Tip displacement u_z at (1, 0.1, 0.1) after 3 steps; the "
               "difference is relative to FEniCSx cg+gamg.", "",
