@@ -77,6 +77,45 @@ namespace vbe
                                     disc.dof_handler.end());
     }
 
+    // F = I + grad u at the quadrature points of the cell; returns min J.
+    template <int dim>
+    double
+    deformation_gradients(const Discretization<dim>           &disc,
+                          const dealii::FEValues<dim>         &fe_values,
+                          const dealii::Vector<double>        &local_u,
+                          std::vector<dealii::Tensor<2, dim>> &F)
+    {
+      double min_J = std::numeric_limits<double>::max();
+      for (unsigned int q = 0; q < F.size(); ++q)
+        {
+          F[q] = dealii::unit_symmetric_tensor<dim>();
+          for (unsigned int i = 0; i < local_u.size(); ++i)
+            F[q][disc.dof_component[i]] +=
+              local_u(i) * fe_values.shape_grad(i, q);
+          min_J = std::min(min_J, dealii::determinant(F[q]));
+        }
+      return min_J;
+    }
+
+    // What the terms see of a cell, pointing into the thread's scratch.
+    template <int dim, typename Iterator>
+    CellData<dim>
+    cell_data(const Discretization<dim> &disc,
+              const Iterator            &cell,
+              EvaluationScratch<dim>    &scratch,
+              const HessianProjection    projection)
+    {
+      CellData<dim> data;
+      data.cell          = cell;
+      data.fe_values     = &scratch.fe_values;
+      data.dof_component = &disc.dof_component;
+      data.local_u       = &scratch.local_u;
+      data.F             = &scratch.F;
+      data.projection    = projection;
+      data.scratch       = &scratch.term_scratch;
+      return data;
+    }
+
     // What one cell hands to the serial copier.
     struct EvaluationCopy
     {
@@ -108,7 +147,6 @@ namespace vbe
       *hessian = 0.0;
 
     const unsigned int n_dofs  = disc.fe.n_dofs_per_cell();
-    const unsigned int n_q     = disc.quadrature.size();
     const unsigned int n_terms = energy_terms.size();
 
     PotentialValue result;
@@ -123,28 +161,11 @@ namespace vbe
       copy.skipped = infeasible.load(std::memory_order_relaxed);
       if (copy.skipped)
         return;
-      auto &fe_values = scratch.fe_values;
-      fe_values.reinit(cell);
+      scratch.fe_values.reinit(cell);
       cell->get_dof_values(ghosted_u, scratch.local_u);
-      copy.min_J = std::numeric_limits<double>::max();
-      for (unsigned int q = 0; q < n_q; ++q)
-        {
-          auto &F = scratch.F[q];
-          F       = dealii::unit_symmetric_tensor<dim>();
-          for (unsigned int i = 0; i < n_dofs; ++i)
-            F[disc.dof_component[i]] +=
-              scratch.local_u(i) * fe_values.shape_grad(i, q);
-          copy.min_J = std::min(copy.min_J, dealii::determinant(F));
-        }
-
-      CellData<dim> data;
-      data.cell          = cell;
-      data.fe_values     = &fe_values;
-      data.dof_component = &disc.dof_component;
-      data.local_u       = &scratch.local_u;
-      data.F             = &scratch.F;
-      data.projection    = projection;
-      data.scratch       = &scratch.term_scratch;
+      copy.min_J = deformation_gradients(disc, scratch.fe_values,
+                                         scratch.local_u, scratch.F);
+      const CellData<dim> data = cell_data(disc, cell, scratch, projection);
 
       CellContribution &local = copy.local;
       local.value     = 0.0;
@@ -245,29 +266,20 @@ namespace vbe
     const auto worker = [&](const auto &cell, StepScratch &scratch,
                             double &cell_step) {
       auto &fe_values = scratch.base.fe_values;
-      auto &local_u   = scratch.base.local_u;
-      auto &F         = scratch.base.F;
       fe_values.reinit(cell);
-      cell->get_dof_values(ghosted_u, local_u);
+      cell->get_dof_values(ghosted_u, scratch.base.local_u);
       cell->get_dof_values(ghosted_dx, scratch.local_dx);
+      deformation_gradients(disc, fe_values, scratch.base.local_u,
+                            scratch.base.F);
       for (unsigned int q = 0; q < n_q; ++q)
         {
-          F[q]          = dealii::unit_symmetric_tensor<dim>();
           scratch.dF[q] = 0;
           for (unsigned int i = 0; i < n_dofs; ++i)
-            {
-              const auto &grad = fe_values.shape_grad(i, q);
-              F[q][disc.dof_component[i]] += local_u(i) * grad;
-              scratch.dF[q][disc.dof_component[i]] += scratch.local_dx(i) * grad;
-            }
+            scratch.dF[q][disc.dof_component[i]] +=
+              scratch.local_dx(i) * fe_values.shape_grad(i, q);
         }
-      CellData<dim> data;
-      data.cell          = cell;
-      data.fe_values     = &fe_values;
-      data.dof_component = &disc.dof_component;
-      data.local_u       = &local_u;
-      data.F             = &F;
-      data.scratch       = &scratch.base.term_scratch;
+      const CellData<dim> data =
+        cell_data(disc, cell, scratch.base, HessianProjection::none);
       cell_step          = std::numeric_limits<double>::infinity();
       for (const auto &term : energy_terms)
         cell_step =
