@@ -7,29 +7,40 @@
 
 namespace vbe
 {
+  namespace
+  {
+    // The smallest a > 0 with det(I + a B) = 0: -1/lambda over the real
+    // negative eigenvalues lambda of B = F^{-1} dF.
+    template <int dim>
+    double
+    step_from_relative_increment(const dealii::Tensor<2, dim> &B)
+    {
+      Eigen::Matrix<double, dim, dim> matrix;
+      for (unsigned int i = 0; i < dim; ++i)
+        for (unsigned int j = 0; j < dim; ++j)
+          matrix(i, j) = B[i][j];
+      const Eigen::EigenSolver<Eigen::Matrix<double, dim, dim>> solver(matrix,
+                                                                       false);
+      double       step  = std::numeric_limits<double>::infinity();
+      const double scale = std::max(matrix.norm(), 1e-300);
+      for (unsigned int i = 0; i < dim; ++i)
+        {
+          const auto lambda = solver.eigenvalues()(i);
+          // A complex pair has no real root; a tiny imaginary part is
+          // round-off of a real double eigenvalue.
+          if (std::abs(lambda.imag()) <= 1e-12 * scale && lambda.real() < 0)
+            step = std::min(step, -1.0 / lambda.real());
+        }
+      return step;
+    }
+  } // namespace
+
   template <int dim>
   double
   step_to_zero_jacobian(const dealii::Tensor<2, dim> &F,
                         const dealii::Tensor<2, dim> &dF)
   {
-    const dealii::Tensor<2, dim>        B = dealii::invert(F) * dF;
-    Eigen::Matrix<double, dim, dim>     matrix;
-    for (unsigned int i = 0; i < dim; ++i)
-      for (unsigned int j = 0; j < dim; ++j)
-        matrix(i, j) = B[i][j];
-    const Eigen::EigenSolver<Eigen::Matrix<double, dim, dim>> solver(matrix,
-                                                                     false);
-    double step = std::numeric_limits<double>::infinity();
-    const double scale = std::max(matrix.norm(), 1e-300);
-    for (unsigned int i = 0; i < dim; ++i)
-      {
-        const auto lambda = solver.eigenvalues()(i);
-        // A complex pair has no real root; a tiny imaginary part is
-        // round-off of a real double eigenvalue.
-        if (std::abs(lambda.imag()) <= 1e-12 * scale && lambda.real() < 0)
-          step = std::min(step, -1.0 / lambda.real());
-      }
-    return step;
+    return step_from_relative_increment<dim>(dealii::invert(F) * dF);
   }
 
   template <int dim>
@@ -50,7 +61,7 @@ namespace vbe
                std::abs(dealii::determinant(B)) * limit * limit * limit;
     if (bound > 0)
       return std::numeric_limits<double>::infinity();
-    const double step = step_to_zero_jacobian(F, dF);
+    const double step = step_from_relative_increment<dim>(B);
     return step < limit ? step : std::numeric_limits<double>::infinity();
   }
 

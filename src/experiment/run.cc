@@ -272,8 +272,7 @@ namespace vbe
         size.n_dofs    = sim.disc.dof_handler.n_dofs();
         size.n_ranks   = dealii::Utilities::MPI::n_mpi_processes(comm);
         linear = resolve_linear_solver(scene.linear, size);
-        auto modes = linear.preconditioner == "amg" && linear.solver != "klu" &&
-                         linear.solver != "mumps" ?
+        auto modes = linear.preconditioner == "amg" ?
                        sim.disc.rigid_body_modes() :
                        std::vector<VectorType>();
         if (scene.nonlinear.backend == "kinsol")

@@ -28,14 +28,12 @@ namespace vbe
   dealii::types::global_dof_index
   auto_direct_dof_limit(const LinearProblemSize &size)
   {
-    // Measured crossovers (bench/performance, doc/performance.md): above
-    // these, CG with a reused AMG hierarchy beats MUMPS per Newton
-    // iteration. In 2D the fill of a direct factorization grows slowly.
     // CG with a reused AMG hierarchy and Eisenstat-Walker forcing was
     // faster per step than MUMPS at every size measured (from 300 dofs in
     // 3D, 2.7k in 2D, Q1 and Q2; doc/performance.md). Below 1000 dofs
     // both take milliseconds and the factorization also handles an
-    // indefinite Hessian without the fallback chain.
+    // indefinite Hessian without the fallback chain. The size is the
+    // place for a dimension- or degree-dependent limit once one is measured.
     (void)size;
     return 1000;
   }
@@ -141,7 +139,6 @@ namespace vbe
   {
     LinearSolveReport  report;
     const std::string &p = parameters.preconditioner;
-    ++n_builds;
     preconditioner_lagged = false;
     rebuild_requested     = false;
     reference_iterations_per_decade = 0;

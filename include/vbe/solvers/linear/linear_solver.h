@@ -88,13 +88,6 @@ namespace vbe
     bool
     is_direct() const;
 
-    /** AMG hierarchies built so far (for statistics and tests). */
-    unsigned int
-    n_preconditioner_builds() const
-    {
-      return n_builds;
-    }
-
   private:
     /** Builds the preconditioner of the iterative solvers for @p matrix. */
     LinearSolveReport
@@ -108,7 +101,6 @@ namespace vbe
     std::vector<VectorType>               rigid_body_modes;
     const MatrixType                     *matrix = nullptr;
     unsigned int                          n_setups = 0;
-    unsigned int                          n_builds = 0;
     // Adaptive AMG reuse: CG iterations per decade of residual reduction
     // of the first solve after the last rebuild, whether the current
     // hierarchy is from an older matrix, and whether the next setup must
