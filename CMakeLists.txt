@@ -29,7 +29,11 @@ file(GLOB_RECURSE VBE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cc)
 list(FILTER VBE_SOURCES EXCLUDE REGEX ".*/src/app/.*")
 add_library(vbe_core STATIC ${VBE_SOURCES})
 target_include_directories(vbe_core PUBLIC ${CMAKE_SOURCE_DIR}/include)
-target_link_libraries(vbe_core Eigen3::Eigen)
+# MUMPS is called directly in symmetric mode (src/solvers/linear/mumps_solver.cc).
+find_path(MUMPS_INCLUDE_DIR dmumps_c.h REQUIRED)
+find_library(DMUMPS_LIBRARY dmumps REQUIRED)
+target_include_directories(vbe_core SYSTEM PUBLIC ${MUMPS_INCLUDE_DIR})
+target_link_libraries(vbe_core Eigen3::Eigen ${DMUMPS_LIBRARY})
 # vbe compare calls scripts/plot_comparison.py from the source tree.
 # (only that file, so that ccache hits for the rest across checkouts)
 set_source_files_properties(${CMAKE_SOURCE_DIR}/src/experiment/compare.cc

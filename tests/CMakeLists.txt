@@ -31,6 +31,16 @@ set(VBE_TEST_ENVIRONMENT
   OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
   PYTHONDONTWRITEBYTECODE=1)
 
+# The MUMPS interface with its rows split over two ranks.
+if(VBE_MPIEXEC)
+  add_test(NAME unit_mumps_solver_np2
+    COMMAND ${VBE_MPIEXEC} -np 2 $<TARGET_FILE:vbe_unit_tests>
+            --gtest_filter=MumpsSolver.*)
+  set_tests_properties(unit_mumps_solver_np2 PROPERTIES
+    LABELS unit PROCESSORS 2 TIMEOUT 60
+    ENVIRONMENT "${VBE_TEST_ENVIRONMENT}")
+endif()
+
 # vbe_python_test(NAME name SCRIPT checker.py LABELS ... [TIMEOUT s]
 #                 [PROCESSORS n] ARGS ...): the checker in the calling
 # folder, with --vbe and --work-dir given.

@@ -18,11 +18,6 @@ namespace vbe
 
   namespace
   {
-    std::string
-    amesos_name(const std::string &solver)
-    {
-      return solver == "klu" ? "Amesos_Klu" : "Amesos_Mumps";
-    }
   } // namespace
 
   dealii::types::global_dof_index
@@ -59,9 +54,11 @@ namespace vbe
   }
 
   LinearSolver::LinearSolver(const LinearSolverParameters &parameters_,
-                             std::vector<VectorType>       modes)
+                             std::vector<VectorType>       modes,
+                             const SymmetricMatrixKind     kind)
     : parameters(parameters_)
     , rigid_body_modes(std::move(modes))
+    , matrix_kind(kind)
   {}
 
   LinearSolver::~LinearSolver() = default;
@@ -78,6 +75,17 @@ namespace vbe
     LinearSolveReport report;
     const bool        same_matrix = matrix == &new_matrix;
     matrix                        = &new_matrix;
+    if (parameters.solver == "mumps")
+      {
+        if (!mumps)
+          mumps = std::make_unique<MumpsSolver>(matrix_kind);
+        const MumpsFactorizationReport factorization =
+          mumps->factorize(new_matrix);
+        report.success         = factorization.success;
+        report.message         = factorization.message;
+        report.negative_pivots = factorization.negative_pivots;
+        return report;
+      }
     if (is_direct())
       {
         if (!same_matrix || !direct)
@@ -89,8 +97,7 @@ namespace vbe
             problem->SetOperator(
               const_cast<Epetra_CrsMatrix *>(&new_matrix.trilinos_matrix()));
             Amesos factory;
-            direct.reset(
-              factory.Create(amesos_name(parameters.solver), *problem));
+            direct.reset(factory.Create("Amesos_Klu", *problem));
             if (!direct)
               {
                 report.message = "Amesos solver " + parameters.solver +
@@ -216,6 +223,12 @@ namespace vbe
                       const double      relative_tolerance)
   {
     LinearSolveReport report;
+    if (mumps)
+      {
+        report.success    = mumps->solve(x, b, report.message);
+        report.iterations = 1;
+        return report;
+      }
     if (is_direct())
       {
         problem->SetLHS(&x.trilinos_vector());

@@ -35,7 +35,10 @@ namespace vbe
     dealii::TimerOutput             *timer_)
     : parameters(parameters_)
     , convergence(convergence_)
-    , linear_solver(linear_parameters, std::move(rigid_body_modes))
+    , linear_solver(linear_parameters,
+                    std::move(rigid_body_modes),
+                    matrix_kind_of(
+                      hessian_projection_from_name(parameters_.hessian_projection)))
     , timer(timer_)
   {}
 

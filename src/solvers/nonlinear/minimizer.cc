@@ -35,6 +35,14 @@ namespace vbe
     return HessianProjection::none;
   }
 
+  SymmetricMatrixKind
+  matrix_kind_of(const HessianProjection projection)
+  {
+    return projection == HessianProjection::none ?
+             SymmetricMatrixKind::indefinite :
+             SymmetricMatrixKind::positive_definite;
+  }
+
   std::optional<dealii::TimerOutput::Scope>
   time_section(dealii::TimerOutput *timer, const std::string &name)
   {

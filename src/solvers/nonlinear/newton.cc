@@ -17,7 +17,10 @@ namespace vbe
     : parameters(parameters_)
     , linear_parameters(linear_parameters_)
     , convergence(convergence_)
-    , linear_solver(linear_parameters_, std::move(rigid_body_modes))
+    , linear_solver(linear_parameters_,
+                    std::move(rigid_body_modes),
+                    matrix_kind_of(
+                      hessian_projection_from_name(parameters_.hessian_projection)))
     , mass_matrix(mass_matrix_)
     , timer(timer_)
     , projection(hessian_projection_from_name(parameters_.hessian_projection))

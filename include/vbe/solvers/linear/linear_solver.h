@@ -2,6 +2,7 @@
 
 #include <vbe/fem/discretization.h>
 #include <vbe/solvers/linear/linear_solver_parameters.h>
+#include <vbe/solvers/linear/mumps_solver.h>
 
 #include <deal.II/lac/trilinos_precondition.h>
 
@@ -21,6 +22,7 @@ namespace vbe
     bool         success    = false;
     unsigned int iterations = 0; // 1 for a direct solve
     std::string  message;
+    int          negative_pivots = -1; // MUMPS' inertia of H; -1: unknown
   };
 
   /** What 'Solver = auto' decides from. */
@@ -52,9 +54,10 @@ namespace vbe
   /**
    * @brief The Trilinos solver of the Newton systems H dx = -g.
    *
-   * Direct (Amesos KLU, MUMPS): the symbolic factorization is kept for as
-   * long as the matrix object (and so its sparsity) stays the same, and the
-   * matrix is refactored numerically at every setup(). Iterative (AztecOO
+   * Direct (Amesos KLU; MUMPS called directly in symmetric mode, see
+   * MumpsSolver): the symbolic factorization is kept for as long as the
+   * matrix object (and so its sparsity) stays the same, and the matrix is
+   * refactored numerically at every setup(). Iterative (AztecOO
    * CG, GMRES) with ML AMG (near-null space: rigid-body modes), ILU, IC,
    * SSOR or Jacobi. The AMG hierarchy is reused (lagged) across setups
    * with the same matrix object: adaptively (rebuilt when the CG iterations
@@ -68,9 +71,12 @@ namespace vbe
     /**
      * @p rigid_body_modes: dim (dim+1)/2 owned vectors spanning the kernel
      * of the unconstrained elastic operator, for AMG; may be empty.
+     * @p kind: what the caller knows of its matrices (positive definite
+     * when the Hessian is projected), for MUMPS' symmetric factorization.
      */
-    LinearSolver(const LinearSolverParameters  &parameters,
-                 std::vector<VectorType>        rigid_body_modes = {});
+    LinearSolver(const LinearSolverParameters &parameters,
+                 std::vector<VectorType>       rigid_body_modes = {},
+                 SymmetricMatrixKind kind = SymmetricMatrixKind::indefinite);
     ~LinearSolver();
 
     /** Prepares to solve with @p matrix (factorizes it / sets up AMG). */
@@ -110,6 +116,8 @@ namespace vbe
     bool                                  rebuild_requested     = false;
     std::unique_ptr<Epetra_LinearProblem> problem;
     std::unique_ptr<Amesos_BaseSolver>    direct;
+    SymmetricMatrixKind                   matrix_kind;
+    std::unique_ptr<MumpsSolver>          mumps;
     std::unique_ptr<dealii::TrilinosWrappers::PreconditionBase> preconditioner;
     std::unique_ptr<Epetra_MultiVector>   null_space;
   };

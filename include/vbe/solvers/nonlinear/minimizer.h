@@ -2,6 +2,7 @@
 
 #include <vbe/energy/incremental_potential.h>
 #include <vbe/solvers/linear/linear_solver_parameters.h>
+#include <vbe/solvers/linear/mumps_solver.h>
 #include <vbe/solvers/nonlinear/nonlinear_solver_parameters.h>
 
 #include <deal.II/base/timer.h>
@@ -72,6 +73,14 @@ namespace vbe
   /** The scene's 'Hessian projection' name as the enum. */
   HessianProjection
   hessian_projection_from_name(const std::string &name);
+
+  /**
+   * What @p projection guarantees of the Newton matrices: positive
+   * definite when projected (the mass term only adds to that), symmetric
+   * indefinite otherwise.
+   */
+  SymmetricMatrixKind
+  matrix_kind_of(HessianProjection projection);
 
   /** A TimerOutput section if @p timer is set, nothing otherwise. */
   std::optional<dealii::TimerOutput::Scope>
