@@ -11,6 +11,14 @@ namespace vbe
     , lumped(lumped_)
   {
     discretization.reinit_ghosted_vector(chi);
+    const auto &fe = discretization.fe;
+    dofs_of_component.assign(dim,
+                             std::vector<unsigned int>(fe.base_element(0).n_dofs_per_cell()));
+    for (unsigned int i = 0; i < fe.n_dofs_per_cell(); ++i)
+      {
+        const auto [component, shape] = fe.system_to_component_index(i);
+        dofs_of_component[component][shape] = i;
+      }
   }
 
   template <int dim>
@@ -73,15 +81,33 @@ namespace vbe
         if (level == EvaluationLevel::value)
           continue;
         for (unsigned int i = 0; i < n_dofs; ++i)
-          {
-            const double Ni = fe_values.shape_value(i, q) * weight;
-            out.gradient(i) += Ni * d[component[i]];
-            if (level == EvaluationLevel::hessian)
-              for (unsigned int j = 0; j < n_dofs; ++j)
-                if (component[j] == component[i])
-                  out.hessian(i, j) += Ni * fe_values.shape_value(j, q);
-          }
+          out.gradient(i) +=
+            fe_values.shape_value(i, q) * weight * d[component[i]];
       }
+    if (level != EvaluationLevel::hessian)
+      return;
+    // M is block diagonal over components with the same scalar block
+    // m_ab = int rho N_a N_b in each: form m_ab once (symmetric, a sum over
+    // the quadrature points that are contiguous in FEValues), add it dim
+    // times.
+    const auto        &scalar_dofs = dofs_of_component[0];
+    const unsigned int n_shapes    = scalar_dofs.size();
+    const unsigned int n_q         = fe_values.n_quadrature_points;
+    for (unsigned int a = 0; a < n_shapes; ++a)
+      for (unsigned int b = a; b < n_shapes; ++b)
+        {
+          double m = 0.0;
+          for (unsigned int q = 0; q < n_q; ++q)
+            m += fe_values.shape_value(scalar_dofs[a], q) *
+                 fe_values.shape_value(scalar_dofs[b], q) * fe_values.JxW(q);
+          m *= factor;
+          for (const auto &dofs : dofs_of_component)
+            {
+              out.hessian(dofs[a], dofs[b]) += m;
+              if (b != a)
+                out.hessian(dofs[b], dofs[a]) += m;
+            }
+        }
   }
 
   template class InertiaTerm<2>;

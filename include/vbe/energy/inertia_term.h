@@ -42,5 +42,8 @@ namespace vbe
     bool                                         lumped;
     double                                       inverse_dt_squared = 1.0;
     VectorType                                   chi; // ghosted
+    // dofs_of_component[c][a]: the cell dof of component c whose shape
+    // function is the scalar one a (FESystem of dim equal scalar elements).
+    std::vector<std::vector<unsigned int>>       dofs_of_component;
   };
 } // namespace vbe
