@@ -116,14 +116,20 @@ def main():
             lines.append(f"- Q{degree}: the default (CG + AMG above 1000 dofs) is faster "
                          f"than MUMPS at {len(faster)} of {len([n for n, _ in auto_rows if n in mumps_rows])} "
                          f"sizes where both ran, from {min(faster):,} dofs.")
-        its = [(n, r["linear"] / max(r["newton"], 1)) for n, r in auto_rows if n >= 9000]
-        if len(its) >= 2:
-            spread = max(i for _, i in its) / min(i for _, i in its)
-            lines.append(f"- Q{degree}: CG iterations per Newton iteration from "
-                         f"{its[0][0]:,} to {its[-1][0]:,} dofs: "
-                         + ", ".join(f"{i:.1f}" for _, i in its)
-                         + f" (largest / smallest = {spread:.2f}; flat within 30% "
-                         + ("holds" if spread <= 1.3 else "does not hold") + ").")
+        quality_rows = sorted((r["dofs"], r) for r in ok if r["label"].startswith("vbe cg+amg, fixed")
+                              and r["degree"] == degree)
+        for what, rows in (("with the defaults (Eisenstat-Walker tolerances, "
+                            "reused hierarchy)", auto_rows),
+                           ("at a fixed 1e-8 with a fresh hierarchy (the AMG "
+                            "quality alone)", quality_rows)):
+            its = [(n, r["linear"] / max(r["newton"], 1)) for n, r in rows if n >= 9000]
+            if len(its) >= 2:
+                spread = max(i for _, i in its) / min(i for _, i in its)
+                lines.append(f"- Q{degree}: CG iterations per Newton iteration {what} from "
+                             f"{its[0][0]:,} to {its[-1][0]:,} dofs: "
+                             + ", ".join(f"{i:.1f}" for _, i in its)
+                             + f" (largest / smallest = {spread:.2f}; flat within 30% "
+                             + ("holds" if spread <= 1.3 else "does not hold") + ").")
         if auto_rows:
             n, r = auto_rows[-1]
             lines.append(f"- Q{degree}: at {n:,} dofs the default run peaks at "

@@ -35,6 +35,13 @@ VBE_VARIANTS = [
     ("vbe mumps", ["Linear solver/Solver=mumps"]),
     ("vbe klu", ["Linear solver/Solver=klu"]),
 ]
+# The quality of the AMG hierarchy alone, from 10k dofs: every solve to the
+# fixed 1e-8 with a hierarchy built for its own matrix, so that the CG
+# iteration counts measure the preconditioner, not the inexact-Newton
+# tolerance or the reuse rule.
+AMG_QUALITY = ("vbe cg+amg, fixed 1e-8, fresh AMG",
+               ["Linear solver/Solver=cg", "Linear solver/Forcing term=fixed",
+                "Linear solver/AMG reuse=interval"])
 PEER_VARIANTS = [("FEniCSx cg+gamg", "gamg"), ("FEniCSx mumps", "mumps")]
 
 
@@ -161,6 +168,8 @@ def main():
                 # cores through its threads).
                 plan.append(("vbe", "vbe default, 1 thread",
                              ["Discretization/Assembly threads=1"], k, degree, n, 1))
+        if n > 5000:
+            plan.append(("vbe", AMG_QUALITY[0], AMG_QUALITY[1], k, degree, n, 1))
         if args.no_peer:
             continue
         for label, solver in PEER_VARIANTS:
