@@ -27,6 +27,16 @@ namespace vbe
   }
 
   template <int dim>
+  bool
+  ElasticTerm<dim>::restricts_steps() const
+  {
+    for (const auto &[id, model] : materials)
+      if (!model->defined_for_inverted())
+        return true;
+    return false;
+  }
+
+  template <int dim>
   double
   ElasticTerm<dim>::max_feasible_step(
     const CellData<dim>                       &cell,

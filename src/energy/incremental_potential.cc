@@ -5,8 +5,8 @@
 #include <deal.II/base/work_stream.h>
 #include <deal.II/grid/filtered_iterator.h>
 
+#include <algorithm>
 #include <atomic>
-
 #include <limits>
 
 namespace vbe
@@ -252,6 +252,10 @@ namespace vbe
                                                const VectorType &dx,
                                                const double      limit) const
   {
+    // The same terms on every rank: all return here, or none.
+    if (std::none_of(energy_terms.begin(), energy_terms.end(),
+                     [](const auto &term) { return term->restricts_steps(); }))
+      return std::numeric_limits<double>::infinity();
     ghosted_u  = u;
     ghosted_dx = dx;
     const unsigned int n_dofs = disc.fe.n_dofs_per_cell();

@@ -266,3 +266,33 @@ namespace
     EXPECT_LT(e.min_J, 0.0);
   }
 } // namespace
+
+namespace
+{
+  // The step that reaches J = 0 along u = t (-2 x, 0): F = diag(1 - 2t, 1),
+  // so J = 0 at t = 1/2. Neo-Hookean is undefined there and must report
+  // that step; fixed corotated is defined for every F, so no term restricts
+  // the step and the potential skips the pass (infinity).
+  TEST(IncrementalPotential, FeasibleStepOnlyForModelsThatNeedJPositive)
+  {
+    Scene scene = small_scene<2>(1, false);
+    scene.boundary.clamped_ids.clear();
+    Discretization<2> disc(scene, MPI_COMM_WORLD);
+    VectorType        u, dx;
+    disc.reinit_vector(u);
+    disc.reinit_vector(dx);
+    disc.interpolate("-2*x; 0", dx);
+    for (const std::string model : {"neo_hookean", "fixed_corotated"})
+      {
+        std::map<dealii::types::material_id, std::shared_ptr<const Material<2>>>
+          models{{0, create_material<2>(model, scene.materials[0].constants)}};
+        IncrementalPotential<2> potential(disc);
+        potential.add_term(std::make_shared<ElasticTerm<2>>(models));
+        const double step = potential.max_feasible_step(u, dx, 1.0);
+        if (model == "neo_hookean")
+          EXPECT_NEAR(step, 0.5, 1e-12);
+        else
+          EXPECT_TRUE(std::isinf(step)) << step;
+      }
+  }
+} // namespace

@@ -33,6 +33,10 @@ namespace vbe
                           EvaluationLevel      level,
                           CellContribution    &out) const override;
 
+    /** True if a material of the body is undefined at J <= 0. */
+    bool
+    restricts_steps() const override;
+
     /** Keeps J > 0 at every quadrature point for models undefined at J <= 0. */
     double
     max_feasible_step(const CellData<dim>                       &cell,

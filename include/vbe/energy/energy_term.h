@@ -88,6 +88,16 @@ namespace vbe
                           CellContribution    &out) const = 0;
 
     /**
+     * Whether max_feasible_step() can return less than infinity: when no
+     * term can, the potential skips the pass over the cells.
+     */
+    virtual bool
+    restricts_steps() const
+    {
+      return false;
+    }
+
+    /**
      * The largest a in (0, infinity] such that u + s dx stays in the
      * term's domain for all s < a, given dF = grad dx at the quadrature
      * points, where that a is below @p limit; infinity otherwise (so a

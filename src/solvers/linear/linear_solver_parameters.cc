@@ -16,8 +16,9 @@ namespace vbe
                         "limit' dofs, 'cg' with 'amg' above; see "
                         "doc/performance.md), 'klu' "
                         "(Amesos KLU, sparse direct; gathers the matrix on "
-                        "one rank), 'mumps' (Amesos MUMPS, parallel sparse "
-                        "direct), 'cg' (AztecOO conjugate gradients: needs a "
+                        "one rank), 'mumps' (MUMPS, parallel sparse direct, "
+                        "symmetric LDL^T; positive definite mode when the "
+                        "Hessian is projected), 'cg' (AztecOO conjugate gradients: needs a "
                         "positive definite Hessian, so use it with a Hessian "
                         "projection or rely on the fallback chain), 'gmres' "
                         "(AztecOO GMRES(100)).");
