@@ -5,6 +5,9 @@
 #include <deal.II/base/work_stream.h>
 #include <deal.II/grid/filtered_iterator.h>
 
+#include <Epetra_CrsMatrix.h>
+#include <Epetra_FEVector.h>
+
 #include <algorithm>
 #include <atomic>
 #include <limits>
@@ -124,6 +127,7 @@ namespace vbe
       std::vector<dealii::types::global_dof_index> dof_indices;
       double                                       min_J   = 0.0;
       bool                                         skipped = true;
+      unsigned int                                 cell_index = 0;
     };
   } // namespace
 
@@ -171,6 +175,7 @@ namespace vbe
       local.value     = 0.0;
       local.magnitude = 0.0;
       local.feasible  = true;
+      copy.cell_index = cell->active_cell_index();
       if (need_gradient)
         {
           local.gradient.reinit(n_dofs);
@@ -192,6 +197,17 @@ namespace vbe
         }
     };
 
+    double           *gradient_values = nullptr;
+    Epetra_CrsMatrix *hessian_storage = nullptr;
+    if (need_gradient)
+      {
+        local_indices.update(disc, need_hessian ? hessian : nullptr, *gradient);
+        gradient_values = gradient->trilinos_vector()[0];
+      }
+    if (need_hessian)
+      // deal.II hands out only a const view; the values are ours to add to.
+      hessian_storage = const_cast<Epetra_CrsMatrix *>(&hessian->trilinos_matrix());
+
     // Serial, in cell order: a rerun with the same threads gives the same
     // bits, another thread count the same numbers to round-off.
     const auto copier = [&](const EvaluationCopy &copy) {
@@ -207,6 +223,22 @@ namespace vbe
       result.magnitude += copy.local.magnitude;
       for (unsigned int t = 0; t < n_terms; ++t)
         result.term_values[t] += copy.term_values[t];
+      if (need_gradient)
+        if (const int *rows = local_indices.rows(copy.cell_index))
+          {
+            // No constraint and no other rank: straight into the storage.
+            for (unsigned int i = 0; i < n_dofs; ++i)
+              gradient_values[rows[i]] += copy.local.gradient(i);
+            if (need_hessian)
+              {
+                const int *columns = local_indices.columns(copy.cell_index);
+                for (unsigned int i = 0; i < n_dofs; ++i)
+                  hessian_storage->SumIntoMyValues(rows[i], n_dofs,
+                                                   &copy.local.hessian(i, 0),
+                                                   columns);
+              }
+            return;
+          }
       if (need_hessian)
         disc.homogeneous_constraints.distribute_local_to_global(
           copy.local.hessian, copy.local.gradient, copy.dof_indices, *hessian,

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <vbe/energy/energy_term.h>
+#include <vbe/energy/local_assembly_indices.h>
 #include <vbe/fem/discretization.h>
 
 #include <limits>
@@ -81,5 +82,6 @@ namespace vbe
     std::vector<std::shared_ptr<const EnergyTerm<dim>>>  energy_terms;
     mutable VectorType                                   ghosted_u;
     mutable VectorType                                   ghosted_dx;
+    mutable LocalAssemblyIndices<dim>                    local_indices;
   };
 } // namespace vbe
