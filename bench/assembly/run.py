@@ -58,6 +58,8 @@ def main():
     lowest = min(ratios)
     q1_hessian = {t: b["real_time"] for d, k, t, b in rows if d == 1 and k == 2}
     hessian_speedup = q1_hessian.get(1, 1.0) / q1_hessian.get(2, 1.0)
+    q1_value = {t: b["real_time"] for d, k, t, b in rows if d == 1 and k == 0}
+    value_speedup = q1_value.get(1, 1.0) / q1_value.get(2, 1.0)
     lines += ["", "## Reading", "",
               f"The passes take at least {lowest:.0f} times the time that the "
               "bytes they must move would take at the streaming bandwidth "
@@ -65,10 +67,12 @@ def main():
               + ("compute-bound: the work per quadrature point (F, psi, P, the "
                  "dim^2 x dim^2 tangent and the dofs_per_cell^2 / 2 products of "
                  "the symmetric cell matrix) decides their speed. Two threads "
-                 f"give {hessian_speedup:.2f}x on the Q1 Hessian pass but less on "
-                 "the light passes, where the serial copier into the Trilinos "
-                 "objects and the per-pass vector import and reductions weigh "
-                 "more. Less arithmetic per cell "
+                 f"give {hessian_speedup:.2f}x on the Q1 Hessian pass and "
+                 f"{value_speedup:.2f}x on the Q1 value pass; what does not run "
+                 "on threads is the copier, which adds each cell's rows into "
+                 "the Trilinos matrix in cell order (so that the sums do not "
+                 "depend on the thread count), and the per-pass vector import "
+                 "and reductions. Less arithmetic per cell "
                  "(reference gradients kept on affine cells, a vectorized or "
                  "sum-factorized kernel) would make them faster, not less "
                  "memory traffic." if lowest > 5 else
