@@ -3,7 +3,8 @@
 
 The default cantilever (its own 16 x 2 x 2 Q2 mesh, 5 steps of dt = 0.01 s,
 Newton, relative_gradient 1e-9) solved with Linear solver/Solver = klu,
-mumps, cg + amg (adaptive hierarchy reuse with Eisenstat-Walker forcing,
+mumps (also with the projected Hessian, MUMPS' positive definite mode),
+cg + amg (adaptive hierarchy reuse with Eisenstat-Walker forcing,
 the default, and a fresh hierarchy every iteration with fixed forcing),
 auto (cg + amg at this size), gmres + ilu and cg + jacobi (Relative
 tolerance 1e-8, the default). Not the coarse 8 x 1 x 1 mesh of the other tests: its 459 dofs
@@ -36,6 +37,9 @@ from solver_common import sc  # noqa: E402
 # fixed forcing), so reuse and forcing must give the same run; auto resolves
 # to cg + amg on these 2475 dofs.
 SOLVERS = (("klu", "klu", None, []), ("mumps", "mumps", None, []),
+           # Projected Hessian: MUMPS in its positive definite mode (SYM = 1).
+           ("mumps-spd", "mumps", None,
+            ["Nonlinear solver/Hessian projection=quadrature_point"]),
            ("cg-amg", "cg", "amg", []),
            ("cg-amg-rebuild", "cg", "amg",
             ["Linear solver/AMG reuse=interval",
