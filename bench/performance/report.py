@@ -88,7 +88,10 @@ def main():
         lines.append(f"| {n:,} | Q{d} | {fmt(v and v['seconds_per_step'])} | "
                      f"{fmt(f and f['seconds_per_step'])} | {fmt(ratio, 2)} | {fmt(speedup1, 2)} | "
                      f"{fmt(speedup, 2)} | {fmt(peer, 2)} |")
-    lines.append("")
+    lines += ["", "The np 1 columns are unpinned: one process runs at the speed of "
+              "whichever core it lands on, and this machine's two cores need not be "
+              "equally fast. [scaling.md](scaling.md) (`bench/performance/scaling.py`) "
+              "measures two ranks against one rank pinned to each core.", ""]
 
     lines += ["## Where vbe's time goes (seconds per Newton iteration, one rank)", "",
               "| run | dofs | Newton its | CG its / Newton it | assembly | linear setup (factorization / AMG) | linear solve | line search | output (whole run) | peak RSS MB | bytes / dof |",
