@@ -100,6 +100,28 @@ namespace vbe
       return min_J;
     }
 
+    // The cell's entries of a ghosted vector: straight from the storage
+    // where the cell's local indices are known, else by global lookups.
+    template <int dim, typename Iterator>
+    void
+    read_cell_values(const LocalAssemblyIndices<dim> &indices,
+                     const Iterator                  &cell,
+                     const VectorType                &ghosted,
+                     const bool                       layout_fits,
+                     dealii::Vector<double>          &local)
+    {
+      const int *entries =
+        layout_fits ? indices.ghosted(cell->active_cell_index()) : nullptr;
+      if (entries == nullptr)
+        {
+          cell->get_dof_values(ghosted, local);
+          return;
+        }
+      const double *values = ghosted.trilinos_vector()[0];
+      for (unsigned int i = 0; i < local.size(); ++i)
+        local(i) = values[entries[i]];
+    }
+
     // What the terms see of a cell, pointing into the thread's scratch.
     template <int dim, typename Iterator>
     CellData<dim>
@@ -145,6 +167,7 @@ namespace vbe
     Assert(!need_hessian || hessian != nullptr, dealii::ExcInternalError());
 
     ghosted_u = u;
+    local_indices.update_ghosted(disc, ghosted_u);
     if (need_gradient)
       *gradient = 0.0;
     if (need_hessian)
@@ -166,7 +189,7 @@ namespace vbe
       if (copy.skipped)
         return;
       scratch.fe_values.reinit(cell);
-      cell->get_dof_values(ghosted_u, scratch.local_u);
+      read_cell_values(local_indices, cell, ghosted_u, true, scratch.local_u);
       copy.min_J = deformation_gradients(disc, scratch.fe_values,
                                          scratch.local_u, scratch.F);
       const CellData<dim> data = cell_data(disc, cell, scratch, projection);
@@ -290,6 +313,8 @@ namespace vbe
       return std::numeric_limits<double>::infinity();
     ghosted_u  = u;
     ghosted_dx = dx;
+    local_indices.update_ghosted(disc, ghosted_u);
+    const bool dx_fits = local_indices.fits_ghosted(ghosted_dx);
     const unsigned int n_dofs = disc.fe.n_dofs_per_cell();
     const unsigned int n_q    = disc.quadrature.size();
 
@@ -303,8 +328,8 @@ namespace vbe
                             double &cell_step) {
       auto &fe_values = scratch.base.fe_values;
       fe_values.reinit(cell);
-      cell->get_dof_values(ghosted_u, scratch.base.local_u);
-      cell->get_dof_values(ghosted_dx, scratch.local_dx);
+      read_cell_values(local_indices, cell, ghosted_u, true, scratch.base.local_u);
+      read_cell_values(local_indices, cell, ghosted_dx, dx_fits, scratch.local_dx);
       deformation_gradients(disc, fe_values, scratch.base.local_u,
                             scratch.base.F);
       for (unsigned int q = 0; q < n_q; ++q)

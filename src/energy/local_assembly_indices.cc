@@ -91,6 +91,50 @@ namespace vbe
              nullptr;
   }
 
+  template <int dim>
+  void
+  LocalAssemblyIndices<dim>::update_ghosted(const Discretization<dim> &disc,
+                                            const VectorType &ghosted_vector)
+  {
+    if (fits_ghosted(ghosted_vector))
+      return;
+    const Epetra_BlockMap &map = ghosted_vector.trilinos_vector().Map();
+    const unsigned int     n   = disc.fe.n_dofs_per_cell();
+    ghosted_map = std::make_unique<Epetra_Map>(static_cast<const Epetra_Map &>(map));
+    ghosted_dofs_per_cell = n;
+    ghosted_index.assign(disc.dof_handler.get_triangulation().n_active_cells() * n, -1);
+    std::vector<dealii::types::global_dof_index> dofs(n);
+    for (const auto &cell : disc.dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          cell->get_dof_indices(dofs);
+          int *local = &ghosted_index[cell->active_cell_index() * n];
+          for (unsigned int i = 0; i < n; ++i)
+            {
+              local[i] = map.LID(static_cast<int>(dofs[i]));
+              // A ghosted vector holds every dof of an owned cell.
+              AssertThrow(local[i] >= 0, dealii::ExcInternalError());
+            }
+        }
+  }
+
+  template <int dim>
+  bool
+  LocalAssemblyIndices<dim>::fits_ghosted(const VectorType &vector) const
+  {
+    return same_map(ghosted_map, vector.trilinos_vector().Map());
+  }
+
+  template <int dim>
+  const int *
+  LocalAssemblyIndices<dim>::ghosted(const unsigned int active_cell_index) const
+  {
+    const std::size_t n = ghosted_dofs_per_cell;
+    return ghosted_map && (active_cell_index + 1) * n <= ghosted_index.size() ?
+             &ghosted_index[active_cell_index * n] :
+             nullptr;
+  }
+
   template class LocalAssemblyIndices<2>;
   template class LocalAssemblyIndices<3>;
 } // namespace vbe

@@ -39,11 +39,30 @@ namespace vbe
     const int *
     columns(const unsigned int active_cell_index) const;
 
+    /** Makes ghosted() fit the layout of @p ghosted_vector (no-op if it does). */
+    void
+    update_ghosted(const Discretization<dim> &disc, const VectorType &ghosted_vector);
+
+    /**
+     * The local entries of the dofs of @p cell in a ghosted vector of the
+     * layout of the last update_ghosted() (nullptr before one), so that a
+     * cell's values are read without a global-to-local lookup per dof.
+     */
+    const int *
+    ghosted(const unsigned int active_cell_index) const;
+
+    /** Whether @p vector has the layout ghosted() is for. */
+    bool
+    fits_ghosted(const VectorType &vector) const;
+
   private:
     unsigned int                dofs_per_cell = 0;
     std::unique_ptr<Epetra_Map> row_map, column_map; // what they were built for
     bool                        with_columns = false;
     std::vector<int>            row_index, column_index;
     std::vector<bool>           direct;
+    std::unique_ptr<Epetra_Map> ghosted_map;
+    std::vector<int>            ghosted_index;
+    unsigned int                ghosted_dofs_per_cell = 0;
   };
 } // namespace vbe
