@@ -256,9 +256,13 @@ namespace vbe
               {
                 const int *columns = local_indices.columns(copy.cell_index);
                 for (unsigned int i = 0; i < n_dofs; ++i)
-                  hessian_storage->SumIntoMyValues(rows[i], n_dofs,
-                                                   &copy.local.hessian(i, 0),
-                                                   columns);
+                  {
+                    // Nonzero: an entry outside the sparsity, which Epetra
+                    // would drop; a matrix of another pattern is a bug.
+                    const int error = hessian_storage->SumIntoMyValues(
+                      rows[i], n_dofs, &copy.local.hessian(i, 0), columns);
+                    AssertThrow(error == 0, dealii::ExcInternalError());
+                  }
               }
             return;
           }
