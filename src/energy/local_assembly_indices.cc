@@ -99,9 +99,9 @@ namespace vbe
     if (fits_ghosted(ghosted_vector))
       return;
     const Epetra_BlockMap &map = ghosted_vector.trilinos_vector().Map();
-    const unsigned int     n   = disc.fe.n_dofs_per_cell();
+    dofs_per_cell              = disc.fe.n_dofs_per_cell();
+    const unsigned int     n   = dofs_per_cell;
     ghosted_map = std::make_unique<Epetra_Map>(static_cast<const Epetra_Map &>(map));
-    ghosted_dofs_per_cell = n;
     ghosted_index.assign(disc.dof_handler.get_triangulation().n_active_cells() * n, -1);
     std::vector<dealii::types::global_dof_index> dofs(n);
     for (const auto &cell : disc.dof_handler.active_cell_iterators())
@@ -129,7 +129,7 @@ namespace vbe
   const int *
   LocalAssemblyIndices<dim>::ghosted(const unsigned int active_cell_index) const
   {
-    const std::size_t n = ghosted_dofs_per_cell;
+    const std::size_t n = dofs_per_cell;
     return ghosted_map && (active_cell_index + 1) * n <= ghosted_index.size() ?
              &ghosted_index[active_cell_index * n] :
              nullptr;

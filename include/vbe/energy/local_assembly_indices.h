@@ -17,7 +17,9 @@ namespace vbe
    * lookups for every entry. Other cells take deal.II's general path.
    *
    * Built for the maps of one matrix and rebuilt when a matrix with other
-   * maps comes (compared element by element, not by address).
+   * maps comes (compared element by element, not by address). It also
+   * holds where each cell's dofs sit in a ghosted vector, so that cell
+   * values are read without a global-to-local lookup per dof.
    */
   template <int dim>
   class LocalAssemblyIndices
@@ -63,6 +65,5 @@ namespace vbe
     std::vector<bool>           direct;
     std::unique_ptr<Epetra_Map> ghosted_map;
     std::vector<int>            ghosted_index;
-    unsigned int                ghosted_dofs_per_cell = 0;
   };
 } // namespace vbe

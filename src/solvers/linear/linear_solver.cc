@@ -16,10 +16,6 @@ namespace vbe
 {
   namespace TW = dealii::TrilinosWrappers;
 
-  namespace
-  {
-  } // namespace
-
   dealii::types::global_dof_index
   auto_direct_dof_limit(const LinearProblemSize &size)
   {
