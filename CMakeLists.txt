@@ -32,8 +32,12 @@ target_include_directories(vbe_core PUBLIC ${CMAKE_SOURCE_DIR}/include)
 # MUMPS is called directly in symmetric mode (src/solvers/linear/mumps_solver.cc).
 find_path(MUMPS_INCLUDE_DIR dmumps_c.h REQUIRED)
 find_library(DMUMPS_LIBRARY dmumps REQUIRED)
-target_include_directories(vbe_core SYSTEM PUBLIC ${MUMPS_INCLUDE_DIR})
-target_link_libraries(vbe_core Eigen3::Eigen ${DMUMPS_LIBRARY})
+# Debian's MUMPS has no METIS inside: vbe computes the ordering with it.
+find_path(METIS_INCLUDE_DIR metis.h REQUIRED)
+find_library(METIS_LIBRARY metis REQUIRED)
+target_include_directories(vbe_core SYSTEM PUBLIC ${MUMPS_INCLUDE_DIR}
+                                                  ${METIS_INCLUDE_DIR})
+target_link_libraries(vbe_core Eigen3::Eigen ${DMUMPS_LIBRARY} ${METIS_LIBRARY})
 # vbe compare calls scripts/plot_comparison.py from the source tree.
 # (only that file, so that ccache hits for the rest across checkouts)
 set_source_files_properties(${CMAKE_SOURCE_DIR}/src/experiment/compare.cc

@@ -272,15 +272,17 @@ namespace vbe
         size.n_dofs    = sim.disc.dof_handler.n_dofs();
         size.n_ranks   = dealii::Utilities::MPI::n_mpi_processes(comm);
         linear = resolve_linear_solver(scene.linear, size);
-        auto modes = linear.preconditioner == "amg" ?
-                       sim.disc.rigid_body_modes() :
-                       std::vector<VectorType>();
+        MultigridData multigrid;
+        if (linear.preconditioner == "amg" || linear.preconditioner == "pmg")
+          multigrid.rigid_body_modes = sim.disc.rigid_body_modes();
+        if (linear.preconditioner == "pmg" && size.degree >= 2)
+          multigrid.coarse_level = make_linear_coarse_level(sim.disc);
         if (scene.nonlinear.backend == "kinsol")
           return std::make_unique<KinsolMinimizer<dim>>(
-            scene.nonlinear, linear, sim.convergence, modes, &timer);
+            scene.nonlinear, linear, sim.convergence, multigrid, &timer);
         return std::make_unique<NewtonMinimizer<dim>>(
-          scene.nonlinear, linear, sim.convergence, modes, &sim.mass_matrix,
-          &timer);
+          scene.nonlinear, linear, sim.convergence, multigrid,
+          &sim.mass_matrix, &timer);
       }
 
       void

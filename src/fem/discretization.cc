@@ -1,4 +1,5 @@
 #include <vbe/fem/discretization.h>
+#include <vbe/fem/rigid_body_modes.h>
 #include <vbe/scene/mesh_factory.h>
 
 #include <deal.II/base/function_parser.h>
@@ -139,50 +140,7 @@ namespace vbe
   std::vector<VectorType>
   Discretization<dim>::rigid_body_modes() const
   {
-    std::map<dealii::types::global_dof_index, dealii::Point<dim>> points;
-    dealii::DoFTools::map_dofs_to_support_points(mapping, dof_handler, points);
-    std::map<dealii::types::global_dof_index, unsigned int> component_of;
-    std::vector<dealii::types::global_dof_index> indices(fe.n_dofs_per_cell());
-    for (const auto &cell : dof_handler.active_cell_iterators())
-      if (cell->is_locally_owned())
-        {
-          cell->get_dof_indices(indices);
-          for (unsigned int i = 0; i < indices.size(); ++i)
-            component_of[indices[i]] = dof_component[i];
-        }
-    const auto box    = dealii::GridTools::compute_bounding_box(triangulation);
-    dealii::Point<dim> centre = box.center();
-    for (unsigned int d = 0; d < dim; ++d)
-      centre[d] = dealii::Utilities::MPI::sum(centre[d], mpi_communicator) /
-                  dealii::Utilities::MPI::n_mpi_processes(mpi_communicator);
-
-    const unsigned int      n_rotations = dim == 2 ? 1 : 3;
-    std::vector<VectorType> modes(dim + n_rotations);
-    for (auto &m : modes)
-      reinit_vector(m);
-    for (const auto &[dof, point] : points)
-      {
-        if (!owned_dofs.is_element(dof))
-          continue;
-        const auto found = component_of.find(dof);
-        if (found == component_of.end())
-          continue;
-        const unsigned int c = found->second;
-        const auto         X = point - centre;
-        modes[c][dof]        = 1.0;
-        if (dim == 2)
-          modes[2][dof] = c == 0 ? -X[1] : X[0];
-        else
-          {
-            // omega_r x X for the unit rotation about axis r.
-            const unsigned int a = (c + 1) % 3, b = (c + 2) % 3;
-            modes[dim + a][dof] = -X[b];
-            modes[dim + b][dof] = X[a];
-          }
-      }
-    for (auto &m : modes)
-      m.compress(dealii::VectorOperation::insert);
-    return modes;
+    return make_rigid_body_modes(mapping, dof_handler);
   }
 
   template class Discretization<2>;

@@ -92,7 +92,8 @@ namespace
         problem.set_shift(shift);
         const auto report = solver.factorize(problem.matrix);
         ASSERT_TRUE(report.success) << report.message;
-        EXPECT_FALSE(report.ordering.empty());
+        // vbe's METIS nested dissection, not a fallback inside MUMPS.
+        EXPECT_EQ(report.ordering, "METIS (given)");
         EXPECT_EQ(report.negative_pivots,
                   ShiftedLaplacian::negative_eigenvalues(shift))
           << "shift " << shift;

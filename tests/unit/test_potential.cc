@@ -9,6 +9,8 @@
 #include <vbe/fem/discretization.h>
 #include <vbe/material/material_registry.h>
 
+#include "box_scene.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -22,22 +24,10 @@ namespace
   Scene
   small_scene(const unsigned int degree, const bool lumped)
   {
-    Scene s;
-    s.file                  = "unit-test";
-    s.dimension             = dim;
-    s.mesh.source           = "generator";
-    s.mesh.generator_name   = "subdivided_hyper_rectangle";
-    s.mesh.generator_arguments =
-      dim == 2 ? "3, 2 : 0, 0 : 1, 0.5 : true" : "2, 1, 1 : 0, 0, 0 : 1, 0.5, 0.4 : true";
-    s.discretization.fe_degree   = degree;
+    Scene s = vbe_test::neo_hookean_box(
+      dim, degree,
+      dim == 2 ? "3, 2 : 0, 0 : 1, 0.5 : true" : "2, 1, 1 : 0, 0, 0 : 1, 0.5, 0.4 : true");
     s.discretization.lumped_mass = lumped;
-    MaterialParameters m;
-    m.model                    = "neo_hookean";
-    m.constants.youngs_modulus = 1e6;
-    m.constants.poissons_ratio = 0.3;
-    m.constants.density        = 1000;
-    s.materials                = {m};
-    s.boundary.clamped_ids     = {0};
     s.loads.gravity.assign(dim, 0.0);
     s.loads.gravity[dim - 1] = -9.81;
     return s;

@@ -158,6 +158,9 @@ namespace
     const auto large = resolve_linear_solver(p, size);
     EXPECT_EQ(large.solver, "cg");
     EXPECT_EQ(large.preconditioner, "amg");
+    size.degree = 2; // Q2: the p-multigrid (doc/solvers.md)
+    EXPECT_EQ(resolve_linear_solver(p, size).preconditioner, "pmg");
+    size.degree = 1;
     p.auto_direct_limit = 50000; // the entry overrides the measured limit
     size.n_dofs         = 49999;
     EXPECT_EQ(resolve_linear_solver(p, size).solver, "mumps");

@@ -1,6 +1,10 @@
 #include <vbe/solvers/linear/linear_solver.h>
 
+#include <vbe/solvers/linear/amg.h>
+
+#include <deal.II/lac/solver_cg.h>
 #include <deal.II/lac/solver_control.h>
+#include <deal.II/lac/solver_gmres.h>
 #include <deal.II/lac/trilinos_solver.h>
 
 #include <Amesos.h>
@@ -43,17 +47,20 @@ namespace vbe
       resolved.solver = "mumps";
     else
       {
+        // Q2 at 10k, 70k and 526k dofs: the p-multigrid took 8-10 CG
+        // iterations per Newton iteration where ML took 21-30, and less
+        // time per step (doc/solvers.md).
         resolved.solver         = "cg";
-        resolved.preconditioner = "amg";
+        resolved.preconditioner = size.degree >= 2 ? "pmg" : "amg";
       }
     return resolved;
   }
 
   LinearSolver::LinearSolver(const LinearSolverParameters &parameters_,
-                             std::vector<VectorType>       modes,
+                             MultigridData                 multigrid_,
                              const SymmetricMatrixKind     kind)
     : parameters(parameters_)
-    , rigid_body_modes(std::move(modes))
+    , multigrid(std::move(multigrid_))
     , matrix_kind(kind)
   {}
 
@@ -119,9 +126,11 @@ namespace vbe
       }
 
     // Iterative: (re)build the preconditioner, or keep the lagged one.
-    const bool amg      = parameters.preconditioner == "amg";
+    // Both multigrids keep their hierarchy (p-multigrid: also P^T H P).
+    const bool amg      = parameters.preconditioner == "amg" ||
+                     parameters.preconditioner == "pmg";
     const bool adaptive = parameters.amg_reuse == "adaptive";
-    bool       rebuild  = !preconditioner || !same_matrix || !amg;
+    bool rebuild = (!preconditioner && !p_multigrid) || !same_matrix || !amg;
     if (!rebuild && adaptive)
       rebuild = rebuild_requested;
     else if (!rebuild)
@@ -142,40 +151,24 @@ namespace vbe
   {
     LinearSolveReport  report;
     const std::string &p = parameters.preconditioner;
+    preconditioner.reset();
+    p_multigrid.reset();
     preconditioner_lagged = false;
     rebuild_requested     = false;
     reference_iterations_per_decade = 0;
     try
       {
-        if (p == "amg")
+        if (p == "pmg" && multigrid.coarse_level)
+          {
+            auto pmg = std::make_unique<PMultigridPreconditioner>();
+            pmg->initialize(new_matrix, *multigrid.coarse_level, parameters);
+            p_multigrid = std::move(pmg);
+          }
+        else if (p == "amg" || p == "pmg")
           {
             auto amg = std::make_unique<TW::PreconditionAMG>();
-            TW::PreconditionAMG::AdditionalData data;
-            data.elliptic              = true;
-            data.higher_order_elements = true;
-            data.smoother_sweeps       = parameters.amg_smoother_sweeps;
-            data.aggregation_threshold = parameters.amg_aggregation_threshold;
-            data.smoother_type         = parameters.amg_smoother_type.c_str();
-            Teuchos::ParameterList              ml;
-            std::unique_ptr<Epetra_MultiVector> constant_modes;
-            data.set_parameters(ml, constant_modes, new_matrix);
-            if (!rigid_body_modes.empty())
-              {
-                // ML coarsens with the rigid-body modes (translations and
-                // rotations) as the near-null space of elasticity.
-                const auto &map = new_matrix.trilinos_matrix().RowMap();
-                null_space      = std::make_unique<Epetra_MultiVector>(
-                  map, rigid_body_modes.size());
-                for (unsigned int m = 0; m < rigid_body_modes.size(); ++m)
-                  for (int i = 0; i < map.NumMyElements(); ++i)
-                    (*null_space)[m][i] =
-                      rigid_body_modes[m].trilinos_vector()[0][i];
-                ml.set("null space: type", "pre-computed");
-                ml.set("null space: dimension",
-                       static_cast<int>(rigid_body_modes.size()));
-                ml.set("null space: vectors", null_space->Values());
-              }
-            amg->initialize(new_matrix, ml);
+            initialize_amg(*amg, new_matrix, multigrid.rigid_body_modes,
+                           parameters, null_space);
             preconditioner = std::move(amg);
           }
         else if (p == "ilu")
@@ -206,6 +199,7 @@ namespace vbe
     catch (const std::exception &e)
       {
         preconditioner.reset();
+        p_multigrid.reset();
         report.message = "preconditioner setup failed: " + std::string(e.what());
         return report;
       }
@@ -281,7 +275,20 @@ namespace vbe
     x = 0.0;
     try
       {
-        if (parameters.solver == "cg")
+        if (p_multigrid)
+          {
+            // AztecOO takes Epetra operators only: deal.II's Krylov
+            // solvers apply the p-multigrid.
+            if (parameters.solver == "cg")
+              dealii::SolverCG<VectorType>(control).solve(*matrix, x, b,
+                                                          *p_multigrid);
+            else
+              dealii::SolverGMRES<VectorType>(
+                control,
+                dealii::SolverGMRES<VectorType>::AdditionalData(100, true))
+                .solve(*matrix, x, b, *p_multigrid);
+          }
+        else if (parameters.solver == "cg")
           {
             TW::SolverCG cg(control);
             cg.solve(*matrix, x, b, *preconditioner);

@@ -13,7 +13,8 @@ namespace vbe
                         Patterns::Selection("auto|klu|mumps|cg|gmres"),
                         "Trilinos solver of the Newton systems: 'auto' "
                         "(the measured fastest: 'mumps' below 'Direct solver "
-                        "limit' dofs, 'cg' with 'amg' above; see "
+                        "limit' dofs, 'cg' above, with 'amg' for degree 1 "
+                        "and 'pmg' for higher degrees; see "
                         "doc/performance.md), 'klu' "
                         "(Amesos KLU, sparse direct; gathers the matrix on "
                         "one rank), 'mumps' (MUMPS, parallel sparse direct, "
@@ -24,10 +25,12 @@ namespace vbe
                         "(AztecOO GMRES(100)).");
       prm.declare_entry("Preconditioner",
                         "amg",
-                        Patterns::Selection("amg|ilu|ic|ssor|jacobi"),
+                        Patterns::Selection("amg|pmg|ilu|ic|ssor|jacobi"),
                         "Preconditioner of cg/gmres: 'amg' (Trilinos ML "
                         "smoothed aggregation with the rigid-body modes as "
-                        "near-null space), 'ilu' / 'ic' (Ifpack incomplete "
+                        "near-null space), 'pmg' (p-multigrid for degree >= "
+                        "2: a Chebyshev smoother on the Q_p Hessian and 'amg' "
+                        "on its Galerkin Q1 operator; 'amg' for degree 1), 'ilu' / 'ic' (Ifpack incomplete "
                         "LU / Cholesky, per rank), 'ssor' (omega = 1.2), "
                         "'jacobi'.");
       prm.declare_entry("Relative tolerance",
@@ -86,11 +89,32 @@ namespace vbe
         "Chebyshev",
         Patterns::Selection("Chebyshev|symmetric Gauss-Seidel|Jacobi"),
         "ML smoother on each level.");
+      prm.declare_entry("P-multigrid smoother degree",
+                        "3",
+                        Patterns::Integer(1, 20),
+                        "Preconditioner = pmg: degree of the Chebyshev "
+                        "smoother (Jacobi-preconditioned) before and after "
+                        "the Q1 correction.");
+      prm.declare_entry("P-multigrid smoothing range",
+                        "15",
+                        Patterns::Double(1.5),
+                        "Preconditioner = pmg: the smoother damps the "
+                        "eigenvalues of D^-1 H in [lambda_max / range, "
+                        "lambda_max]; the Q1 correction takes the rest.");
+      prm.declare_entry("P-multigrid coarse sweeps",
+                        "3",
+                        Patterns::Integer(1, 10),
+                        "Preconditioner = pmg: 'AMG smoother sweeps' of the "
+                        "ML V-cycle on the Q1 level (the other AMG entries "
+                        "apply as they are). 3 keeps the CG iterations "
+                        "within 30% from 10k to 526k Q2 dofs, 2 does not "
+                        "(doc/solvers.md).");
       prm.declare_entry("Direct solver limit",
                         "0",
                         Patterns::Integer(0),
                         "Solver = auto: direct (MUMPS) below this many dofs, "
-                        "CG with AMG from there on. 0: the measured default "
+                        "CG (AMG, or pmg for degree >= 2) from there on. 0: "
+                        "the measured default "
                         "(1000 dofs; doc/performance.md).");
     });
   }
@@ -111,6 +135,9 @@ namespace vbe
       amg_aggregation_threshold = prm.get_double("AMG aggregation threshold");
       amg_smoother_sweeps  = prm.get_integer("AMG smoother sweeps");
       amg_smoother_type    = prm.get("AMG smoother type");
+      pmg_smoother_degree  = prm.get_integer("P-multigrid smoother degree");
+      pmg_smoothing_range  = prm.get_double("P-multigrid smoothing range");
+      pmg_coarse_sweeps    = prm.get_integer("P-multigrid coarse sweeps");
       auto_direct_limit    = prm.get_integer("Direct solver limit");
     });
   }

@@ -6,9 +6,11 @@
 #include <Epetra_MpiComm.h>
 #include <Epetra_Vector.h>
 #include <dmumps_c.h>
+#include <metis.h>
 #include <mpi.h>
 
 #include <cmath>
+#include <numeric>
 
 namespace vbe
 {
@@ -34,6 +36,8 @@ namespace vbe
         {
           case 0:
             return "AMD";
+          case 1:
+            return "METIS (given)";
           case 2:
             return "AMF";
           case 3:
@@ -47,6 +51,76 @@ namespace vbe
           default:
             return "ordering " + std::to_string(code);
         }
+    }
+
+    /**
+     * METIS nested dissection of the graph of the symmetric matrix whose
+     * upper triangle is (@p rows, @p columns) (1-based, distributed): on
+     * rank 0 @p position of each variable in the pivot order (MUMPS'
+     * PERM_IN, 1-based), elsewhere empty. False on every rank if METIS
+     * fails.
+     * Debian's libmumps is built without METIS (ICNTL(7) = 5 falls back to
+     * PORD), so the ordering is computed here and handed over as a user
+     * ordering (ICNTL(7) = 1).
+     */
+    bool
+    metis_pivot_order(const std::vector<int> &rows,
+                      const std::vector<int> &columns,
+                      const int               n,
+                      const MPI_Comm          comm,
+                      std::vector<int>       &position)
+    {
+      int rank = 0, n_ranks = 1;
+      MPI_Comm_rank(comm, &rank);
+      MPI_Comm_size(comm, &n_ranks);
+      const int        local = static_cast<int>(rows.size());
+      std::vector<int> counts(n_ranks), offsets(n_ranks + 1, 0);
+      MPI_Gather(&local, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm);
+      std::partial_sum(counts.begin(), counts.end(), offsets.begin() + 1);
+      std::vector<int> all_rows(rank == 0 ? offsets.back() : 0),
+        all_columns(all_rows.size());
+      MPI_Gatherv(rows.data(), local, MPI_INT, all_rows.data(), counts.data(),
+                  offsets.data(), MPI_INT, 0, comm);
+      MPI_Gatherv(columns.data(), local, MPI_INT, all_columns.data(),
+                  counts.data(), offsets.data(), MPI_INT, 0, comm);
+
+      int ok = 1;
+      position.clear();
+      if (rank == 0)
+        {
+          // The graph: both triangles, no diagonal, 0-based CSR.
+          std::vector<idx_t> start(n + 1, 0);
+          for (std::size_t e = 0; e < all_rows.size(); ++e)
+            if (all_rows[e] != all_columns[e])
+              {
+                ++start[all_rows[e]];
+                ++start[all_columns[e]];
+              }
+          std::partial_sum(start.begin(), start.end(), start.begin());
+          std::vector<idx_t> next(start.begin(), start.end() - 1),
+            neighbours(start.back());
+          for (std::size_t e = 0; e < all_rows.size(); ++e)
+            if (all_rows[e] != all_columns[e])
+              {
+                const int r = all_rows[e] - 1, c = all_columns[e] - 1;
+                neighbours[next[r]++] = c;
+                neighbours[next[c]++] = r;
+              }
+          idx_t              vertices = n;
+          std::vector<idx_t> permutation(n), inverse(n);
+          ok = METIS_NodeND(&vertices, start.data(), neighbours.data(),
+                            nullptr, nullptr, permutation.data(),
+                            inverse.data()) == METIS_OK;
+          // inverse[i]: where variable i goes (METIS 5 manual, NodeND).
+          if (ok)
+            {
+              position.resize(n);
+              for (int i = 0; i < n; ++i)
+                position[i] = inverse[i] + 1;
+            }
+        }
+      MPI_Bcast(&ok, 1, MPI_INT, 0, comm);
+      return ok;
     }
 
     constexpr int job_initialize = -1, job_finalize = -2, job_analyse = 1,
@@ -174,18 +248,20 @@ namespace vbe
         icntl(id, 20) = 0;  // dense right-hand side on rank 0
         icntl(id, 21) = 0;  // solution on rank 0
         icntl(id, 24) = 1;  // detect null pivots: a singular H is an error
-        // Sequential analysis with METIS nested dissection. Debian's
-        // libmumps 5.5 has neither METIS nor SCOTCH and falls back to PORD
-        // (its own nested multisection; INFOG(7) = 4, doc/performance.md),
-        // which was faster than AMD by 1.6x at 70k dofs.
+        // Sequential analysis with METIS nested dissection, computed here
+        // (see metis_pivot_order()); PORD, MUMPS' own nested multisection,
+        // if METIS fails (doc/solvers.md).
         icntl(id, 28) = 1;
-        icntl(id, 7)  = 5;
-
         extract_pattern(matrix);
         id.n       = matrix.m();
         id.nnz_loc = static_cast<MUMPS_INT8>(rows.size());
         id.irn_loc = rows.data();
         id.jcn_loc = columns.data();
+        const bool metis =
+          metis_pivot_order(rows, columns, id.n, comm.Comm(), pivot_order);
+        icntl(id, 7) = metis ? 1 : 4;
+        if (metis && comm.MyPID() == 0)
+          id.perm_in = pivot_order.data();
         if (!run_job(job_analyse, report.message))
           return report;
 

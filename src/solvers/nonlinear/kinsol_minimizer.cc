@@ -31,12 +31,12 @@ namespace vbe
     const NonlinearSolverParameters &parameters_,
     const LinearSolverParameters    &linear_parameters,
     const ConvergenceTest           &convergence_,
-    std::vector<VectorType>          rigid_body_modes,
+    MultigridData                    multigrid,
     dealii::TimerOutput             *timer_)
     : parameters(parameters_)
     , convergence(convergence_)
     , linear_solver(linear_parameters,
-                    std::move(rigid_body_modes),
+                    std::move(multigrid),
                     matrix_kind_of(
                       hessian_projection_from_name(parameters_.hessian_projection)))
     , timer(timer_)

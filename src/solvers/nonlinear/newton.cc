@@ -11,14 +11,14 @@ namespace vbe
     const NonlinearSolverParameters &parameters_,
     const LinearSolverParameters    &linear_parameters_,
     const ConvergenceTest           &convergence_,
-    std::vector<VectorType>          rigid_body_modes,
+    MultigridData                    multigrid,
     const MatrixType                *mass_matrix_,
     dealii::TimerOutput             *timer_)
     : parameters(parameters_)
     , linear_parameters(linear_parameters_)
     , convergence(convergence_)
     , linear_solver(linear_parameters_,
-                    std::move(rigid_body_modes),
+                    std::move(multigrid),
                     matrix_kind_of(
                       hessian_projection_from_name(parameters_.hessian_projection)))
     , mass_matrix(mass_matrix_)

@@ -1,8 +1,10 @@
 #pragma once
 
 #include <vbe/fem/discretization.h>
+#include <vbe/fem/linear_coarse_level.h>
 #include <vbe/solvers/linear/linear_solver_parameters.h>
 #include <vbe/solvers/linear/mumps_solver.h>
+#include <vbe/solvers/linear/p_multigrid.h>
 
 #include <deal.II/lac/trilinos_precondition.h>
 
@@ -23,6 +25,16 @@ namespace vbe
     unsigned int iterations = 0; // 1 for a direct solve
     std::string  message;
     int          negative_pivots = -1; // MUMPS' inertia of H; -1: unknown
+  };
+
+  /** What the AMG and p-multigrid preconditioners know of the mesh. */
+  struct MultigridData
+  {
+    /** dim (dim+1)/2 owned vectors spanning the kernel of the
+     * unconstrained elastic operator; may be empty. */
+    std::vector<VectorType>                  rigid_body_modes;
+    /** The Q1 level of a degree >= 2 discretization, for 'pmg'. */
+    std::shared_ptr<const LinearCoarseLevel> coarse_level;
   };
 
   /** What 'Solver = auto' decides from. */
@@ -69,13 +81,12 @@ namespace vbe
   {
   public:
     /**
-     * @p rigid_body_modes: dim (dim+1)/2 owned vectors spanning the kernel
-     * of the unconstrained elastic operator, for AMG; may be empty.
+     * @p multigrid: near-null space (and coarse level) for AMG and 'pmg'.
      * @p kind: what the caller knows of its matrices (positive definite
      * when the Hessian is projected), for MUMPS' symmetric factorization.
      */
     LinearSolver(const LinearSolverParameters &parameters,
-                 std::vector<VectorType>       rigid_body_modes = {},
+                 MultigridData                 multigrid = {},
                  SymmetricMatrixKind kind = SymmetricMatrixKind::indefinite);
     ~LinearSolver();
 
@@ -104,7 +115,7 @@ namespace vbe
     iterative_solve(VectorType &x, const VectorType &b, double tolerance);
 
     LinearSolverParameters                parameters;
-    std::vector<VectorType>               rigid_body_modes;
+    MultigridData                         multigrid;
     const MatrixType                     *matrix = nullptr;
     unsigned int                          n_setups = 0;
     // Adaptive AMG reuse: CG iterations per decade of residual reduction
@@ -120,5 +131,6 @@ namespace vbe
     std::unique_ptr<MumpsSolver>          mumps;
     std::unique_ptr<dealii::TrilinosWrappers::PreconditionBase> preconditioner;
     std::unique_ptr<Epetra_MultiVector>   null_space;
+    std::unique_ptr<PMultigridPreconditioner> p_multigrid;
   };
 } // namespace vbe

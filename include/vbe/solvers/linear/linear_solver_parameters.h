@@ -20,6 +20,9 @@ namespace vbe
     double       amg_aggregation_threshold = 0;
     unsigned int amg_smoother_sweeps  = 2;
     std::string  amg_smoother_type    = "Chebyshev";
+    unsigned int pmg_smoother_degree  = 3;
+    double       pmg_smoothing_range  = 15;
+    unsigned int pmg_coarse_sweeps    = 3;
     /** 'auto' uses a direct solver below this many dofs (per dimension,
      * degree); see auto_direct_dof_limit(). 0: the measured default. */
     unsigned int auto_direct_limit    = 0;

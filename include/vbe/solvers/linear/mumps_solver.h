@@ -34,7 +34,8 @@ namespace vbe
    * Amesos hands MUMPS the full matrix as unsymmetric; this class gives it
    * the upper triangle of the owned rows of each rank (distributed
    * assembled input), so MUMPS factorizes LDL^T: half the flops and memory
-   * of LU. The analysis (METIS nested dissection) runs once per sparsity
+   * of LU. The analysis (with a METIS nested-dissection pivot order
+   * computed here, see metis_pivot_order()) runs once per sparsity
    * and is reused by every numerical factorization while the matrix
    * object is the same. The right-hand side is gathered on rank 0 (MUMPS'
    * centralized dense right-hand side) and the solution scattered back.
@@ -74,6 +75,7 @@ namespace vbe
     const MatrixType              *analysed = nullptr;
     std::vector<int>               rows, columns;
     std::vector<double>            values;
+    std::vector<int>               pivot_order; // METIS', on rank 0
     // Where each kept entry sits in the local CSR storage, so that a new
     // factorization copies values without re-deciding the triangle.
     std::vector<int>               local_row_of_entry, position_in_row;

@@ -28,7 +28,7 @@ namespace vbe
     KinsolMinimizer(const NonlinearSolverParameters &parameters,
                     const LinearSolverParameters    &linear_parameters,
                     const ConvergenceTest           &convergence,
-                    std::vector<VectorType>          rigid_body_modes,
+                    MultigridData                    multigrid,
                     dealii::TimerOutput             *timer = nullptr);
 
     MinimizerReport

@@ -28,7 +28,7 @@ namespace vbe
     NewtonMinimizer(const NonlinearSolverParameters &parameters,
                     const LinearSolverParameters    &linear_parameters,
                     const ConvergenceTest           &convergence,
-                    std::vector<VectorType>          rigid_body_modes,
+                    MultigridData                    multigrid,
                     const MatrixType                *mass_matrix,
                     dealii::TimerOutput             *timer = nullptr);
 

@@ -1,0 +1,70 @@
+#include <vbe/fem/rigid_body_modes.h>
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/grid/grid_tools.h>
+
+#include <map>
+
+namespace vbe
+{
+  template <int dim>
+  std::vector<dealii::TrilinosWrappers::MPI::Vector>
+  make_rigid_body_modes(const dealii::Mapping<dim>    &mapping,
+                        const dealii::DoFHandler<dim> &dof_handler)
+  {
+    const auto &fe = dof_handler.get_fe();
+    std::map<dealii::types::global_dof_index, dealii::Point<dim>> points;
+    dealii::DoFTools::map_dofs_to_support_points(mapping, dof_handler, points);
+    std::map<dealii::types::global_dof_index, unsigned int> component_of;
+    std::vector<dealii::types::global_dof_index> indices(fe.n_dofs_per_cell());
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          cell->get_dof_indices(indices);
+          for (unsigned int i = 0; i < indices.size(); ++i)
+            component_of[indices[i]] = fe.system_to_component_index(i).first;
+        }
+    const auto &triangulation = dof_handler.get_triangulation();
+    const MPI_Comm comm       = triangulation.get_communicator();
+    const auto     box        = dealii::GridTools::compute_bounding_box(triangulation);
+    dealii::Point<dim> centre = box.center();
+    for (unsigned int d = 0; d < dim; ++d)
+      centre[d] = dealii::Utilities::MPI::sum(centre[d], comm) /
+                  dealii::Utilities::MPI::n_mpi_processes(comm);
+
+    const dealii::IndexSet &owned       = dof_handler.locally_owned_dofs();
+    const unsigned int      n_rotations = dim == 2 ? 1 : 3;
+    std::vector<dealii::TrilinosWrappers::MPI::Vector> modes(dim + n_rotations);
+    for (auto &m : modes)
+      m.reinit(owned, comm);
+    for (const auto &[dof, point] : points)
+      {
+        if (!owned.is_element(dof))
+          continue;
+        const auto found = component_of.find(dof);
+        if (found == component_of.end())
+          continue;
+        const unsigned int c = found->second;
+        const auto         X = point - centre;
+        modes[c][dof]        = 1.0;
+        if (dim == 2)
+          modes[2][dof] = c == 0 ? -X[1] : X[0];
+        else
+          {
+            // omega_r x X for the unit rotation about axis r.
+            const unsigned int a = (c + 1) % 3, b = (c + 2) % 3;
+            modes[dim + a][dof] = -X[b];
+            modes[dim + b][dof] = X[a];
+          }
+      }
+    for (auto &m : modes)
+      m.compress(dealii::VectorOperation::insert);
+    return modes;
+  }
+
+  template std::vector<dealii::TrilinosWrappers::MPI::Vector>
+  make_rigid_body_modes(const dealii::Mapping<2> &, const dealii::DoFHandler<2> &);
+  template std::vector<dealii::TrilinosWrappers::MPI::Vector>
+  make_rigid_body_modes(const dealii::Mapping<3> &, const dealii::DoFHandler<3> &);
+} // namespace vbe
