@@ -81,7 +81,11 @@ namespace vbe
     if (parameters.solver == "mumps")
       {
         if (!mumps)
-          mumps = std::make_unique<MumpsSolver>(matrix_kind);
+          mumps = std::make_unique<MumpsSolver>(
+            matrix_kind,
+            parameters.mumps_ordering == "pord" ? MumpsOrdering::pord :
+            parameters.mumps_ordering == "amd"  ? MumpsOrdering::amd :
+                                                  MumpsOrdering::metis);
         const MumpsFactorizationReport factorization =
           mumps->factorize(new_matrix);
         report.success         = factorization.success;

@@ -109,6 +109,14 @@ namespace vbe
                         "apply as they are). 3 keeps the CG iterations "
                         "within 30% from 10k to 526k Q2 dofs, 2 does not "
                         "(doc/solvers.md).");
+      prm.declare_entry("MUMPS ordering",
+                        "metis",
+                        Patterns::Selection("metis|pord|amd"),
+                        "Fill-reducing ordering of Solver = mumps: 'metis' "
+                        "(METIS nested dissection, computed by vbe and handed "
+                        "to MUMPS, whose Debian build has no METIS), 'pord' "
+                        "(MUMPS' own nested multisection), 'amd' "
+                        "(approximate minimum degree).");
       prm.declare_entry("Direct solver limit",
                         "0",
                         Patterns::Integer(0),
@@ -138,6 +146,7 @@ namespace vbe
       pmg_smoother_degree  = prm.get_integer("P-multigrid smoother degree");
       pmg_smoothing_range  = prm.get_double("P-multigrid smoothing range");
       pmg_coarse_sweeps    = prm.get_integer("P-multigrid coarse sweeps");
+      mumps_ordering       = prm.get("MUMPS ordering");
       auto_direct_limit    = prm.get_integer("Direct solver limit");
     });
   }

@@ -132,9 +132,11 @@ namespace vbe
     DMUMPS_STRUC_C id{};
   };
 
-  MumpsSolver::MumpsSolver(const SymmetricMatrixKind kind_)
+  MumpsSolver::MumpsSolver(const SymmetricMatrixKind kind_,
+                           const MumpsOrdering       ordering_)
     : mumps(std::make_unique<Instance>())
     , kind(kind_)
+    , ordering(ordering_)
   {}
 
   MumpsSolver::~MumpsSolver()
@@ -248,20 +250,23 @@ namespace vbe
         icntl(id, 20) = 0;  // dense right-hand side on rank 0
         icntl(id, 21) = 0;  // solution on rank 0
         icntl(id, 24) = 1;  // detect null pivots: a singular H is an error
-        // Sequential analysis with METIS nested dissection, computed here
+        // Sequential analysis. METIS nested dissection is computed here
         // (see metis_pivot_order()); PORD, MUMPS' own nested multisection,
         // if METIS fails (doc/solvers.md).
         icntl(id, 28) = 1;
+        icntl(id, 7)  = ordering == MumpsOrdering::amd ? 0 : 4;
         extract_pattern(matrix);
         id.n       = matrix.m();
         id.nnz_loc = static_cast<MUMPS_INT8>(rows.size());
         id.irn_loc = rows.data();
         id.jcn_loc = columns.data();
-        const bool metis =
-          metis_pivot_order(rows, columns, id.n, comm.Comm(), pivot_order);
-        icntl(id, 7) = metis ? 1 : 4;
-        if (metis && comm.MyPID() == 0)
-          id.perm_in = pivot_order.data();
+        if (ordering == MumpsOrdering::metis &&
+            metis_pivot_order(rows, columns, id.n, comm.Comm(), pivot_order))
+          {
+            icntl(id, 7) = 1;
+            if (comm.MyPID() == 0)
+              id.perm_in = pivot_order.data();
+          }
         if (!run_job(job_analyse, report.message))
           return report;
 

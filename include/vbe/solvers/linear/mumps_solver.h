@@ -19,6 +19,14 @@ namespace vbe
     positive_definite, // LDL^T without pivoting (MUMPS SYM = 1)
   };
 
+  /** The fill-reducing ordering of MUMPS' analysis. */
+  enum class MumpsOrdering
+  {
+    metis, // METIS nested dissection, computed by vbe (ICNTL(7) = 1)
+    pord,  // MUMPS' own nested multisection (ICNTL(7) = 4)
+    amd,   // approximate minimum degree (ICNTL(7) = 0)
+  };
+
   /** What one MUMPS factorization found. */
   struct MumpsFactorizationReport
   {
@@ -43,7 +51,8 @@ namespace vbe
   class MumpsSolver
   {
   public:
-    explicit MumpsSolver(SymmetricMatrixKind kind);
+    explicit MumpsSolver(SymmetricMatrixKind kind,
+                         MumpsOrdering       ordering = MumpsOrdering::metis);
     ~MumpsSolver();
     MumpsSolver(const MumpsSolver &) = delete;
     MumpsSolver &
@@ -71,6 +80,7 @@ namespace vbe
     struct Instance;
     std::unique_ptr<Instance>      mumps;
     SymmetricMatrixKind            kind;
+    MumpsOrdering                  ordering;
     bool                           initialized = false; // job -1 ran
     const MatrixType              *analysed = nullptr;
     std::vector<int>               rows, columns;
