@@ -14,14 +14,15 @@ namespace vbe
   }
 
   void
-  LoadParameters::declare_parameters(dealii::ParameterHandler &prm)
+  LoadParameters::declare_parameters(dealii::ParameterHandler &prm,
+                                     const unsigned int        dimension)
   {
     in_subsection(prm, "Loads", [&]() {
       prm.declare_entry("Gravity",
-                        "0, 0, -9.81",
+                        dimension == 2 ? "0, -9.81" : "0, 0, -9.81",
                         Patterns::List(Patterns::Double(), 2, 3),
                         "Gravitational acceleration in m/s^2, dim "
-                        "components. All zero: the scene has no gravity "
+                        "components (default: -9.81 along the last axis). All zero: the scene has no gravity "
                         "term.");
     });
   }

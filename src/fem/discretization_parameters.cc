@@ -49,7 +49,8 @@ namespace vbe
   }
 
   void
-  BoundaryParameters::declare_parameters(dealii::ParameterHandler &prm)
+  BoundaryParameters::declare_parameters(dealii::ParameterHandler &prm,
+                                         const unsigned int        dimension)
   {
     in_subsection(prm, "Boundary conditions", [&]() {
       prm.declare_entry("Clamped boundary ids",
@@ -63,11 +64,12 @@ namespace vbe
                         "'Prescribed displacement'.");
       prm.declare_entry(
         "Prescribed displacement",
-        "0; 0; 0",
+        zero_expressions(dimension),
         Patterns::Anything(),
         "Displacement u(x, t) on the prescribed boundary ids: dim expressions "
         "separated by ';' in the reference coordinates x, y (, z) and time "
-        "t (muparser syntax; pi is defined).");
+        "t (muparser syntax; pi is defined). Default: zero in the scene's "
+        "dimension.");
     });
   }
 

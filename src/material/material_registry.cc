@@ -1,3 +1,4 @@
+#include <vbe/material/decoupled_neo_hookean.h>
 #include <vbe/material/fixed_corotated.h>
 #include <vbe/material/linear_elastic.h>
 #include <vbe/material/material_registry.h>
@@ -55,6 +56,12 @@ namespace vbe
         "fixed corotated, psi = mu |F - R|^2 + lambda/2 (J - 1)^2, R from the "
         "inversion-safe SVD (Stomakhin et al. 2012); defined for J <= 0, "
         "analytic projected tangent (Kim & Eberle 2022)"),
+      make_info<DecoupledNeoHookean>(
+        "decoupled_neo_hookean",
+        "Neo-Hookean with isochoric-volumetric split, psi = mu/2 "
+        "(J^(-2/3) I_C - 3) + kappa/4 (J^2 - 1 - 2 ln J), kappa = lambda + "
+        "2/3 mu (the compressible form of deal.II's step-44 and code "
+        "gallery quasi-static finite strain example); undefined for J <= 0"),
     };
     return models;
   }

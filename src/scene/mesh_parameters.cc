@@ -9,7 +9,8 @@ namespace vbe
   namespace Patterns = dealii::Patterns;
 
   void
-  MeshParameters::declare_parameters(dealii::ParameterHandler &prm)
+  MeshParameters::declare_parameters(dealii::ParameterHandler &prm,
+                                     const unsigned int        dimension)
   {
     in_subsection(prm, "Mesh", [&]() {
       prm.declare_entry("Source",
@@ -26,13 +27,15 @@ namespace vbe
                         "when Source = generator.");
       prm.declare_entry(
         "Generator arguments",
-        "10, 1, 1 : 0, 0, 0 : 1, 0.1, 0.1 : true",
+        dimension == 2 ? "10, 1 : 0, 0 : 1, 0.1 : true" :
+                         "10, 1, 1 : 0, 0, 0 : 1, 0.1, 0.1 : true",
         Patterns::Anything(),
         "Arguments of the generator, ':' between arguments and ',' inside "
         "points, as in GridGenerator::generate_from_name_and_arguments. For "
         "subdivided_hyper_rectangle: repetitions : lower corner : upper "
         "corner : colorize (true gives boundary ids 0..2*dim-1 for the faces "
-        "x=min, x=max, y=min, ...).");
+        "x=min, x=max, y=min, ...). The default is a 1 x 0.1 (x 0.1) bar in the "
+        "scene's dimension.");
       prm.declare_entry("File",
                         "",
                         Patterns::FileName(),

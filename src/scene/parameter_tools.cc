@@ -29,6 +29,12 @@ namespace vbe
     throw InputError(file, entry, reason);
   }
 
+  std::string
+  zero_expressions(const unsigned int dimension)
+  {
+    return dimension == 2 ? "0; 0" : "0; 0; 0";
+  }
+
   std::vector<double>
   parse_doubles(const std::string &text)
   {

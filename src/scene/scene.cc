@@ -33,18 +33,19 @@ namespace vbe
   // in its module's header, one member here, one line in each function.
   void
   Scene::declare_parameters(ParameterHandler                &prm,
-                            const std::vector<unsigned int> &material_ids)
+                            const std::vector<unsigned int> &material_ids,
+                            const unsigned int               dimension)
   {
     prm.declare_entry("Dimension",
                       "3",
                       dealii::Patterns::Integer(2, 3),
                       "Space dimension of the scene: 2 (plane strain) or 3.");
-    MeshParameters::declare_parameters(prm);
+    MeshParameters::declare_parameters(prm, dimension);
     DiscretizationParameters::declare_parameters(prm);
     MaterialsParameters::declare_parameters(prm, material_ids);
-    BoundaryParameters::declare_parameters(prm);
-    LoadParameters::declare_parameters(prm);
-    InitialConditionParameters::declare_parameters(prm);
+    BoundaryParameters::declare_parameters(prm, dimension);
+    LoadParameters::declare_parameters(prm, dimension);
+    InitialConditionParameters::declare_parameters(prm, dimension);
     TimeParameters::declare_parameters(prm);
     NonlinearSolverParameters::declare_parameters(prm);
     LinearSolverParameters::declare_parameters(prm);
@@ -125,11 +126,19 @@ namespace vbe
       return contents.str();
     }
 
-    // Pass 1: which material subsections exist. Unknown entries are
-    // skipped here and caught by the strict second pass.
-    std::vector<unsigned int>
-    material_ids_of(const std::string              &file_name,
-                    const std::vector<std::string> &overrides)
+    /** What pass 2 declares from: the material ids and the dimension. */
+    struct SceneShape
+    {
+      std::vector<unsigned int> material_ids;
+      unsigned int              dimension = 3;
+    };
+
+    // Pass 1: which material subsections exist, and the dimension that
+    // the defaults follow. Unknown entries are skipped here and caught by
+    // the strict second pass.
+    SceneShape
+    shape_of(const std::string              &file_name,
+             const std::vector<std::string> &overrides)
     {
       ParameterHandler prm;
       Scene::declare_parameters(prm, {});
@@ -138,11 +147,14 @@ namespace vbe
         if (o.rfind("Materials/Material ids", 0) == 0 ||
             o.rfind("Dimension", 0) == 0)
           apply_override(prm, file_name, o);
-      const auto ids = MaterialsParameters::parse_ids_only(prm);
+      SceneShape shape;
+      shape.material_ids = MaterialsParameters::parse_ids_only(prm);
+      shape.dimension    = prm.get_integer("Dimension");
+      const auto &ids    = shape.material_ids;
       const std::set<unsigned int> unique(ids.begin(), ids.end());
       if (unique.size() != ids.size())
         throw InputError(file_name, "Materials/Material ids", "lists an id twice");
-      return ids;
+      return shape;
     }
 
     // The copy in the output folder must reproduce the run.
@@ -170,10 +182,10 @@ namespace vbe
     scene.text = read_file(file_name);
     try
       {
-        const std::vector<unsigned int> ids = material_ids_of(file_name, overrides);
+        const SceneShape shape = shape_of(file_name, overrides);
         // Pass 2: strict.
         ParameterHandler prm;
-        declare_parameters(prm, ids);
+        declare_parameters(prm, shape.material_ids, shape.dimension);
         prm.parse_input(file_name, "", false);
         for (const auto &o : overrides)
           apply_override(prm, file_name, o);

@@ -5,19 +5,20 @@ namespace vbe
   namespace Patterns = dealii::Patterns;
 
   void
-  InitialConditionParameters::declare_parameters(dealii::ParameterHandler &prm)
+  InitialConditionParameters::declare_parameters(dealii::ParameterHandler &prm,
+                                                 const unsigned int dimension)
   {
     in_subsection(prm, "Initial conditions", [&]() {
       prm.declare_entry("Initial displacement",
-                        "0; 0; 0",
+                        zero_expressions(dimension),
                         Patterns::Anything(),
                         "Initial displacement u_0(x): dim expressions "
-                        "separated by ';' in x, y (, z).");
+                        "separated by ';' in x, y (, z); default zero.");
       prm.declare_entry("Initial velocity",
-                        "0; 0; 0",
+                        zero_expressions(dimension),
                         Patterns::Anything(),
                         "Initial velocity v_0(x): dim expressions separated "
-                        "by ';' in x, y (, z).");
+                        "by ';' in x, y (, z); default zero.");
     });
   }
 

@@ -9,6 +9,9 @@ vbe_python_test(NAME scene_default_short SCRIPT check_default_short.py
   LABELS scene
   ARGS --scene ${VBE_DEFAULT_SCENE})
 
+vbe_python_test(NAME scene_minimal_2d SCRIPT check_minimal_2d.py
+  LABELS scene)
+
 vbe_python_test(NAME scene_energy_decay SCRIPT check_energy_decay.py
   LABELS scene
   ARGS --scene ${VBE_SCENES_DIR}/energy_decay.prm)

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""material_small_load_agreement: all five models agree at small strain.
+"""material_small_load_agreement: all six models agree at small strain.
 
 The default cantilever (coarse 8 x 1 x 1 Q2 mesh) solved quasi-statically in
 one load step (Time/Quasi-static = true, Time step = End time = 1) under a
@@ -13,9 +13,9 @@ Scales (E = 2e6 Pa, rho = 1000 kg/m^3, L = 1 m, b = h = 0.1 m):
 
 Checks
   * every model: exit 0, the step converged, min_J > 0;
-  * the tip deflections u_z of all five models agree within 1% of each
+  * the tip deflections u_z of all six models agree within 1% of each
     other (max - min <= 1e-2 * max |u_z|) and are nonzero: within 5% of
-    the Euler-Bernoulli delta. Why 1%: all five energies have the same
+    the Euler-Bernoulli delta. Why 1%: all six energies have the same
     expansion psi = mu eps:eps + lambda/2 tr(eps)^2 + O(|F - I|^3) about
     F = I (stable Neo-Hookean through its mu' = 4/3 mu, lambda' = lambda +
     5/6 mu reparametrization), so their discrete static problems share the
@@ -52,7 +52,7 @@ import solver_common as common  # noqa: E402
 from solver_common import sc  # noqa: E402
 
 MODELS = ("linear", "stvk", "neo_hookean", "stable_neo_hookean",
-          "fixed_corotated")
+          "fixed_corotated", "decoupled_neo_hookean")
 G = 1.3e-3
 E, RHO, L, H = 2e6, 1000.0, 1.0, 0.1   # of default.prm
 DELTA_BEAM = 3 * RHO * G * L ** 4 / (2 * E * H ** 2)

@@ -603,10 +603,13 @@ namespace
         EXPECT_FALSE(info.description.empty());
       }
     const std::vector<std::string> expected = {
-      "linear", "stvk", "neo_hookean", "stable_neo_hookean", "fixed_corotated"};
+      "linear",          "stvk",
+      "neo_hookean",     "stable_neo_hookean",
+      "fixed_corotated", "decoupled_neo_hookean"};
     EXPECT_EQ(names, expected);
     EXPECT_EQ(vbe::material_selection_pattern(),
-              "linear|stvk|neo_hookean|stable_neo_hookean|fixed_corotated");
+              "linear|stvk|neo_hookean|stable_neo_hookean|fixed_corotated|"
+              "decoupled_neo_hookean");
   }
 
   TEST(MaterialRegistry, UnknownNameThrows)

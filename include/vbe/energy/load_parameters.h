@@ -16,7 +16,8 @@ namespace vbe
     has_gravity() const;
 
     static void
-    declare_parameters(dealii::ParameterHandler &prm);
+    declare_parameters(dealii::ParameterHandler &prm,
+                       unsigned int              dimension = 3);
     void
     parse_parameters(dealii::ParameterHandler &prm, const ParseContext &context);
   };

@@ -32,7 +32,8 @@ namespace vbe
     std::string prescribed_displacement; // dim expressions of x, y, z, t
 
     static void
-    declare_parameters(dealii::ParameterHandler &prm);
+    declare_parameters(dealii::ParameterHandler &prm,
+                       unsigned int              dimension = 3);
     /** Also checks that no id is both clamped and prescribed. */
     void
     parse_parameters(dealii::ParameterHandler &prm, const ParseContext &context);

@@ -26,7 +26,8 @@ namespace vbe
 
     /** Declares subsection "Mesh" in the current one. */
     static void
-    declare_parameters(dealii::ParameterHandler &prm);
+    declare_parameters(dealii::ParameterHandler &prm,
+                       unsigned int              dimension = 3);
 
     /** Reads subsection "Mesh"; checks the regions and that File exists. */
     void

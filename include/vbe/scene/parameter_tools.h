@@ -31,6 +31,10 @@ namespace vbe
     fail(const std::string &entry, const std::string &reason) const;
   };
 
+  /** "0; 0" (dimension 2) or "0; 0; 0": the default of vector expressions. */
+  std::string
+  zero_expressions(unsigned int dimension);
+
   /** "1, 2.5, 3" as numbers; throws on a non-number. */
   std::vector<double>
   parse_doubles(const std::string &text);

@@ -47,10 +47,15 @@ namespace vbe
     OutputParameters                output;
     ComparisonParameters            comparison;
 
-    /** Declares every entry; one "Material <id>" per id in @p material_ids. */
+    /**
+     * Declares every entry; one "Material <id>" per id in @p material_ids.
+     * Defaults with one value per component (displacements, gravity, the
+     * generated bar) follow @p dimension.
+     */
     static void
     declare_parameters(dealii::ParameterHandler       &prm,
-                       const std::vector<unsigned int> &material_ids = {0});
+                       const std::vector<unsigned int> &material_ids = {0},
+                       unsigned int                     dimension    = 3);
 
     /** Reads the declared entries and checks what the patterns cannot. */
     void

@@ -13,7 +13,8 @@ namespace vbe
     std::string velocity;     // dim expressions of x, y, z
 
     static void
-    declare_parameters(dealii::ParameterHandler &prm);
+    declare_parameters(dealii::ParameterHandler &prm,
+                       unsigned int              dimension = 3);
     void
     parse_parameters(dealii::ParameterHandler &prm, const ParseContext &context);
     /** Evaluates both fields once (after every section is read). */
