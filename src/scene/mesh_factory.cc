@@ -38,10 +38,14 @@ namespace vbe
       }
     else
       {
+        // Read into a serial mesh first: p4est takes only quadrilaterals
+        // and hexahedra, and a p4est triangulation handed simplices
+        // crashes instead of reporting.
+        dealii::Triangulation<dim> serial;
         try
           {
             dealii::GridIn<dim> grid_in;
-            grid_in.attach_triangulation(triangulation);
+            grid_in.attach_triangulation(serial);
             std::ifstream in(scene.mesh.file);
             grid_in.read_msh(in);
           }
@@ -52,6 +56,14 @@ namespace vbe
                              "cannot read gmsh mesh '" + scene.mesh.file +
                                "': " + exception_message(e));
           }
+        if (!serial.all_reference_cells_are_hyper_cube())
+          throw InputError(file,
+                           "Mesh/File",
+                           "gmsh mesh '" + scene.mesh.file +
+                             "' has triangles, tetrahedra, prisms or pyramids; "
+                             "vbe reads quadrilateral and hexahedral meshes "
+                             "only");
+        triangulation.copy_triangulation(serial);
       }
     if (scene.mesh.source == "generator")
       for (const auto &cell : triangulation.cell_iterators_on_level(0))

@@ -40,6 +40,7 @@ foreach(case
     solver_not_in_selection
     time_step_negative
     time_step_zero
+    tetrahedral_mesh
     unknown_boundary_id
     unknown_entry
     unknown_entry_override

@@ -43,6 +43,9 @@ def chain(*edits):
     return apply
 
 
+TETRAHEDRAL_MESH = os.path.join(os.path.dirname(os.path.abspath(__file__)),
+                                "tetrahedral_box.msh")
+
 # name: (command, edit of the scene text, --set arguments, words that the
 # error line must contain: the entry and the reason).
 CASES = {
@@ -62,6 +65,12 @@ CASES = {
                                 setter("Mesh", "File", "no_such_mesh.msh")),
                           [], ["Mesh/File", "no_such_mesh.msh",
                                "does not exist"]),
+    # vbe validate died with SIGSEGV on this mesh before (issue 10).
+    "tetrahedral_mesh": ("validate",
+                         chain(setter("Mesh", "Source", "file"),
+                               setter("Mesh", "File", TETRAHEDRAL_MESH)),
+                         [], ["Mesh/File", "tetrahedral_box.msh", "tetrahedra",
+                              "hexahedral"]),
     "unknown_boundary_id": ("run",
                             setter("Boundary conditions",
                                    "Clamped boundary ids", "17"), [],
