@@ -51,6 +51,17 @@ def totals(rows):
     }
 
 
+def keep_faster(best, key, result):
+    """Keeps in best[key] the faster of the runs with exit code 0 (by
+    'seconds_per_step'); a failed run only while nothing has succeeded.
+    The benches repeat runs interleaved because this machine's wall times
+    vary by tens of percent."""
+    old = best.get(key)
+    if old is None or (result["rc"] == 0 and (
+            old["rc"] != 0 or result["seconds_per_step"] < old["seconds_per_step"])):
+        best[key] = result
+
+
 def machine_note():
     cpu = "unknown CPU"
     try:

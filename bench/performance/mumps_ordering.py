@@ -16,7 +16,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 sys.path.insert(0, os.path.dirname(HERE))
 from run import run_vbe, dofs_of  # noqa: E402
-from vbe_bench import ROOT, machine_note  # noqa: E402
+from vbe_bench import ROOT, keep_faster, machine_note  # noqa: E402
 
 CASES = [(1, 8), (1, 16), (2, 4), (2, 8)]  # (degree, k)
 ORDERINGS = ["metis", "pord", "amd"]
@@ -33,11 +33,8 @@ def main():
                     res = run_vbe(k, degree, ["Linear solver/Solver=mumps",
                                               f"Linear solver/MUMPS ordering={ordering}"],
                                   1, out)
-                    key = (degree, k, ordering)
-                    if key not in best or (res["rc"] == 0 and
-                                           res["seconds_per_step"] < best[key]["seconds_per_step"]):
-                        best[key] = res
-                    print(key, res.get("seconds_per_step"), flush=True)
+                    keep_faster(best, (degree, k, ordering), res)
+                    print((degree, k, ordering), res.get("seconds_per_step"), flush=True)
     lines = ["# MUMPS orderings", "",
              f"Made by `/usr/bin/python3 bench/performance/mumps_ordering.py` on "
              f"{machine_note()}: `bench/performance/cantilever.prm` with `Solver = "

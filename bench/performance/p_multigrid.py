@@ -19,7 +19,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 sys.path.insert(0, os.path.dirname(HERE))
 from run import run_vbe, dofs_of  # noqa: E402
-from vbe_bench import ROOT, machine_note  # noqa: E402
+from vbe_bench import ROOT, keep_faster, machine_note  # noqa: E402
 
 SIZES = [4, 8, 16]
 FRESH = ["Linear solver/Forcing term=fixed", "Linear solver/AMG reuse=interval"]
@@ -55,10 +55,7 @@ def main():
                     if "fresh" in label and r > 0:
                         continue  # deterministic counts; one run is enough
                     res = run_vbe(k, 2, overrides, 1, out)
-                    best = results.get((label, k))
-                    if best is None or (res["rc"] == 0 and
-                                        res["seconds_per_step"] < best["seconds_per_step"]):
-                        results[(label, k)] = res
+                    keep_faster(results, (label, k), res)
                     print(label, k, res.get("seconds_per_step"), res.get("linear"),
                           flush=True)
         settings = {}

@@ -21,7 +21,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-from vbe_bench import ROOT, VBE, machine_note, read_timings  # noqa: E402
+from vbe_bench import ROOT, VBE, keep_faster, machine_note, read_timings  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 SCENE = os.path.join(HERE, "cantilever.prm")
@@ -191,10 +191,7 @@ def main():
                 r.update(label=label, k=k, degree=degree, dofs=n, ranks=ranks,
                          rounds=round_ + 1)
                 print(json.dumps(r), flush=True)
-                old = best.get(i)
-                if old is None or (r["rc"] == 0 and (old["rc"] != 0 or
-                                   r["seconds_per_step"] < old["seconds_per_step"])):
-                    best[i] = r
+                keep_faster(best, i, r)
     results = [best[i] for i in sorted(best)]
     with open(os.path.join(args.output, "results", "performance.json"), "w") as f:
         json.dump(results, f, indent=1)

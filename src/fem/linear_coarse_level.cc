@@ -7,8 +7,6 @@
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
 #include <deal.II/lac/full_matrix.h>
 
-#include <functional>
-
 namespace vbe
 {
   template <int dim>

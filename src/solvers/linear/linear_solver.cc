@@ -11,7 +11,6 @@
 #include <Amesos_BaseSolver.h>
 #include <Epetra_LinearProblem.h>
 #include <Epetra_MultiVector.h>
-#include <Teuchos_ParameterList.hpp>
 
 #include <cmath>
 #include <stdexcept>
