@@ -22,10 +22,13 @@ namespace
   const char *usage = R"(vbe: variational backward Euler for deformable bodies
 
 usage:
-  vbe run FILE.prm [--set Subsection/Entry=value ...]
+  vbe run FILE.prm [--set Subsection/Entry=value ...] [--resume DIR]
                             run a scene (output: see 'Output / Directory');
                             --set replaces an entry of the file, e.g.
-                            --set "Time/End time=0.5"
+                            --set "Time/End time=0.5"; --resume continues
+                            from the newest checkpoint of output folder DIR
+                            (or from checkpoint folder DIR), see 'Output /
+                            Checkpoint interval'
   vbe validate FILE.prm [--set ...]
                             parse and check a scene and its mesh; no output
   vbe compare FILE.prm [--set ...] [--variant "label: A/B=v & C/D=w" ...]
@@ -91,11 +94,16 @@ main(int argc, char **argv)
             throw std::invalid_argument("usage: vbe " + command +
                                         " FILE.prm [--set Entry=value ...]");
           std::vector<std::string> overrides, variants;
+          vbe::RunOptions          options;
+          options.keep_steps = false; // a plain run's memory stays flat
           for (int i = 3; i < argc; ++i)
             {
               const std::string arg = argv[i];
               if (arg == "--set" && i + 1 < argc)
                 overrides.emplace_back(argv[++i]);
+              else if (arg == "--resume" && i + 1 < argc && command == "run" &&
+                       options.resume_from.empty())
+                options.resume_from = argv[++i];
               else if (arg == "--variant" && i + 1 < argc &&
                        command == "compare")
                 variants.emplace_back(argv[++i]);
@@ -126,7 +134,7 @@ main(int argc, char **argv)
               return 0;
             }
           vbe::stop_on_signals();
-          const vbe::RunResult result = vbe::run_scene(scene, comm);
+          const vbe::RunResult result = vbe::run_scene(scene, comm, options);
           if (!result.success)
             {
               if (root)

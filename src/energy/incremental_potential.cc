@@ -343,8 +343,9 @@ namespace vbe
             scratch.dF[q][disc.dof_component[i]] +=
               scratch.local_dx(i) * fe_values.shape_grad(i, q);
         }
-      const CellData<dim> data =
+      CellData<dim> data =
         cell_data(disc, cell, scratch.base, HessianProjection::none);
+      data.local_dx      = &scratch.local_dx;
       cell_step          = std::numeric_limits<double>::infinity();
       for (const auto &term : energy_terms)
         cell_step =

@@ -1,3 +1,4 @@
+#include <vbe/energy/contact_term.h>
 #include <vbe/energy/dead_load_terms.h>
 #include <vbe/energy/elastic_term.h>
 #include <vbe/energy/gravity_term.h>
@@ -5,6 +6,7 @@
 #include <vbe/energy/inertia_term.h>
 #include <vbe/experiment/run.h>
 #include <vbe/fem/discretization.h>
+#include <vbe/io/checkpoint.h>
 #include <vbe/io/csv_writer.h>
 #include <vbe/io/exact_error.h>
 #include <vbe/io/output_error.h>
@@ -29,6 +31,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <optional>
 #include <sstream>
 
 namespace vbe
@@ -93,6 +96,16 @@ namespace vbe
             energies.add_term(gravity);
           }
         add_dead_loads();
+        if (scene.contact.active())
+          {
+            double stiffest = 0.0;
+            for (const auto &m : scene.materials)
+              stiffest = std::max(stiffest, m.constants.youngs_modulus);
+            contact = std::make_shared<ContactTerm<dim>>(disc, scene.contact,
+                                                         stiffest);
+            potential.add_term(contact);
+            energies.add_term(contact);
+          }
         // 1/2 v^T M v is the inertia term with dt = 1 and chi = 0.
         auto kinetic_term = std::make_shared<InertiaTerm<dim>>(
           disc, densities, scene.discretization.lumped_mass);
@@ -129,6 +142,8 @@ namespace vbe
       std::shared_ptr<GravityTerm<dim>>      gravity;
       /** Body force, traction, pressure: those the scene declares. */
       std::vector<std::shared_ptr<DeadLoadTerm<dim>>> dead_loads;
+      std::shared_ptr<ContactTerm<dim>>      contact; // if obstacles
+
       ConvergenceTest                        convergence;
       MatrixType                             mass_matrix;
       std::unique_ptr<ExactSolutionError<dim>> exact_error; // if given
@@ -161,16 +176,25 @@ namespace vbe
       measure(const VectorType &u, const VectorType &v, StepStatistics &row)
       {
         const PotentialValue e = energies.evaluate(u, EvaluationLevel::value);
-        // energies holds elastic, [gravity], then the dead loads.
+        // energies holds elastic, [gravity], the dead loads, [barrier].
+        const std::size_t n_terms = e.term_values.size() - (contact ? 1 : 0);
         row.elastic_energy       = e.term_values[0];
         row.gravitational_energy = gravity ? e.term_values[1] : 0.0;
         row.load_energy          = 0.0;
-        for (std::size_t t = gravity ? 2 : 1; t < e.term_values.size(); ++t)
+        for (std::size_t t = gravity ? 2 : 1; t < n_terms; ++t)
           row.load_energy += e.term_values[t];
+        if (contact)
+          {
+            row.barrier_energy      = e.term_values.back();
+            const ContactMeasure cm = contact->measure(u);
+            row.min_distance        = cm.min_distance;
+            row.contact_force       = cm.force;
+          }
         row.kinetic_energy =
           inertia ? kinetic.evaluate(v, EvaluationLevel::value).value : 0.0;
         row.total_energy = row.elastic_energy + row.gravitational_energy +
-                           row.load_energy + row.kinetic_energy;
+                           row.load_energy + row.barrier_energy +
+                           row.kinetic_energy;
         row.min_J = e.min_J;
         if (exact_error)
           row.exact_l2_error = (*exact_error)(u, row.time);
@@ -183,7 +207,7 @@ namespace vbe
       return {"step", "time", "dt", "newton_iterations", "linear_iterations",
               "retries", "gradient_norm", "max_step_over_dt", "elastic_energy",
               "kinetic_energy", "gravitational_energy", "load_energy",
-              "total_energy",
+              "barrier_energy", "total_energy", "min_distance", "contact_force",
               "potential_start", "potential_predictor", "potential_final",
               "min_J", "exact_l2_error", "converged", "energy_evaluations",
               "hessian_evaluations", "projected_fallbacks",
@@ -201,7 +225,8 @@ namespace vbe
               N::number(s.gradient_norm), N::number(s.max_step_over_dt),
               N::number(s.elastic_energy), N::number(s.kinetic_energy),
               N::number(s.gravitational_energy), N::number(s.load_energy),
-              N::number(s.total_energy),
+              N::number(s.barrier_energy), N::number(s.total_energy),
+              N::number(s.min_distance), N::number(s.contact_force),
               N::number(s.potential_start), N::number(s.potential_predictor),
               N::number(s.potential_final), N::number(s.min_J),
               N::number(s.exact_l2_error),
@@ -251,14 +276,26 @@ namespace vbe
         , timer(timing_text, dealii::TimerOutput::never,
                 dealii::TimerOutput::wall_times)
       {
+        if (!options.resume_from.empty())
+          load_checkpoint(); // checked whole before anything is touched
         prepare_output_directory(); // only now, with the scene known good
         minimizer  = make_minimizer();
         integrator = std::make_unique<TimeIntegrator<dim>>(
           scene.time, scene.nonlinear.initial_guess, sim.disc, sim.potential,
           sim.inertia, *minimizer,
-          !scene.boundary.prescribed_ids.empty() || scene.loads.time_dependent());
-        integrator->follow_time(sim.dead_loads);
-        set_initial_state();
+          !scene.boundary.prescribed_ids.empty() || scene.loads.time_dependent() ||
+            scene.contact.moving());
+        std::vector<std::shared_ptr<TimeDependentTerm<dim>>> timed(
+          sim.dead_loads.begin(), sim.dead_loads.end());
+        if (sim.contact)
+          timed.push_back(sim.contact);
+        integrator->follow_time(timed);
+        if (resumed)
+          integrator->restore_state(resumed->u, resumed->v,
+                                    resumed->state.time,
+                                    resumed->state.time_step);
+        else
+          set_initial_state();
         // The CSVs are opened by rank 0 only: its verdict is shared.
         std::string failure;
         try
@@ -273,6 +310,8 @@ namespace vbe
                                       "rank 0 could not open its CSV files");
         if (!failure.empty())
           throw OutputError(failure);
+        if (resumed)
+          writer->restore_series(resumed->state.frames);
       }
 
       RunResult
@@ -280,30 +319,46 @@ namespace vbe
       {
         result.planned_steps = static_cast<unsigned int>(
           std::ceil(scene.time.end_time / scene.time.time_step - 1e-9));
-        record_initial_state();
+        if (resumed)
+          print_header();
+        else
+          record_initial_state();
+        resumed.reset(); // its vectors are the integrator's now
         result.success = true;
         while (!integrator->finished())
           {
             if (!take_step())
               break;
-            // Shared, so that every rank stops after the same step.
-            const int signal = dealii::Utilities::MPI::max(
-              static_cast<int>(stop_signal), comm);
+            // Shared, so that every rank stops (or checkpoints) after the
+            // same step: the signal and whether any rank's clock is due.
+            const std::vector<int> local = {
+              static_cast<int>(stop_signal),
+              scene.output.checkpoint_wall_interval > 0 &&
+                seconds_since(last_checkpoint) >=
+                  scene.output.checkpoint_wall_interval};
+            std::vector<int> shared(2);
+            dealii::Utilities::MPI::max(local, comm, shared);
+            const int  signal = shared[0];
+            const bool due =
+              shared[1] != 0 || (scene.output.checkpoint_interval > 0 &&
+                                 step % scene.output.checkpoint_interval == 0);
             if (signal != 0 && !integrator->finished())
               {
-                result.success = false;
-                std::ostringstream why;
-                why << "stopped by " << (signal == SIGINT ? "SIGINT" : "SIGTERM")
-                    << " after step " << step << " at t = " << integrator->time()
-                    << "; the outputs up to this step are whole";
-                result.failure = why.str();
+                stop_by_signal(signal);
                 break;
               }
+            if (due && !integrator->finished())
+              checkpoint();
           }
+        // The end is a checkpoint too: a run can be continued beyond it.
+        const bool checkpointing = scene.output.checkpoint_interval > 0 ||
+                                   scene.output.checkpoint_wall_interval > 0;
+        if (result.success && checkpointing && last_checkpoint_step != step)
+          checkpoint();
         if (!result.success && last_written != step)
           writer->write(step, integrator->time(), integrator->displacement(),
                         integrator->velocity()); // keep the last good state
-        result.wall_seconds = seconds_since(start);
+        result.wall_seconds = elapsed();
         result.section_seconds =
           timer.get_summary_data(dealii::TimerOutput::total_wall_time);
         sample_final_state();
@@ -331,6 +386,125 @@ namespace vbe
       RunResult                             result;
       unsigned int                          step         = 0;
       unsigned int                          last_written = 0;
+      /** A checkpoint being resumed from, until its state is handed on. */
+      struct Resumed
+      {
+        std::string     folder;
+        CheckpointState state;
+        VectorType      u, v;
+      };
+      std::optional<Resumed> resumed;
+      double                 wall_offset = 0.0; // wall time before a resume
+      Clock::time_point      last_checkpoint = Clock::now();
+      unsigned int           last_checkpoint_step = 0;
+
+      // Wall time of the whole run, the part before a resume included.
+      double
+      elapsed() const
+      {
+        return wall_offset + seconds_since(start);
+      }
+
+      CheckpointIdentity
+      identity() const
+      {
+        CheckpointIdentity id;
+        id.scene_hash = settings_fingerprint(scene.settings);
+        id.mesh_hash  = scene.mesh.source == "file" ?
+                          file_fingerprint(scene.mesh.file) :
+                          0;
+        id.n_ranks = dealii::Utilities::MPI::n_mpi_processes(comm);
+        id.n_dofs  = sim.disc.dof_handler.n_dofs();
+        id.n_cells = sim.disc.triangulation.n_global_active_cells();
+        return id;
+      }
+
+      // Reads and checks the checkpoint to resume from (InputError).
+      void
+      load_checkpoint()
+      {
+        Resumed r;
+        r.folder = find_checkpoint(options.resume_from);
+        sim.disc.reinit_vector(r.u);
+        sim.disc.reinit_vector(r.v);
+        r.state = read_checkpoint(r.folder, dir, identity(),
+                                  sim.disc.dof_handler.locally_owned_dofs(),
+                                  r.u, r.v, comm);
+        if (sim.contact)
+          {
+            std::map<std::string, double> saved(r.state.term_state.begin(),
+                                                r.state.term_state.end());
+            if (saved.count("barrier_stiffness") == 0)
+              throw InputError(r.folder, "--resume",
+                               "the checkpoint has no barrier stiffness");
+            sim.contact->restore_stiffness(saved["barrier_stiffness"],
+                                           saved["previous_min_distance"]);
+          }
+        step                 = r.state.step;
+        last_written         = r.state.last_written;
+        last_checkpoint_step = r.state.step;
+        wall_offset          = r.state.wall_seconds;
+        resumed              = std::move(r);
+      }
+
+      // The state after this step, for a run to continue from; what the
+      // minimizer reuses is dropped, so that this run goes on as a resumed
+      // one would.
+      void
+      checkpoint()
+      {
+        dealii::TimerOutput::Scope scope(timer, "checkpoint");
+        CheckpointState state;
+        state.step         = step;
+        state.last_written = last_written;
+        state.time         = integrator->time();
+        state.time_step    = integrator->next_time_step();
+        state.wall_seconds = elapsed();
+        state.frames       = writer->series();
+        const auto base    = [&](const CsvWriter &csv) {
+          return std::filesystem::path(csv.path()).filename().string();
+        };
+        state.csv_bytes = {{base(statistics), statistics.size()},
+                           {base(probes), probes.size()}};
+        if (!scene.nonlinear.iteration_log.empty())
+          state.csv_bytes.emplace_back(base(iterations), iterations.size());
+        if (sim.contact)
+          state.term_state = {
+            {"barrier_stiffness", sim.contact->stiffness()},
+            {"previous_min_distance", sim.contact->previous_min_distance()}};
+        write_checkpoint(dir, state, identity(),
+                         sim.disc.dof_handler.locally_owned_dofs(),
+                         integrator->displacement(), integrator->velocity(),
+                         comm);
+        minimizer->forget_reused_state();
+        last_checkpoint      = Clock::now();
+        last_checkpoint_step = step;
+      }
+
+      void
+      stop_by_signal(const int signal)
+      {
+        result.success = false;
+        std::ostringstream why;
+        why << "stopped by " << (signal == SIGINT ? "SIGINT" : "SIGTERM")
+            << " after step " << step << " at t = " << integrator->time()
+            << "; the outputs up to this step are whole";
+        if (last_written != step)
+          {
+            writer->write(step, integrator->time(), integrator->displacement(),
+                          integrator->velocity()); // the last state, a frame
+            last_written = step;
+          }
+        if (last_checkpoint_step != step)
+          checkpoint();
+        const unsigned int n_ranks = dealii::Utilities::MPI::n_mpi_processes(comm);
+        why << "; continue with: "
+            << (n_ranks > 1 ? "mpirun -np " + std::to_string(n_ranks) + " " :
+                              std::string())
+            << "vbe run " << scene.file << " --resume " << dir
+            << " (and the same --set options)";
+        result.failure = why.str();
+      }
 
       // An unwritable or full output folder is bad input, found before
       // the first step; every rank reaches the same verdict.
@@ -342,9 +516,7 @@ namespace vbe
           try
             {
               std::filesystem::create_directories(dir);
-              for (const auto &entry : std::filesystem::directory_iterator(dir))
-                if (entry.path().filename().string().rfind("solution-", 0) == 0)
-                  std::filesystem::remove(entry.path()); // a previous run's frames
+              remove_later_outputs(resumed ? resumed->state.step : 0, !resumed);
               write_whole_file(dir + "/parameters.prm",
                                [&](std::ostream &out) { out << scene.text; });
             }
@@ -355,6 +527,36 @@ namespace vbe
         failure = failure_on_any_rank(failure, comm, "rank 0 cannot write there");
         if (!failure.empty())
           throw InputError(scene.file, "Output/Directory", failure);
+      }
+
+      // A fresh run removes a previous run's frames and checkpoints; a
+      // resumed one those after its checkpoint (of the run it continues).
+      void
+      remove_later_outputs(const unsigned int after_step, const bool fresh)
+      {
+        namespace fs = std::filesystem;
+        // The step of "solution-12345..." or "checkpoint-012345...".
+        const auto step_of = [](const std::string &name, const std::string &prefix) {
+          return std::strtoull(name.c_str() + prefix.size(), nullptr, 10);
+        };
+        for (const auto &entry : fs::directory_iterator(dir))
+          {
+            const std::string name = entry.path().filename().string();
+            if (name.rfind("solution-", 0) == 0 &&
+                (fresh || step_of(name, "solution-") > after_step))
+              fs::remove(entry.path());
+          }
+        const fs::path checkpoints = checkpoint_folder(dir);
+        if (fresh)
+          fs::remove_all(checkpoints);
+        else if (fs::is_directory(checkpoints))
+          for (const auto &entry : fs::directory_iterator(checkpoints))
+            {
+              const std::string name = entry.path().filename().string();
+              if (name.find(".partial") != std::string::npos ||
+                  step_of(name, "checkpoint-") > after_step)
+                fs::remove_all(entry.path());
+            }
       }
 
       // Stops every rank together when a CSV row could not be written.
@@ -412,26 +614,36 @@ namespace vbe
       {
         writer = std::make_unique<SolutionWriter<dim>>(dir, sim.disc,
                                                        *sim.elastic);
-        statistics =
-          CsvWriter(dir + "/statistics.csv", statistics_columns(), root);
         std::vector<std::string> probe_columns = {"step", "time", "probe"};
         for (unsigned int d = 0; d < dim; ++d)
           probe_columns.push_back(std::string("u") + "xyz"[d]);
-        probes = CsvWriter(dir + "/probes.csv", probe_columns, root);
+        const std::vector<std::string> iteration_columns = {
+          "step", "attempt", "iteration", "energy", "gradient_norm",
+          "step_length", "max_step", "linear_iterations", "direction",
+          "energy_noise"};
+        // A resumed run continues each file after its checkpoint's rows.
+        const auto open = [&](const std::string              &name,
+                              const std::vector<std::string> &columns) {
+          const std::string path = dir + "/" + name;
+          if (!resumed)
+            return CsvWriter(path, columns, root);
+          for (const auto &[file, bytes] : resumed->state.csv_bytes)
+            if (file == name)
+              return CsvWriter::resume(path, columns.size(), root, bytes);
+          throw OutputError("the checkpoint has no rows of " + path);
+        };
+        statistics = open("statistics.csv", statistics_columns());
+        probes     = open("probes.csv", probe_columns);
         if (!scene.nonlinear.iteration_log.empty())
-          iterations =
-            CsvWriter(dir + "/" + scene.nonlinear.iteration_log,
-                      {"step", "attempt", "iteration", "energy",
-                       "gradient_norm", "step_length", "max_step",
-                       "linear_iterations", "direction", "energy_noise"},
-                      root);
+          iterations = open(scene.nonlinear.iteration_log, iteration_columns);
       }
 
       // One row of statistics.csv and of probes.csv per accepted state.
       void
       record(const StepStatistics &row)
       {
-        result.steps.push_back(row);
+        if (options.keep_steps)
+          result.steps.push_back(row);
         statistics.row(statistics_cells(row));
         const auto          values = sim.probes.evaluate(integrator->displacement());
         std::vector<double> flat;
@@ -447,7 +659,8 @@ namespace vbe
               }
             probes.row(cells);
           }
-        result.probe_displacements.push_back(flat);
+        if (options.keep_steps)
+          result.probe_displacements.push_back(flat);
         check_outputs();
       }
 
@@ -456,13 +669,22 @@ namespace vbe
       {
         StepStatistics initial;
         sim.measure(integrator->displacement(), integrator->velocity(), initial);
-        initial.wall_seconds = seconds_since(start);
+        initial.wall_seconds = elapsed();
         record(initial);
         {
           dealii::TimerOutput::Scope scope(timer, "output");
           writer->write(0, 0.0, integrator->displacement(),
                         integrator->velocity());
         }
+        print_header();
+      }
+
+      void
+      print_header()
+      {
+        if (resumed)
+          out << "vbe: resumed from " << resumed->folder << " (step " << step
+              << ", t = " << integrator->time() << ")\n";
         out << "vbe: " << scene.file << ", " << dim << "D, "
             << sim.disc.triangulation.n_global_active_cells() << " cells, "
             << sim.disc.dof_handler.n_dofs() << " dofs, "
@@ -583,7 +805,9 @@ namespace vbe
           for (const auto &it : report.minimizer.history)
             result.history.push_back(it.gradient_norm);
         sim.measure(integrator->displacement(), integrator->velocity(), row);
-        row.wall_seconds = seconds_since(start);
+        if (sim.contact)
+          sim.contact->adapt_stiffness(row.min_distance);
+        row.wall_seconds = elapsed();
         record(row);
         print_step(row);
 

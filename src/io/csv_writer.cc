@@ -2,6 +2,7 @@
 #include <vbe/io/output_error.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <stdexcept>
 
 namespace vbe
@@ -22,6 +23,26 @@ namespace vbe
       throw OutputError("cannot write " + path);
   }
 
+  CsvWriter
+  CsvWriter::resume(const std::string   &path,
+                    const std::size_t    n_columns,
+                    const bool           active,
+                    const std::uintmax_t bytes)
+  {
+    CsvWriter csv;
+    csv.file      = path;
+    csv.n_columns = n_columns;
+    if (!active)
+      return csv;
+    std::error_code error;
+    std::filesystem::resize_file(path, bytes, error);
+    csv.out.open(path, std::ios::app);
+    if (error || !csv.out)
+      throw OutputError("cannot continue " + path);
+    csv.n_bytes = bytes;
+    return csv;
+  }
+
   void
   CsvWriter::row(const std::vector<std::string> &cells)
   {
@@ -36,6 +57,7 @@ namespace vbe
     out.write(line.data(), static_cast<std::streamsize>(line.size()));
     out.flush();
     failed = failed || !out;
+    n_bytes += line.size();
   }
 
   std::string

@@ -34,6 +34,23 @@ namespace vbe
         "boundary values that make it one). statistics.csv then reports "
         "exact_l2_error = ||u_h - u||_L2 over the reference body at each "
         "step (m^(1 + dim/2)); empty: the column is -1.");
+      prm.declare_entry("Checkpoint interval",
+                        "0",
+                        Patterns::Integer(0),
+                        "Write a checkpoint every n-th step (0: never) into "
+                        "checkpoints/ of the output folder; the newest two "
+                        "are kept. 'vbe run FILE.prm --resume DIR' continues "
+                        "from the newest (DIR: the output folder) or from a "
+                        "given checkpoint folder, with the same scene and "
+                        "number of ranks. A stop by SIGINT or SIGTERM always "
+                        "writes one.");
+      prm.declare_entry("Checkpoint wall interval",
+                        "0",
+                        Patterns::Double(0),
+                        "Also write a checkpoint after the step during which "
+                        "this many seconds of wall time have passed since "
+                        "the last one (0: never). Which steps these are "
+                        "depends on the machine's speed.");
       prm.declare_entry("Quiet",
                         "false",
                         Patterns::Bool(),
@@ -50,6 +67,8 @@ namespace vbe
       directory = prm.get("Directory");
       interval  = prm.get_integer("Interval");
       quiet     = prm.get_bool("Quiet");
+      checkpoint_interval      = prm.get_integer("Checkpoint interval");
+      checkpoint_wall_interval = prm.get_double("Checkpoint wall interval");
       points    = prm.get("Probe points");
       exact_displacement = prm.get("Exact displacement");
     });

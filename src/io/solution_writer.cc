@@ -177,6 +177,30 @@ namespace vbe
     stop_if_any_failed();
   }
 
+  template <int dim>
+  void
+  SolutionWriter<dim>::restore_series(
+    std::vector<std::pair<double, std::string>> frames)
+  {
+    records = std::move(frames);
+    std::string failure;
+    if (dealii::Utilities::MPI::this_mpi_process(disc.communicator()) == 0)
+      try
+        {
+          write_whole_file(directory + "/solution.pvd", [&](std::ostream &out) {
+            dealii::DataOutBase::write_pvd_record(out, records);
+          });
+        }
+      catch (const OutputError &e)
+        {
+          failure = e.what();
+        }
+    failure = failure_on_any_rank(failure, disc.communicator(),
+                                  "rank 0 could not write solution.pvd");
+    if (!failure.empty())
+      throw OutputError(failure);
+  }
+
   template class SolutionWriter<2>;
   template class SolutionWriter<3>;
 } // namespace vbe

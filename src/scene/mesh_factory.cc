@@ -195,6 +195,7 @@ namespace vbe
                    "Loads/Traction/Boundary ids");
     check_boundary(scene.loads.pressure.boundary_ids,
                    "Loads/Pressure/Boundary ids");
+    check_boundary(scene.contact.boundary_ids, "Contact/Boundary ids");
     for (const auto id : material_ids)
       scene.material(id); // throws if the scene does not define it
   }

@@ -45,6 +45,7 @@ namespace vbe
     MaterialsParameters::declare_parameters(prm, material_ids);
     BoundaryParameters::declare_parameters(prm, dimension);
     LoadParameters::declare_parameters(prm, dimension);
+    ContactParameters::declare_parameters(prm);
     InitialConditionParameters::declare_parameters(prm, dimension);
     TimeParameters::declare_parameters(prm);
     NonlinearSolverParameters::declare_parameters(prm);
@@ -64,6 +65,7 @@ namespace vbe
     materials = MaterialsParameters::parse_parameters(prm, context);
     boundary.parse_parameters(prm, context);
     loads.parse_parameters(prm, context);
+    contact.parse_parameters(prm, context);
     initial.parse_parameters(prm, context);
     time.parse_parameters(prm, context);
     nonlinear.parse_parameters(prm, context);
@@ -75,6 +77,7 @@ namespace vbe
     boundary.check_expressions(context);
     initial.check_expressions(context);
     loads.check_expressions(context);
+    contact.check_expressions(context);
     output.check_expressions(context);
   }
 
@@ -194,6 +197,9 @@ namespace vbe
         for (const auto &o : overrides)
           apply_override(prm, file_name, o);
         scene.parse_parameters(prm);
+        std::ostringstream settings;
+        prm.print_parameters(settings, ParameterHandler::ShortPRM);
+        scene.settings = settings.str();
         if (!overrides.empty())
           scene.text = effective_input(file_name, overrides, prm);
       }

@@ -30,9 +30,9 @@ namespace vbe
   template <int dim>
   void
   TimeIntegrator<dim>::follow_time(
-    std::vector<std::shared_ptr<DeadLoadTerm<dim>>> loads)
+    std::vector<std::shared_ptr<TimeDependentTerm<dim>>> terms)
   {
-    timed_loads = std::move(loads);
+    timed_terms = std::move(terms);
   }
 
   template <int dim>
@@ -43,6 +43,19 @@ namespace vbe
     u            = u0;
     v            = v0;
     current_time = 0.0;
+  }
+
+  template <int dim>
+  void
+  TimeIntegrator<dim>::restore_state(const VectorType &u_n,
+                                     const VectorType &v_n,
+                                     const double      t_n,
+                                     const double      next_time_step)
+  {
+    u            = u_n;
+    v            = v_n;
+    current_time = t_n;
+    dt           = next_time_step;
   }
 
   template <int dim>
@@ -67,8 +80,8 @@ namespace vbe
         // Never step past the end time.
         const double step = std::min(dt, parameters.end_time - current_time);
         const double t_new = current_time + step;
-        for (const auto &load : timed_loads)
-          load->set_time(t_new);
+        for (const auto &term : timed_terms)
+          term->set_time(t_new);
 
         predictor = u;
         if (inertia)
@@ -80,6 +93,8 @@ namespace vbe
 
         x = u;
         disc.apply_boundary_values(t_new, x);
+        for (const auto &term : timed_terms)
+          term->make_admissible(x);
         report.potential_start     = potential.value(x);
         report.potential_predictor = inertia ? potential.value(predictor) :
                                                report.potential_start;

@@ -127,3 +127,24 @@ if(VBE_MPIEXEC)
     PROCESSORS 2
     ARGS --scene ${VBE_DEFAULT_SCENE} --mpiexec ${VBE_MPIEXEC})
 endif()
+
+# Checkpoint and restart (issue 12): SIGKILL at seeded random steps, resume,
+# the uninterrupted answer to 1e-12; a refused resume changes nothing.
+if(VBE_MPIEXEC)
+  vbe_python_test(NAME resume_after_kill SCRIPT check_resume.py
+    LABELS scene
+    TIMEOUT 300
+    ARGS --scene ${VBE_DEFAULT_SCENE} --errors --mpiexec ${VBE_MPIEXEC})
+  vbe_python_test(NAME resume_after_kill_amg_np2 SCRIPT check_resume.py
+    LABELS mpi scene
+    PROCESSORS 2
+    TIMEOUT 300
+    ARGS --scene ${VBE_DEFAULT_SCENE} --mpiexec ${VBE_MPIEXEC} --ranks 2
+         --solver cg --seed 5)
+endif()
+
+# 10,000 steps: energy bounded, memory flat (bytes per step measured).
+vbe_python_test(NAME long_run_stability SCRIPT check_long_run.py
+  LABELS scene
+  TIMEOUT 300
+  ARGS --scene ${VBE_SCENES_DIR}/long_run.prm)

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """graceful_stop[_np2]: SIGTERM or SIGINT stops a run cleanly.
 
-Runs the default scene (1.5 s, 150 steps), waits until statistics.csv has
+Runs the default scene (0.4 s, 40 steps), waits until statistics.csv has
 a few rows, sends the signal (to vbe, or to mpirun with --mpiexec, which
 forwards it to every rank, a SIGINT as SIGTERM) and expects within 60 s:
 
@@ -10,7 +10,10 @@ forwards it to every rank, a SIGINT as SIGTERM) and expects within 60 s:
   * statistics.csv with the rows of steps 0..N, every row whole (all
     columns), and probes.csv up to step N;
   * solution.pvd naming solution-N as its last frame, which exists
-    (.vtu, or .pvtu with its pieces), and no temporary file left.
+    (.vtu, or .pvtu with its pieces), and no temporary file left;
+  * checkpoints/checkpoint-N, named in the line with the command that
+    continues the run; that command finishes the run (exit 0), with the
+    rows of steps 0..40 and every frame in solution.pvd.
 """
 
 import argparse
@@ -33,6 +36,27 @@ def rows(path):
         return max(0, sum(1 for _ in f) - 1)
 
 
+def check_resume(c, name, command, out, n, line, environment, work, mpiexec):
+    """The stop left checkpoint-n and a command that continues the run."""
+    c.check(os.path.isfile(os.path.join(out, "checkpoints",
+                                        "checkpoint-%06d" % n, "state.txt")),
+            "%s: no checkpoint of step %d" % (name, n))
+    c.check(("--resume " + out) in line and "continue with:" in line,
+            "%s: the line does not say how to continue: %r" % (name, line))
+    result = subprocess.run(command + ["--resume", out], cwd=work,
+                            env=environment, capture_output=True, text=True,
+                            timeout=300)
+    if not c.check(result.returncode == 0, "%s: the resume exited %d: %s"
+                   % (name, result.returncode, result.stderr[-2000:])):
+        return
+    stats = sc.read_csv(os.path.join(out, "statistics.csv"))
+    c.check([int(r["step"]) for r in stats] == list(range(41)),
+            "%s: after the resume, statistics.csv has steps %r..%r"
+            % (name, stats[0]["step"], stats[-1]["step"]))
+    frames = sorted(set(list(range(0, 41, 5)) + [n]))
+    sc.check_pvd(c, out, frames, rank_pieces=2 if mpiexec else 0)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--vbe", required=True)
@@ -48,7 +72,8 @@ def main():
     for number, name in ((signal.SIGTERM, "SIGTERM"), (signal.SIGINT, "SIGINT")):
         out = os.path.join(work, name)
         command = [vbe, "run", os.path.abspath(args.scene), "--set",
-                   "Output/Directory=" + out, "--set", "Output/Quiet=true"]
+                   "Output/Directory=" + out, "--set", "Output/Quiet=true",
+                   "--set", "Time/End time=0.4"]
         if args.mpiexec:
             command = [args.mpiexec, "-np", "2", "--oversubscribe"] + command
         process = subprocess.Popen(command, cwd=work, env=environment,
@@ -95,6 +120,8 @@ def main():
                 "%s: the last frame is %r, expected step %d" % (name, frames[-1:], n))
         stray = [f for f in os.listdir(out) if f.endswith(".tmp")]
         c.check(not stray, "%s: temporary files left: %r" % (name, stray))
+        check_resume(c, name, command, out, n, lines[0], environment, work,
+                     args.mpiexec)
     c.finish()
 
 

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <vbe/energy/energy_term.h>
+#include <vbe/energy/time_dependent_term.h>
 #include <vbe/fem/discretization.h>
 
 #include <deal.II/base/function_parser.h>
@@ -18,7 +19,7 @@ namespace vbe
    * evaluation) and kept per cell. The Hessian contribution is zero.
    */
   template <int dim>
-  class DeadLoadTerm : public EnergyTerm<dim>
+  class DeadLoadTerm : public EnergyTerm<dim>, public TimeDependentTerm<dim>
   {
   public:
     std::string
@@ -30,7 +31,7 @@ namespace vbe
     /** Makes f = f(@p time); a load that does not depend on t keeps f. Not
      * to be called while the potential is being evaluated. */
     void
-    set_time(double time);
+    set_time(double time) override;
 
     void
     add_cell_contribution(const CellData<dim> &cell,

@@ -44,6 +44,8 @@ namespace vbe
     const std::vector<unsigned int>                       *dof_component;
     const dealii::Vector<double>                          *local_u;
     const std::vector<dealii::Tensor<2, dim>>             *F; // per q point
+    /** The step direction's cell values; only in max_feasible_step(). */
+    const dealii::Vector<double>                          *local_dx = nullptr;
     HessianProjection projection = HessianProjection::none;
     /** Per-thread work space of n_dofs entries that a term may overwrite
      * (terms are shared between threads and must not keep such state). */

@@ -32,6 +32,9 @@ namespace vbe
     double       kinetic_energy    = 0.0;
     double       gravitational_energy = 0.0;
     double       load_energy       = 0.0; // -f . u of the dead loads
+    double       barrier_energy    = 0.0; // contact barrier B(x)
+    double       min_distance      = -1.0; // to the obstacles; -1: none
+    double       contact_force     = 0.0; // |sum of the barrier forces|
     double       total_energy      = 0.0;
     double       potential_start   = 0.0; // E_n(x_n)
     double       potential_predictor = 0.0; // E_n(chi_n)
@@ -50,6 +53,12 @@ namespace vbe
     std::vector<double> sample_points;
     /** Step whose gradient-norm history is kept (0: none). */
     unsigned int history_step = 0;
+    /** Keep every step's statistics and probe values in RunResult (for
+     * comparisons); a plain run does not, so its memory stays flat. */
+    bool keep_steps = true;
+    /** A checkpoint folder, or an output folder whose newest checkpoint
+     * the run continues from (empty: start at t = 0). */
+    std::string resume_from;
   };
 
   /** What a run did; the same on every rank. */

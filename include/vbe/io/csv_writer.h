@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -20,6 +21,12 @@ namespace vbe
     CsvWriter(const std::string &path, const std::vector<std::string> &columns,
               bool active);
 
+    /** Continues the file at @p path after its first @p bytes (its size at
+     * a checkpoint): what a killed run wrote after them is dropped. */
+    static CsvWriter
+    resume(const std::string &path, std::size_t n_columns, bool active,
+           std::uintmax_t bytes);
+
     /** One row of numbers or words, in the order of the columns. */
     void
     row(const std::vector<std::string> &cells);
@@ -39,11 +46,18 @@ namespace vbe
     {
       return file;
     }
+    /** Bytes in the file so far (header and rows). */
+    std::uintmax_t
+    size() const
+    {
+      return n_bytes;
+    }
 
   private:
     std::ofstream out;
     std::string   file;
     std::size_t   n_columns = 0;
     bool          failed    = false;
+    std::uintmax_t n_bytes  = 0;
   };
 } // namespace vbe

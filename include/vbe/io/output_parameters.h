@@ -14,6 +14,10 @@ namespace vbe
     unsigned int interval  = 1; // every n-th step; 0: only the last
     std::vector<std::vector<double>> probe_points;
     bool         quiet = false;
+    /** Checkpoint every n-th step (0: never) and at least every so many
+     * seconds of wall time (0: never); the newest two are kept. */
+    unsigned int checkpoint_interval      = 0;
+    double       checkpoint_wall_interval = 0.0;
     /** dim expressions in x, y[, z], t of a known solution (empty: none),
      * for exact_l2_error in statistics.csv. */
     std::string  exact_displacement;

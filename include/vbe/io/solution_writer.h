@@ -29,6 +29,18 @@ namespace vbe
     write(unsigned int step, double time, const VectorType &u,
           const VectorType &v);
 
+    /** The series so far: (time, file name) per frame. */
+    const std::vector<std::pair<double, std::string>> &
+    series() const
+    {
+      return records;
+    }
+
+    /** Continues the series of a checkpoint and writes its solution.pvd
+     * (collective; OutputError if it cannot be written). */
+    void
+    restore_series(std::vector<std::pair<double, std::string>> frames);
+
   private:
     std::string                              directory;
     const Discretization<dim>               &disc;

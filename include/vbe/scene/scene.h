@@ -1,5 +1,6 @@
 #pragma once
 
+#include <vbe/energy/contact_parameters.h>
 #include <vbe/energy/load_parameters.h>
 #include <vbe/experiment/comparison_parameters.h>
 #include <vbe/experiment/sweep_parameters.h>
@@ -34,6 +35,9 @@ namespace vbe
   {
     std::string file; // the scene file as given
     std::string text; // its contents, copied to the output directory
+    /** Every entry's value, overrides applied, in one canonical form
+     * (independent of comments, order and --set versus editing). */
+    std::string settings;
 
     unsigned int                    dimension = 3;
     MeshParameters                  mesh;
@@ -41,6 +45,7 @@ namespace vbe
     std::vector<MaterialParameters> materials;
     BoundaryParameters              boundary;
     LoadParameters                  loads;
+    ContactParameters               contact;
     InitialConditionParameters      initial;
     TimeParameters                  time;
     NonlinearSolverParameters       nonlinear;

@@ -1,7 +1,7 @@
 #pragma once
 
 #include <vbe/energy/incremental_potential.h>
-#include <vbe/energy/dead_load_terms.h>
+#include <vbe/energy/time_dependent_term.h>
 #include <vbe/energy/inertia_term.h>
 #include <vbe/solvers/nonlinear/minimizer.h>
 #include <vbe/time/time_parameters.h>
@@ -45,14 +45,28 @@ namespace vbe
                    Minimizer<dim>                      &minimizer,
                    bool time_dependent_data = true);
 
-    /** Loads whose f(t) the integrator moves to each attempt's t_{n+1}
-     * before E_n is evaluated (the potential holds them as const terms). */
+    /** Terms (loads, obstacles) the integrator moves to each attempt's
+     * t_{n+1} before E_n is evaluated (the potential holds them as const
+     * terms); each may then repair the start it is handed. */
     void
-    follow_time(std::vector<std::shared_ptr<DeadLoadTerm<dim>>> loads);
+    follow_time(std::vector<std::shared_ptr<TimeDependentTerm<dim>>> terms);
 
     /** Sets x_0 and v_0 (owned vectors) at t = 0. */
     void
     set_initial_state(const VectorType &u0, const VectorType &v0);
+
+    /** Continues from a checkpoint: x_n, v_n, t_n and the dt the next
+     * step starts with. */
+    void
+    restore_state(const VectorType &u_n, const VectorType &v_n, double t_n,
+                  double next_time_step);
+
+    /** The dt the next step starts with (grown back after retries). */
+    double
+    next_time_step() const
+    {
+      return dt;
+    }
 
     /** Advances by one step (with retries), up to the end time. */
     StepReport
@@ -83,7 +97,7 @@ namespace vbe
     const Discretization<dim>        &disc;
     const IncrementalPotential<dim>  &potential;
     std::shared_ptr<InertiaTerm<dim>> inertia;
-    std::vector<std::shared_ptr<DeadLoadTerm<dim>>> timed_loads;
+    std::vector<std::shared_ptr<TimeDependentTerm<dim>>> timed_terms;
     Minimizer<dim>                   &minimizer;
     bool                              time_dependent_data;
     double                            current_time = 0.0;

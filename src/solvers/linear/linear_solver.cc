@@ -71,6 +71,17 @@ namespace vbe
     return parameters.solver == "klu" || parameters.solver == "mumps";
   }
 
+  void
+  LinearSolver::forget_preconditioner()
+  {
+    preconditioner.reset();
+    p_multigrid.reset();
+    n_setups                        = 0;
+    preconditioner_lagged           = false;
+    rebuild_requested               = false;
+    reference_iterations_per_decade = 0;
+  }
+
   LinearSolveReport
   LinearSolver::setup(const MatrixType &new_matrix)
   {

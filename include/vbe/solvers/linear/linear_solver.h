@@ -105,6 +105,11 @@ namespace vbe
     bool
     is_direct() const;
 
+    /** Drops the preconditioner kept for reuse (and the reuse counters):
+     * the next setup builds a fresh one, as a new solver would. */
+    void
+    forget_preconditioner();
+
   private:
     /** Builds the preconditioner of the iterative solvers for @p matrix. */
     LinearSolveReport

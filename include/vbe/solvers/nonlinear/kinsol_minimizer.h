@@ -36,6 +36,12 @@ namespace vbe
              VectorType                      &u,
              double                           time_step) override;
 
+    void
+    forget_reused_state() override
+    {
+      linear_solver.forget_preconditioner();
+    }
+
   private:
     NonlinearSolverParameters parameters;
     ConvergenceTest           convergence;

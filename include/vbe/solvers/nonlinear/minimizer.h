@@ -103,5 +103,13 @@ namespace vbe
     minimize(const IncrementalPotential<dim> &potential,
              VectorType                      &u,
              double                           time_step) = 0;
+
+    /**
+     * Forgets what it carries from one step to the next (a lagged
+     * preconditioner), so that the steps after a checkpoint take the path
+     * a run resumed from that checkpoint takes.
+     */
+    virtual void
+    forget_reused_state() = 0;
   };
 } // namespace vbe

@@ -37,6 +37,12 @@ namespace vbe
              VectorType                      &u,
              double                           time_step) override;
 
+    void
+    forget_reused_state() override
+    {
+      linear_solver.forget_preconditioner();
+    }
+
   private:
     /** Solves @p matrix dx = -g; true if dx is a finite descent direction. */
     bool

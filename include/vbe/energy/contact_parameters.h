@@ -1,0 +1,54 @@
+#pragma once
+
+#include <vbe/scene/parameter_tools.h>
+
+#include <deal.II/base/types.h>
+
+#include <string>
+#include <vector>
+
+namespace vbe
+{
+  /** Section "Contact": rigid analytic obstacles the body may touch and
+   * never penetrates; the barrier term exists only when there are any. */
+  struct ContactParameters
+  {
+    /** A half-space or a ball the body stays out of. */
+    struct Obstacle
+    {
+      enum class Kind
+      {
+        plane, // free side: n . x >= offset(t), n of unit length
+        sphere // free side: |x - c(t)| >= radius
+      };
+      Kind                kind = Kind::plane;
+      std::vector<double> normal;      // plane: dim numbers, normalized
+      std::string         expressions; // plane: offset(t); sphere: dim
+                                       // centre expressions joined by ';'
+      double              radius = 0.0;
+      bool                moves  = false; // whether the expressions name t
+    };
+    std::vector<Obstacle> obstacles;
+    /** Boundary ids of the body that may touch; empty: all of its surface. */
+    std::vector<dealii::types::boundary_id> boundary_ids;
+    double barrier_distance  = 0.0; // d_hat in m; 0: 1e-3 x body diagonal
+    double barrier_stiffness = 0.0; // kappa in Pa/m; 0: automatic
+    bool   adaptive_stiffness = true;
+
+    bool
+    active() const
+    {
+      return !obstacles.empty();
+    }
+    bool
+    moving() const;
+
+    static void
+    declare_parameters(dealii::ParameterHandler &prm);
+    void
+    parse_parameters(dealii::ParameterHandler &prm, const ParseContext &context);
+    /** Evaluates the obstacles' expressions once (InputError if one fails). */
+    void
+    check_expressions(const ParseContext &context) const;
+  };
+} // namespace vbe

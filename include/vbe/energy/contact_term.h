@@ -1,0 +1,135 @@
+#pragma once
+
+#include <vbe/energy/contact_parameters.h>
+#include <vbe/energy/energy_term.h>
+#include <vbe/energy/time_dependent_term.h>
+#include <vbe/fem/discretization.h>
+
+#include <deal.II/base/function_parser.h>
+#include <deal.II/base/point.h>
+
+#include <array>
+#include <memory>
+#include <vector>
+
+namespace vbe
+{
+  /** What the contact did at one state (the same on every rank). */
+  struct ContactMeasure
+  {
+    double min_distance = -1.0; // smallest node-obstacle distance (m)
+    double force        = 0.0;  // |sum of the barrier forces| (N, or N/m in 2D)
+  };
+
+  /**
+   * @brief Contact with rigid obstacles as an energy (Incremental Potential
+   * Contact, Li et al. 2020): B(x) = kappa sum_nodes w_i b(d_i(x)), with
+   * the log barrier b(d) = -(d - d_hat)^2 ln(d / d_hat) for 0 < d < d_hat
+   * (zero beyond, +inf at and below 0) and d_i the distance of surface
+   * node i (x = X + u, a support point of the element) to each obstacle.
+   * The weight w_i is the node's share of the contact faces' area (each
+   * face's area split evenly among its nodes), so B approximates a surface
+   * integral and does not change with the mesh. The largest feasible step
+   * solves d(x + s dx) = 0 exactly (continuous collision detection against
+   * planes and spheres), so a line search never accepts a penetrating
+   * state. With degree-1 elements no point of a face crosses a plane when
+   * its nodes do not (the distance is multilinear on the face).
+   */
+  template <int dim>
+  class ContactTerm : public EnergyTerm<dim>, public TimeDependentTerm<dim>
+  {
+  public:
+    /** @p body_stiffness: the largest Young's modulus (for kappa = auto). */
+    ContactTerm(const Discretization<dim> &discretization,
+                const ContactParameters   &parameters,
+                double                     body_stiffness);
+
+    std::string
+    name() const override
+    {
+      return "barrier";
+    }
+
+    void
+    add_cell_contribution(const CellData<dim> &cell,
+                          EvaluationLevel      level,
+                          CellContribution    &out) const override;
+
+    bool
+    restricts_steps() const override
+    {
+      return true;
+    }
+
+    double
+    max_feasible_step(const CellData<dim>                       &cell,
+                      const std::vector<dealii::Tensor<2, dim>> &dF,
+                      double limit) const override;
+
+    void
+    set_time(double time) override;
+
+    /** Moves free nodes that the obstacles' move put closer than d_hat / 2
+     * (or inside) out to d_hat / 2 along the obstacle's normal. */
+    void
+    make_admissible(VectorType &x) const override;
+
+    /** Smallest distance and total force at @p u (owned vector; collective). */
+    ContactMeasure
+    measure(const VectorType &u) const;
+
+    /** IPC's stiffness update after an accepted step with @p min_distance. */
+    void
+    adapt_stiffness(double min_distance);
+
+    double
+    barrier_distance() const
+    {
+      return d_hat;
+    }
+    double
+    stiffness() const
+    {
+      return kappa;
+    }
+    /** For a checkpoint: kappa and the previous step's smallest distance. */
+    void
+    restore_stiffness(double kappa, double previous_min_distance);
+    double
+    previous_min_distance() const
+    {
+      return last_min_distance;
+    }
+
+    /** b(d), b'(d) and b''(d) (zero for d >= d_hat; for tests too). */
+    static std::array<double, 3>
+    barrier(double d, double d_hat);
+
+  private:
+    /** A surface node of an owned cell: its dofs, reference position and
+     * area weight (summed over the cell's contact faces). */
+    struct Node
+    {
+      std::array<unsigned int, dim> local_dofs;
+      dealii::Point<dim>            X;
+      double                        weight = 0.0;
+    };
+    /** Distance of x to obstacle k, its gradient n (unit) and Hessian. */
+    double
+    distance(unsigned int k, const dealii::Point<dim> &x,
+             dealii::Tensor<1, dim> &n, dealii::Tensor<2, dim> *hessian) const;
+
+    const Discretization<dim> &disc;
+    ContactParameters          parameters;
+    double                     d_hat;
+    double                     kappa;
+    double                     initial_kappa;
+    double                     last_min_distance = -1.0;
+    /** Per active cell index: its contact nodes (empty for most cells). */
+    std::vector<std::vector<Node>> cell_nodes;
+    /** Plane offsets or sphere centres at the current time. */
+    std::vector<std::unique_ptr<dealii::FunctionParser<dim>>> positions;
+    std::vector<dealii::Tensor<1, dim>> centre; // sphere centre
+    std::vector<double>                 offset; // plane offset
+  };
+} // namespace vbe

@@ -1,0 +1,33 @@
+#pragma once
+
+#include <vbe/fem/discretization.h>
+
+namespace vbe
+{
+  /**
+   * @brief A term whose data move with time (loads f(t), moving
+   * obstacles): the integrator moves them to each attempt's t_{n+1}
+   * before E_n is evaluated.
+   */
+  template <int dim>
+  class TimeDependentTerm
+  {
+  public:
+    virtual ~TimeDependentTerm() = default;
+
+    /** Moves the data to @p time; not to be called during an evaluation. */
+    virtual void
+    set_time(double time) = 0;
+
+    /**
+     * Changes the free entries of a start @p x that the move made
+     * infeasible for this term (an obstacle that moved onto the body), so
+     * that a minimizer can start from it; nothing by default.
+     */
+    virtual void
+    make_admissible(VectorType &x) const
+    {
+      (void)x;
+    }
+  };
+} // namespace vbe
