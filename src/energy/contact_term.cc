@@ -284,8 +284,8 @@ namespace vbe
     disc.reinit_ghosted_vector(ghosted);
     ghosted = u;
     dealii::Vector<double> local(disc.fe.n_dofs_per_cell());
-    double                 min_distance = std::numeric_limits<double>::max();
-    dealii::Tensor<1, dim> force;
+    double min_distance = std::numeric_limits<double>::max();
+    std::vector<dealii::Tensor<1, dim>> force(parameters.obstacles.size());
     for (const auto &cell : disc.dof_handler.active_cell_iterators())
       {
         const auto &nodes = cell_nodes[cell->active_cell_index()];
@@ -303,18 +303,25 @@ namespace vbe
                 const double           d = distance(k, x, n, nullptr);
                 min_distance             = std::min(min_distance, d);
                 if (d > 0 && d < d_hat)
-                  force -= kappa * node.weight * barrier(d, d_hat)[1] * n;
+                  force[k] -= kappa * node.weight * barrier(d, d_hat)[1] * n;
               }
           }
       }
     const MPI_Comm comm = disc.communicator();
-    ContactMeasure m;
+    ContactMeasure     m;
+    unsigned long long n_nodes = 0;
+    for (const auto &nodes : cell_nodes)
+      n_nodes += nodes.size();
+    m.n_nodes      = dealii::Utilities::MPI::sum(n_nodes, comm);
     m.min_distance = dealii::Utilities::MPI::min(min_distance, comm);
-    for (unsigned int d = 0; d < dim; ++d)
-      force[d] = dealii::Utilities::MPI::sum(force[d], comm);
-    m.force = force.norm();
-    if (m.min_distance == std::numeric_limits<double>::max())
-      m.min_distance = -1.0; // no contact nodes at all
+    for (auto &f : force)
+      {
+        for (unsigned int d = 0; d < dim; ++d)
+          f[d] = dealii::Utilities::MPI::sum(f[d], comm);
+        m.force += f.norm();
+      }
+    if (m.n_nodes == 0)
+      m.min_distance = -1.0;
     return m;
   }
 

@@ -103,6 +103,7 @@ namespace vbe
               stiffest = std::max(stiffest, m.constants.youngs_modulus);
             contact = std::make_shared<ContactTerm<dim>>(disc, scene.contact,
                                                          stiffest);
+            check_initial_contact();
             potential.add_term(contact);
             energies.add_term(contact);
           }
@@ -147,6 +148,26 @@ namespace vbe
       ConvergenceTest                        convergence;
       MatrixType                             mass_matrix;
       std::unique_ptr<ExactSolutionError<dim>> exact_error; // if given
+
+      // A body that starts inside an obstacle has no feasible state to
+      // start from: bad input, found before anything is written.
+      void
+      check_initial_contact() const
+      {
+        VectorType u0;
+        disc.reinit_vector(u0);
+        disc.interpolate(scene.initial.displacement, u0);
+        disc.apply_boundary_values(0.0, u0);
+        const ContactMeasure m = contact->measure(u0);
+        if (m.n_nodes == 0)
+          throw InputError(scene.file, "Contact/Boundary ids",
+                           "no boundary face of the body has these ids");
+        if (!(m.min_distance > 0))
+          throw InputError(scene.file, "Contact/Obstacles",
+                           "the body starts inside an obstacle (a surface node "
+                           "is " + std::to_string(-m.min_distance) +
+                             " m inside or on it at t = 0)");
+      }
 
       void
       add_dead_loads()

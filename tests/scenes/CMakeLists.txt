@@ -34,6 +34,13 @@ endif()
 foreach(case
     bad_expression
     body_force_bad_expression
+    contact_bad_expression
+    contact_bad_radius
+    contact_starts_inside
+    contact_unknown_boundary_id
+    contact_unknown_obstacle
+    contact_wrong_components
+    contact_zero_normal
     fe_degree_out_of_range
     gravity_wrong_length
     material_id_not_listed
@@ -142,6 +149,16 @@ if(VBE_MPIEXEC)
     ARGS --scene ${VBE_DEFAULT_SCENE} --mpiexec ${VBE_MPIEXEC} --ranks 2
          --solver cg --seed 5)
 endif()
+
+# Contact (issue 13): a resting block carries its weight, impacts at large
+# dt never penetrate, a homogeneous squeeze matches its closed form, a ball
+# bounces with falling energy, KINSOL runs, a resume is exact.
+foreach(case resting_block impact squeeze ball_drop kinsol resume)
+  vbe_python_test(NAME contact_${case} SCRIPT check_contact.py
+    LABELS scene contact
+    TIMEOUT 300
+    ARGS --parameters ${CMAKE_SOURCE_DIR}/parameters --case ${case})
+endforeach()
 
 # 10,000 steps: energy bounded, memory flat (bytes per step measured).
 vbe_python_test(NAME long_run_stability SCRIPT check_long_run.py

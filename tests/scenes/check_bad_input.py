@@ -149,6 +149,24 @@ CASES = {
     "validate_bad": ("validate", setter("Time", "Time step", "0"), [],
                      ["Time/Time step", "positive"]),
     "validate_good": ("validate", None, [], None),
+    # Contact (issue 13): the default bar spans z in [0, 0.1].
+    "contact_unknown_obstacle": ("run", None, ["Contact/Obstacles=cube: 0, 0, 1 | 0"],
+                                 ["Contact/Obstacles", "unknown obstacle"]),
+    "contact_zero_normal": ("run", None, ["Contact/Obstacles=plane: 0, 0, 0 | -1"],
+                            ["Contact/Obstacles", "normal", "zero"]),
+    "contact_wrong_components": ("run", None, ["Contact/Obstacles=plane: 0, 1 | -1"],
+                                 ["Contact/Obstacles", "3 components"]),
+    "contact_bad_radius": ("run", None,
+                           ["Contact/Obstacles=sphere: 0, 0, 2 | -0.1"],
+                           ["Contact/Obstacles", "positive number"]),
+    "contact_bad_expression": ("run", None, ["Contact/Obstacles=plane: 0, 0, 1 | -1 + q"],
+                               ["Contact/Obstacles", "expression"]),
+    "contact_unknown_boundary_id": ("run", None,
+                                    ["Contact/Obstacles=plane: 0, 0, 1 | -1",
+                                     "Contact/Boundary ids=9"],
+                                    ["Contact/Boundary ids", "9", "does not exist"]),
+    "contact_starts_inside": ("run", None, ["Contact/Obstacles=plane: 0, 0, 1 | 0.05"],
+                              ["Contact/Obstacles", "starts inside"]),
 }
 
 

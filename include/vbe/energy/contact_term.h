@@ -18,7 +18,11 @@ namespace vbe
   struct ContactMeasure
   {
     double min_distance = -1.0; // smallest node-obstacle distance (m)
-    double force        = 0.0;  // |sum of the barrier forces| (N, or N/m in 2D)
+    unsigned long long n_nodes = 0; // surface nodes that may touch
+    /** Sum over the obstacles of the magnitude of the resultant force
+     * between obstacle and body (N; N/m in 2D): the weight of a resting
+     * body, twice the squeezing force between two plates. */
+    double force = 0.0;
   };
 
   /**

@@ -34,7 +34,7 @@ namespace vbe
     double       load_energy       = 0.0; // -f . u of the dead loads
     double       barrier_energy    = 0.0; // contact barrier B(x)
     double       min_distance      = -1.0; // to the obstacles; -1: none
-    double       contact_force     = 0.0; // |sum of the barrier forces|
+    double       contact_force     = 0.0; // sum of |resultant| per obstacle
     double       total_energy      = 0.0;
     double       potential_start   = 0.0; // E_n(x_n)
     double       potential_predictor = 0.0; // E_n(chi_n)

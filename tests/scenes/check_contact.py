@@ -1,0 +1,257 @@
+#!/usr/bin/python3
+"""contact_*: the contact barrier on whole scenes (issue 13).
+
+--case resting_block: a 2D block (0.1 x 0.1 m, rho = 1000) set on a floor
+    and run with dt = 0.2 s until it rests. At rest the barrier carries the
+    weight: contact_force = rho g V to 1e-6 (the momentum residual after
+    geometric decay and the solver tolerance are far below). The bottom
+    rests inside the barrier's range, 0 < gap < d_hat, and the gap shrinks
+    with d_hat (d_hat / 10 gives a gap at least 5 times smaller): the
+    barrier's error in position is O(d_hat).
+--case impact: parameters/contact_impact.prm (10 m/s at dt = 0.1, one step
+    carries the disc ten times its size) and the same at 30 m/s: every
+    step's min_distance > 0, every accepted Newton iterate finite (the
+    barrier is +inf at d <= 0, so a finite energy means no node crossed),
+    and after 3 s (at rest) the force is the disc's weight: the same at
+    both speeds to 1e-5 (the solver tolerance of the impact's force scale),
+    within 3% of the circle's (the disc is a polygon).
+--case squeeze: parameters/contact_squeeze.prm for 1 s (plates 2 cm
+    closer). Frictionless plates compress the bar homogeneously, so the
+    force per plate is L0 |P_22| of plane-strain Neo-Hookean at the
+    stretch (gap - 2 d)/H0 with P_11 = 0, for the node gap d somewhere in
+    (0, d_hat): the measured force must lie between the values at d = 0
+    and d = d_hat (widened by 1% for the uneven nodal share of the
+    pressure). By symmetry the centre does not move sideways.
+--case ball_drop: parameters/contact_ball_drop.prm for 0.4 s: the ball
+    touches, bounces off (min_distance rises above d_hat again), never
+    penetrates, and its total energy (barrier included) never rises by
+    more than 1e-6 of its scale from one step to the next.
+--case kinsol: the impact with KINSOL: it runs (with retries: KINSOL sees
+    only the gradient, an infeasible trial is a recoverable error to it)
+    and ends at the same rest state as Newton within 1e-5 of the weight.
+--case resume: the squeeze with a checkpoint every 10 steps, resumed from
+    the older checkpoint of the end: the same statistics to 1e-12 (the
+    adapted barrier stiffness is part of the checkpoint).
+"""
+
+import argparse
+import math
+import os
+import shutil
+import sys
+
+sys.dont_write_bytecode = True
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import scene_common as sc  # noqa: E402
+
+BLOCK = """set Dimension = 2
+subsection Mesh
+  set Generator           = subdivided_hyper_rectangle
+  set Generator arguments = 4, 4 : 0, 0.0001 : 0.1, 0.1001 : true
+end
+subsection Discretization
+  set Finite element degree = 2
+end
+subsection Materials
+  set Material ids = 0
+  subsection Material 0
+    set Model           = neo_hookean
+    set Young's modulus = 1e5
+    set Poisson's ratio = 0.3
+    set Density         = 1000
+  end
+end
+subsection Boundary conditions
+  set Clamped boundary ids =
+end
+subsection Loads
+  set Gravity = 0, -9.81
+end
+subsection Contact
+  set Obstacles        = plane: 0, 1 | 0
+  set Barrier distance = %(d_hat)s
+end
+subsection Time
+  set Time step = 0.2
+  set End time  = 8
+end
+subsection Nonlinear solver
+  set Tolerance = 1e-10
+end
+subsection Linear solver
+  set Solver = klu
+end
+subsection Output
+  set Directory = %(out)s
+  set Interval  = 0
+  set Quiet     = true
+end
+"""
+
+
+def run_scene(c, args, scene, out, extra=()):
+    command = [os.path.abspath(args.vbe), "run", scene,
+               "--set", "Output/Directory=" + out,
+               "--set", "Output/Quiet=true"] + list(extra)
+    sc.require_success(c, sc.run(command, os.path.dirname(out)), scene)
+    return sc.read_csv(os.path.join(out, "statistics.csv"))
+
+
+def check_never_penetrates(c, stats, iteration_log, what):
+    distances = [r["min_distance"] for r in stats]
+    c.check(all(d > 0 for d in distances), "%s: min_distance %.3g <= 0"
+            % (what, min(distances)))
+    if iteration_log:
+        energies = [r["energy"] for r in sc.read_csv(iteration_log)]
+        c.check(energies and all(sc.is_number(e) for e in energies),
+                "%s: an accepted iterate has energy %r" % (what,
+                [e for e in energies if not sc.is_number(e)][:3]))
+    print("%s: smallest distance %.3g m over %d steps"
+          % (what, min(distances), len(stats) - 1))
+
+
+def resting_block(c, args, work):
+    gaps = {}
+    for d_hat in ("2e-4", "2e-5"):
+        out = os.path.join(work, "block_" + d_hat)
+        scene = os.path.join(work, "block_%s.prm" % d_hat)
+        with open(scene, "w") as f:
+            f.write(BLOCK % {"d_hat": d_hat, "out": out})
+        stats = run_scene(c, args, scene, out)
+        weight = 1000 * 9.81 * 0.1 * 0.1
+        force = stats[-1]["contact_force"]
+        gaps[d_hat] = stats[-1]["min_distance"]
+        print("d_hat %s: force %.10g N/m, weight %.10g, gap %.3g m"
+              % (d_hat, force, weight, gaps[d_hat]))
+        c.check(sc.close(force, weight, 1e-6, 0), "d_hat %s: contact force "
+                "%.10g != weight %.10g" % (d_hat, force, weight))
+        c.check(0 < gaps[d_hat] < float(d_hat), "d_hat %s: gap %.3g outside "
+                "(0, d_hat)" % (d_hat, gaps[d_hat]))
+    c.check(gaps["2e-5"] < gaps["2e-4"] / 5, "the gap does not shrink with "
+            "d_hat: %r" % gaps)
+
+
+def impact(c, args, work, backend="newton"):
+    rest = {}
+    for speed in ("10", "30"):
+        out = os.path.join(work, "impact_%s_%s" % (backend, speed))
+        stats = run_scene(c, args, os.path.join(args.parameters, "contact_impact.prm"),
+                          out, ["--set", "Initial conditions/Initial velocity=0; -" + speed,
+                                "--set", "Time/End time=3",
+                                "--set", "Nonlinear solver/Backend=" + backend,
+                                "--set", "Nonlinear solver/Iteration log=iterations.csv"])
+        check_never_penetrates(c, stats, os.path.join(out, "iterations.csv"),
+                               "%s at %s m/s" % (backend, speed))
+        rest[speed] = stats[-1]["contact_force"]
+    # The disc's weight: the 80-cell polygon's area from the elastic
+    # energy's mesh is not printed, so compare the two speeds and the
+    # circle (the polygon of a twice-refined hyper_ball is within 3%).
+    circle = 1000 * 9.81 * math.pi * 0.1 ** 2
+    for speed, force in rest.items():
+        c.check(abs(force / circle - 1) < 0.03, "%s m/s: resting force %.6g, "
+                "weight of the circle %.6g" % (speed, force, circle))
+    # Each step stops at 1e-9 of its own gradient scale, which the impact
+    # makes 1e5 N (M v / dt): 1e-4 N of residual, 3e-7 of the weight.
+    c.check(sc.close(rest["10"], rest["30"], 1e-5, 0), "the rest states differ: "
+            "%r" % rest)
+    return rest
+
+
+def plate_force(stretch, E=1e5, nu=0.3, L0=0.4):
+    """Per unit thickness, frictionless plane-strain compression."""
+    mu = E / (2 * (1 + nu))
+    lam = E * nu / ((1 + nu) * (1 - 2 * nu))
+    # P_11 = mu l1 + (lam ln(l1 l2) - mu) / l1 = 0, solved for l1 by Newton.
+    l1 = 1.0 / stretch ** 0.3
+    for _ in range(50):
+        r = mu * l1 + (lam * math.log(l1 * stretch) - mu) / l1
+        dr = mu + lam / l1 ** 2 - (lam * math.log(l1 * stretch) - mu) / l1 ** 2
+        l1 -= r / dr
+    P22 = mu * stretch + (lam * math.log(l1 * stretch) - mu) / stretch
+    return L0 * abs(P22)
+
+
+def squeeze(c, args, work):
+    out = os.path.join(work, "squeeze")
+    stats = run_scene(c, args, os.path.join(args.parameters, "contact_squeeze.prm"),
+                      out, ["--set", "Time/End time=1",
+                            "--set", "Nonlinear solver/Iteration log=iterations.csv"])
+    check_never_penetrates(c, stats, os.path.join(out, "iterations.csv"), "squeeze")
+    d_hat = 1e-3 * math.hypot(0.4, 0.1)
+    for row in stats[10::10]:
+        gap = 0.104 - 0.02 * row["time"]
+        low = plate_force((gap - 2 * d_hat) / 0.1)  # more squeezed: more force
+        high = plate_force(gap / 0.1)
+        measured = row["contact_force"] / 2
+        print("t = %.2f: plate force %.6g N/m, homogeneous %.6g..%.6g"
+              % (row["time"], measured, high, low))
+        c.check(0.99 * high <= measured <= 1.01 * low, "t = %.2f: plate force "
+                "%.6g outside [%.6g, %.6g]" % (row["time"], measured, high, low))
+    probes = [r for r in sc.read_csv(os.path.join(out, "probes.csv"))
+              if r["probe"] == 0]
+    drift = max(abs(r["ux"]) for r in probes)
+    c.check(drift < 1e-8, "the centre moves sideways by %.3g m" % drift)
+
+
+def ball_drop(c, args, work):
+    out = os.path.join(work, "ball")
+    stats = run_scene(c, args, os.path.join(args.parameters, "contact_ball_drop.prm"),
+                      out, ["--set", "Time/End time=0.4"])
+    check_never_penetrates(c, stats, None, "ball drop")
+    d_hat = 1e-3 * 2 * math.sqrt(3) * 0.1
+    touched = [i for i, r in enumerate(stats) if r["contact_force"] > 0]
+    c.check(bool(touched), "the ball never touches the floor")
+    if touched:
+        after = [r["min_distance"] for r in stats[touched[0]:]]
+        c.check(max(after) > 10 * d_hat, "no bounce: the ball rises at most "
+                "%.3g m after touching" % max(after))
+    scale = max(abs(r["total_energy"]) + abs(r["kinetic_energy"]) for r in stats)
+    rises = [b["total_energy"] - a["total_energy"] for a, b in zip(stats, stats[1:])]
+    print("ball drop: largest step-to-step rise of the total energy %.3g J "
+          "(scale %.3g J)" % (max(rises), scale))
+    c.check(max(rises) <= 1e-6 * scale, "the total energy rises by %.3g J in a "
+            "step" % max(rises))
+
+
+def resume(c, args, work):
+    out = os.path.join(work, "squeeze_ck")
+    extra = ["--set", "Time/End time=0.6", "--set", "Output/Checkpoint interval=10"]
+    scene = os.path.join(args.parameters, "contact_squeeze.prm")
+    run_scene(c, args, scene, out, extra)
+    copy = os.path.join(work, "squeeze_resumed")
+    shutil.copytree(out, copy)
+    older = sorted(os.listdir(os.path.join(copy, "checkpoints")))[0]
+    run_scene(c, args, scene, copy, extra + ["--resume", os.path.join(
+        copy, "checkpoints", older)])
+    a = sc.read_csv(os.path.join(out, "statistics.csv"))
+    b = sc.read_csv(os.path.join(copy, "statistics.csv"))
+    worst = max(abs(x[k] - y[k]) / max(abs(x[k]), abs(y[k]), 1e-300)
+                for x, y in zip(a, b) for k in x if k != "wall_seconds")
+    c.check(len(a) == len(b) and worst <= 1e-12, "resumed squeeze differs: %d/%d "
+            "rows, largest relative difference %.3g" % (len(a), len(b), worst))
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--vbe", required=True)
+    parser.add_argument("--work-dir", required=True)
+    parser.add_argument("--parameters", required=True, help="parameters/ folder")
+    parser.add_argument("--case", required=True, choices=[
+        "resting_block", "impact", "squeeze", "ball_drop", "kinsol", "resume"])
+    args = parser.parse_args()
+    args.parameters = os.path.abspath(args.parameters)
+    c = sc.Checker("contact_" + args.case)
+    work = sc.fresh_directory(os.path.abspath(args.work_dir))
+    if args.case == "kinsol":
+        newton = impact(c, args, work)
+        kinsol = impact(c, args, work, "kinsol")
+        c.check(sc.close(newton["10"], kinsol["10"], 1e-5, 0), "KINSOL rests at "
+                "%.10g N/m, Newton at %.10g" % (kinsol["10"], newton["10"]))
+    else:
+        {"resting_block": resting_block, "impact": impact, "squeeze": squeeze,
+         "ball_drop": ball_drop, "resume": resume}[args.case](c, args, work)
+    c.finish()
+
+
+if __name__ == "__main__":
+    main()
