@@ -7,7 +7,8 @@ KEEP = ("step", "time", "dt", "newton_iterations", "linear_iterations",
         "retries", "gradient_norm", "elastic_energy", "kinetic_energy",
         "gravitational_energy", "total_energy", "min_J", "converged",
         "wall_seconds", "projected_fallbacks", "regularized_fallbacks",
-        "gradient_fallbacks", "feasibility_cuts")
+        "gradient_fallbacks", "feasibility_cuts", "barrier_energy",
+        "min_distance", "contact_force")
 
 PROJ = "Nonlinear solver/Hessian projection=quadrature_point"
 BACKENDS = {
@@ -65,6 +66,20 @@ CASES = {
                                     "Linear solver/Preconditioner=ilu",
                                     "Time/Minimum time step=1.5e-4"]},
 }
+# Contact (doc/contact.md): the shipped scenes in parameters/ ("dir"); the
+# ball drop cut to 0.3 s (first impact, bounce, second landing).
+CASES.update({
+    "contact_impact": {"dir": "parameters", "scene": "contact_impact.prm",
+                       "kind": "contact",
+                       "sets": ["Time/Minimum time step=1.5e-3"]},
+    "contact_squeeze": {"dir": "parameters", "scene": "contact_squeeze.prm",
+                        "kind": "contact",
+                        "sets": ["Time/Minimum time step=3e-4"]},
+    "contact_ball_drop_0.3": {"dir": "parameters", "scene": "contact_ball_drop.prm",
+                              "kind": "contact",
+                              "sets": ["Time/End time=0.3",
+                                       "Time/Minimum time step=6e-5"]},
+})
 INVERTED_START = ("inversion_mirror", "inversion_flat", "inversion_point",
                   "random_start")
 
@@ -81,20 +96,25 @@ CRITERIA = {
                   "a quasi-static load path must end in the same minimum",
     "contrast": "exit 0, every step converged, tip u_z within 1e-6 m of "
                 "newton + klu (-0.0589163141 m for stable_neo_hookean)",
+    "contact": "exit 0, every step converged, min_distance > 0 at every step "
+               "(no penetration), contact_force at the end within 1% of newton's "
+               "with the same material (for the impact, at rest at t = 1 s, "
+               "newton's is the weight to 1e-5)",
 }
 KLU_TIP = {"stable_neo_hookean": -0.0589163141}
 
 
 def energy_rises(stats, relative=1e-8):
-    scale = max([abs(r[k]) for r in stats for k in
-                 ("elastic_energy", "kinetic_energy", "gravitational_energy")]
-                + [1e-300])
+    scale = max([abs(r.get(k, 0.0)) for r in stats for k in
+                 ("elastic_energy", "kinetic_energy", "gravitational_energy",
+                  "barrier_energy")] + [1e-300])
     E = [r["total_energy"] for r in stats]
     return [(int(stats[n]["step"]), E[n] - E[n - 1]) for n in
             range(1, len(E)) if E[n] > E[n - 1] + relative * scale], scale
 
 
 REFERENCE_W = {}   # (case, material) -> final W of newton, set by write()
+REFERENCE_F = {}   # (case, material) -> final contact force of newton
 
 
 def judge(r):
@@ -144,6 +164,15 @@ def judge(r):
         if ref is not None and abs(r["probe"]["uz"] - ref) > 1e-6:
             return False, "tip %.9g vs klu %.9g" % (r["probe"]["uz"], ref)
         return True, "%d lin. it." % lin
+    if kind == "contact":
+        d = min(s["min_distance"] for s in stats)
+        if not d > 0:
+            return False, "min distance %.3g: penetration" % d
+        F = stats[-1]["contact_force"]
+        ref = REFERENCE_F.get((case, r["material"]))
+        if ref is not None and abs(F - ref) > 1e-2 * abs(ref):
+            return False, "F_end %.4g vs newton's %.4g" % (F, ref)
+        return True, "min d %.2g, F %.4g" % (d, F)
     return False, "unknown case kind"
 
 
@@ -249,6 +278,44 @@ EXPLANATIONS = [
      "fails after 3 iterations and the step is rejected at every dt. The "
      "same scene with Hessian projection = none passes with kinsol-ls."),
 ]
+CONTACT_KINSOL_FIRST = (
+    "KINSOL gets no step bound from the contact term (Newton's line search "
+    "caps every trial at 0.9 of the nodes' time of impact, doc/contact.md): "
+    "at dt = 0.1 s the predictor carries the disc 1 m, through the floor, so "
+    "the step starts from x_n and the Newton step towards free fall "
+    "penetrates; every penetrating trial is refused as a recoverable error, "
+    "KINSOL shortens it a few times and gives up ('Unable to correct "
+    "repeated recoverable system function errors') after 2 to 6 "
+    "iterations, and dt is halved. Only steps much shorter than the flight "
+    "to the floor succeed near it: step 3 (the disc 5.6 mm above the floor "
+    "at 10 m/s) was accepted at dt = 7.8e-4 s in the run with the scene's "
+    "own minimum (1e-6 s), where kinsol-ls completes the scene with 15 "
+    "retries (bench/contact/run.py, doc/contact.md); the matrix's minimum "
+    "1.5e-3 s stops it there.")
+EXPLANATIONS += [
+    (("contact_impact", "kinsol-ls", None), CONTACT_KINSOL_FIRST),
+    (("contact_impact", "kinsol-fp-aa", None),
+     "The same first steps as kinsol-ls (refused penetrating trials, dt "
+     "halved to 1.6e-3 s by step 3), and fixed_point has no line search at "
+     "all: u <- u - H0^-1 g(u) with the Hessian of the step's start (the "
+     "nodes beyond d_hat, so no barrier stiffness in it) and Anderson's "
+     "extrapolation jump through the floor and end at |g| = inf. The report "
+     "says '(J <= 0)', but stable_neo_hookean and fixed_corotated are "
+     "defined at J <= 0: the infeasible last state is a penetrating one (the "
+     "message names only the elastic cause; reported as a bug)."),
+    (("contact_ball_drop_0.3", "kinsol-fp-aa", None),
+     "Every step converged and no node penetrated (min distance 2.8e-5 m), "
+     "but 24 to 28 attempts failed during the two landings (50 iterations "
+     "ending at |g| = inf, a penetrating last state, or at |g| = 75 to "
+     "1600): the chord Hessian H0 of the step's start lacks most of the "
+     "barrier's stiffness kappa b''(d), which grows like 1/d as the ball "
+     "sinks into the barrier, so the fixed-point map overshoots into the "
+     "floor. The retries change the dt sequence (93 to 96 steps against "
+     "75), and t = 0.3 s falls in the second landing, where the force "
+     "swings by tens of N per step: a different discretization, compared "
+     "at a different phase of the bounce, as in contrast_cg_amg / "
+     "kinsol-fp-aa."),
+]
 KINSOL_LS_INCOMPRESSIBLE = (
     "KINSOL linesearch stagnates: the first full Newton step from the "
     "undeformed bar raises |g| from 6.8 to 1.0e4 (lambda/mu = 50 to 500 "
@@ -323,6 +390,10 @@ def write(results, root, directory, vbe):
                 and CASES[r["case"]]["kind"] == "prescribed"):
             REFERENCE_W[r["case"], r["material"]] = \
                 r["stats"][-1]["elastic_energy"]
+        if (r["backend"] == "newton" and r["returncode"] == 0 and r["stats"]
+                and CASES[r["case"]]["kind"] == "contact"):
+            REFERENCE_F[r["case"], r["material"]] = \
+                r["stats"][-1]["contact_force"]
     cols = [(b, m) for b in BACKENDS for m in MATERIALS]
     png = plot(results, directory)
     L = []
@@ -330,7 +401,8 @@ def write(results, root, directory, vbe):
     L.append("Generated by `bench/hard_cases` (the scenes are in "
              "`parameters/hard/`, each documented in its header; the "
              "reference configuration of each case is a ctest with label "
-             "`hard`, `tests/hard/`). Every backend uses "
+             "`hard`, `tests/hard/`; the contact cases run the shipped "
+             "`parameters/contact_*.prm`, doc/contact.md). Every backend uses "
              "`Hessian projection = quadrature_point` (analytic eigensystem "
              "for stable_neo_hookean and fixed_corotated, numerical for "
              "neo_hookean), `relative_gradient` with Tolerance 1e-6. "
@@ -422,7 +494,9 @@ Backward Euler only guarantees E_{n+1} <= E_n for convex W; the inverted
 starts are far from convex, so a rise of the total energy is not by itself
 a solver error. Measured with newton / stable_neo_hookean: inversion_mirror
 1 rise, inversion_point 7 rises (while leaving the unstable F ~ 0 state),
-none in the other cases (table above). The huge-dt runs never exceed E_0.
+contact_squeeze 94 (the closing plates do work on the bar: moving obstacles
+put energy in), none in the other cases (table above). The huge-dt runs
+never exceed E_0.
 
 ## Findings (bugs and weaknesses)
 
@@ -480,10 +554,36 @@ none in the other cases (table above). The huge-dt runs never exceed E_0.
 10. Wall-clock caveat: the matrix ran 2 jobs at a time on a 2-core machine
    shared with other builds; a run's cell time is its own statistics.csv
    wall time (failed runs: the process time, including ~2 s start-up).
+11. **The shipped impact ends on an unstable equilibrium** (model
+   behaviour, found by the contact cases): contact_impact / newton passes
+   but with 10 to 13 retries ('no convergence in 50 iterations' at
+   dt = 0.1 from step 5 on) and 8 to 31 iterations per step at dt = 0.05.
+   The disc's boundary is a 16-gon; it lands on its bottom vertex and
+   stays balanced there (the next nodes are 3.4 mm above the floor, so one
+   node carries the weight). On a frictionless floor that is a saddle of
+   E_n at dt = 0.1 (at dt = 0.05 the 4x stiffer inertia term still keeps a
+   minimum next to x_n). Newton with the exact Hessian (the scene's
+   Hessian projection = none) converges to the saddle in 2 to 4
+   iterations per step; the projected Newton leaves it (|g| grows by 1.9x
+   per iteration along the tipping mode while E_n falls). `build/vbe run
+   parameters/contact_impact.prm --set "Nonlinear solver/Hessian
+   projection=quadrature_point" --set "Nonlinear solver/Maximum
+   iterations=300" --set "Materials/Material 0/Model=stable_neo_hookean"
+   --set "Time/End time=3"`: the disc rolls by 33.8 degrees (11.25 onto
+   its first facet, then one facet of 22.5 more) and rests on a facet,
+   total energy -30.94 J against -30.70 J balanced on the vertex.
+12. **Projected Newton converges linearly on the squeezed bar**: 40 to 50
+   iterations per step (the shipped scene, projection none: 2 to 3), one
+   step of contact_squeeze / newton / stable_neo_hookean needed more than
+   50 and was retried (finding 6: the quadrature-point projection clamps
+   the compressed bar's negative eigenvalues).
 
-Reproduce: `bench/hard_cases` (about 6 minutes: 135 runs, 2 at a time; set
-`VBE` to another binary), `bench/hard_cases --from-json` rewrites this file
-from `doc/results/robustness/matrix.json`; `ctest -L hard` runs the
-reference configurations (13 tests, about 30 s on 2 cores).
+Reproduce: `bench/hard_cases` (162 runs, 2 at a time; the 135 without
+contact took about 6 minutes; set `VBE` to another binary), `bench/hard_cases
+--from-json` rewrites this file from `doc/results/robustness/matrix.json`;
+`bench/hard_cases --only contact --merge --jobs 1` runs the 27 contact runs
+alone and merges them into it (241 s, one at a time); `ctest -L hard` runs
+the reference configurations of the cases without contact (13 tests, about
+30 s on 2 cores).
 
 """

@@ -11,6 +11,9 @@ Mises stress (else |displacement|), over the grey undeformed outline, into
 doc/gallery/<name>.png (hard cases as hard_<name>.png); doc/gallery.md gets
 one section per scene (rendering some scenes replaces only their sections).
 A run that fails is drawn from its last written frame, the failure noted.
+A scene with a Contact section gets its obstacles drawn at the frame's time
+(planes as a hatched line in 2D, a grey patch in 3D; spheres as a circle or
+a grey ball) and its last min_distance and contact_force in the text.
 
 Debian's python3-vtk9 is built for X only (vtkXOpenGLRenderWindow, no OSMesa
 or EGL): off-screen rendering without $DISPLAY aborts, so the script then
@@ -18,7 +21,9 @@ re-runs itself under xvfb-run (Mesa's software GL). It installs python3-vtk9,
 xvfb and xauth with apt-get when they are missing.
 """
 import argparse
+import csv
 import glob
+import math
 import os
 import re
 import shutil
@@ -136,6 +141,137 @@ def last_frame(out_dir):
             return max(steps), steps[max(steps)]
     # no .pvd (a crash before it was written): the newest file, time unknown
     return None, sorted(glob.glob(os.path.join(out_dir, "solution-*.*vtu")))[-1:]
+
+
+def split_top(text, sep):
+    """text split at sep outside parentheses (muparser calls take commas)."""
+    parts, depth, start = [], 0, 0
+    for i, ch in enumerate(text):
+        depth += ch == "("
+        depth -= ch == ")"
+        if ch == sep and depth == 0:
+            parts.append(text[start:i])
+            start = i + 1
+    return [p.strip() for p in parts + [text[start:]]]
+
+
+def evaluate(expression, t):
+    """A muparser expression of the Contact section at time t (vbe evaluates
+    them at the origin, so x = y = z = 0)."""
+    names = {n: getattr(math, n) for n in (
+        "sin", "cos", "tan", "asin", "acos", "atan", "sinh", "cosh", "tanh",
+        "exp", "log", "log10", "sqrt", "floor", "ceil")}
+    names.update(pi=math.pi, e=math.e, abs=abs, min=min, max=max, ln=math.log,
+                 log2=math.log2, t=t, x=0.0, y=0.0, z=0.0)
+    return float(eval(expression.replace("^", "**"), {"__builtins__": {}}, names))
+
+
+def obstacles(out_dir, t):
+    """The obstacles of the run (its parameters.prm) at time t: a list of
+    ('plane', unit normal, offset) and ('sphere', centre, radius); [] when the
+    scene has none or an expression is beyond this small evaluator."""
+    text, section = "", None
+    try:
+        with open(os.path.join(out_dir, "parameters.prm")) as f:
+            for line in f:
+                words = line.split()
+                if words[:1] == ["subsection"]:
+                    section = " ".join(words[1:])
+                elif section == "Contact" and line.strip().startswith("set Obstacles"):
+                    text = line.split("=", 1)[1].strip()
+    except OSError:
+        return []
+    found = []
+    try:
+        for item in split_top(text, ";") if text else []:
+            kind, rest = [p.strip() for p in item.split(":", 1)]
+            first, second = [p.strip() for p in rest.split("|", 1)]
+            if kind == "plane":
+                n = np.array([float(v) for v in split_top(first, ",")])
+                found.append(("plane", n / np.linalg.norm(n), evaluate(second, t or 0.0)))
+            elif kind == "sphere":
+                c = np.array([evaluate(v, t or 0.0) for v in split_top(first, ",")])
+                found.append(("sphere", c, float(second)))
+    except (ValueError, SyntaxError, NameError, TypeError, ZeroDivisionError) as e:
+        print(f"  obstacles not drawn ({e}): {text}")
+        return []
+    return found
+
+
+def as3(v):
+    return np.concatenate([v, np.zeros(3 - len(v))])
+
+
+def polyline_data(segments):
+    """vtkPolyData of line segments [(p, q), ...] (3D points)."""
+    points = np.array([p for segment in segments for p in segment], dtype=float)
+    cells = np.arange(len(points)).reshape(-1, 2)
+    data = make("vtkPolyData", Points=vtk.vtkPoints(), Lines=vtk.vtkCellArray())
+    data.GetPoints().SetData(vtk_array(points))
+    data.GetLines().SetData(vtk_array(np.arange(0, cells.size + 1, 2), id_type=True),
+                            vtk_array(cells.ravel(), id_type=True))
+    return data
+
+
+def obstacle_shapes(found, flat, points):
+    """(line data, surface data) of the obstacles, sized to the body's points
+    (the deformed and the undeformed shape) plus a margin."""
+    size = max(np.ptp(points, axis=0).max(), 1e-12)
+    lines_out, surfaces = [], []
+    for kind, a, b in found:
+        if kind == "plane" and flat:
+            n, tangent = as3(a), np.array([-a[1], a[0], 0.0])
+            along = points @ tangent
+            s0, s1 = along.min() - 0.15 * size, along.max() + 0.15 * size
+            base = n * b
+            segments = [(base + s0 * tangent, base + s1 * tangent)]
+            h = 0.04 * size  # hatching on the obstacle's side (n . x < offset)
+            for s in np.arange(s0, s1 - 0.5 * h, h):
+                p = base + s * tangent
+                segments.append((p, p - h * n + h * tangent))
+            lines_out.append(polyline_data(segments))
+        elif kind == "plane":
+            n = a
+            helper = np.eye(3)[np.argmin(np.abs(n))]
+            e1 = np.cross(n, helper)
+            e1 /= np.linalg.norm(e1)
+            e2 = np.cross(n, e1)
+            c1, c2 = points @ e1, points @ e2
+            r1 = (c1.min() - 0.15 * size, c1.max() + 0.15 * size)
+            r2 = (c2.min() - 0.15 * size, c2.max() + 0.15 * size)
+            corners = [n * b + u * e1 + v * e2 for u, v in
+                       ((r1[0], r2[0]), (r1[1], r2[0]), (r1[1], r2[1]), (r1[0], r2[1]))]
+            patch = make("vtkPlaneSource", Origin=tuple(corners[0]),
+                         Point1=tuple(corners[1]), Point2=tuple(corners[3]),
+                         Resolution=(8, 8))
+            patch.Update()
+            surfaces.append(patch.GetOutput())
+            lines_out.append(polyline_data(
+                [(corners[i], corners[(i + 1) % 4]) for i in range(4)]))
+        elif flat:
+            centre = as3(a)
+            angles = np.linspace(0, 2 * np.pi, 97)
+            ring = [centre + b * np.array([math.cos(x), math.sin(x), 0.0]) for x in angles]
+            lines_out.append(polyline_data(list(zip(ring[:-1], ring[1:]))))
+        else:
+            ball = make("vtkSphereSource", Center=tuple(a), Radius=b,
+                        ThetaResolution=48, PhiResolution=24)
+            ball.Update()
+            surfaces.append(ball.GetOutput())
+    return lines_out, surfaces
+
+
+def last_contact(out_dir):
+    """(min_distance, contact_force) of the last row of statistics.csv, or
+    None when the run has no contact term."""
+    try:
+        with open(os.path.join(out_dir, "statistics.csv"), newline="") as f:
+            rows = list(csv.DictReader(f))
+        row = rows[-1]
+        d = float(row["min_distance"])
+        return None if d < 0 else (d, float(row["contact_force"]))
+    except (OSError, KeyError, IndexError, ValueError):
+        return None
 
 
 def configure(obj, *calls, **settings):
@@ -275,9 +411,14 @@ def text(words, x, y, size, colour=(0, 0, 0), bold=False):
 def colour_bar(lut, title):
     """A horizontal bar, labels under it; the bar's own title collides with
     horizontal labels, so the title is a separate text above it."""
+    lo, hi = lut.GetRange()
+    # enough digits that the five labels differ (a nearly uniform field, as
+    # in a frictionless squeeze, would read 44.2 five times with %.3g)
+    digits = 3 + max(0, math.ceil(math.log10(max(abs(lo), abs(hi)) / (hi - lo) * 4)) - 2) \
+        if hi > lo and max(abs(lo), abs(hi)) > 0 else 3
     bar = make("vtkScalarBarActor", "SetOrientationToHorizontal",
                "SetTextPositionToPrecedeScalarBar", "UnconstrainedFontSizeOn",
-               LookupTable=lut, NumberOfLabels=5, LabelFormat="%.3g",
+               LookupTable=lut, NumberOfLabels=5, LabelFormat=f"%.{digits}g",
                Position=(0.25, 0.02), Position2=(0.5, 0.14), BarRatio=0.3)
     configure(bar.GetLabelTextProperty(), Color=(0, 0, 0), FontSize=16,
               Italic=False, Shadow=False)
@@ -286,9 +427,10 @@ def colour_bar(lut, title):
     return [bar, heading]
 
 
-def render(grid, png, length, heading, note, failed):
-    """Deformed surface coloured by the field over the undeformed outline;
-    returns the title of the field."""
+def render(grid, png, length, heading, note, failed, found=()):
+    """Deformed surface coloured by the field over the undeformed outline,
+    with the obstacles `found` (see obstacles()); returns the title of the
+    field."""
     title = colour_field(grid, length)
     flat = grid.GetBounds()[5] - grid.GetBounds()[4] < 1e-12  # a 2D scene
     surface = apply("vtkDataSetSurfaceFilter", grid)
@@ -308,19 +450,32 @@ def render(grid, png, length, heading, note, failed):
     outline = apply("vtkFeatureEdges", surface, "ManifoldEdgesOff",
                     "NonManifoldEdgesOff", FeatureAngle=30)
     reference = lines(outline, (0.45, 0.45, 0.45), 1.5)
+    body_points = np.vstack([ns.vtk_to_numpy(d.GetPoints().GetData())
+                             for d in (edges, outline)])
+    walls, solids = obstacle_shapes(found, flat, body_points)
+    wall_actors = [lines(w, (0.1, 0.1, 0.1), 2.5) for w in walls]
+    solid_actors = []
+    for solid in solids:
+        actor = make("vtkActor", Mapper=make("vtkPolyDataMapper", "ScalarVisibilityOff",
+                                             InputData=solid))
+        configure(actor.GetProperty(), Color=(0.8, 0.8, 0.82), Ambient=0.5, Diffuse=0.5)
+        solid_actors.append(actor)
 
     renderer = make("vtkRenderer", Background=(1, 1, 1))
     vtk.vtkLightKit().AddLightsToRenderer(renderer)  # key, fill and back light
-    for prop in [reference, body, mesh] + colour_bar(lut, title) + [
+    for prop in solid_actors + wall_actors + [reference, body, mesh] + colour_bar(lut, title) + [
             text(heading, 15, SIZE[1] - 35, 22, bold=True),
             text(note, 15, SIZE[1] - 62, 16, (0.75, 0, 0) if failed else (0.2,) * 3)]:
         renderer.AddViewProp(prop)
-    toward_camera = place_camera(renderer.GetActiveCamera(), flat, [edges, outline])
+    toward_camera = place_camera(renderer.GetActiveCamera(), flat,
+                                 [edges, outline] + walls + solids)
     # the edges lie on the faces (in 2D the outline too); polygon offsets left
     # some hidden, a shift towards the camera (invisible in a parallel
     # projection) does not
     mesh.SetPosition(*(2 * toward_camera))
     reference.SetPosition(*toward_camera)
+    for actor in wall_actors:  # a 2D obstacle line lies in the body's plane
+        actor.SetPosition(*(3 * toward_camera))
     renderer.ResetCameraClippingRange()
 
     window = make("vtkRenderWindow", OffScreenRendering=1, Size=SIZE, MultiSamples=8)
@@ -361,7 +516,8 @@ def place_camera(camera, flat, shapes):
     return direction / px_per_unit
 
 
-def section(name, scene, rc, seconds, message, frame_time, title, max_u, length):
+def section(name, scene, rc, seconds, message, frame_time, title, max_u, length,
+            found=(), contact=None, flat=False):
     """The markdown section of one scene."""
     rel = shown_path(scene)
     when = f"t = {frame_time:g} s" if frame_time is not None else "time unknown"
@@ -370,6 +526,17 @@ def section(name, scene, rc, seconds, message, frame_time, title, max_u, length)
         f"`{rel}`, run unchanged ({seconds:.1f} s). Shown: {title} on the deformed "
         f"shape (displacement at scale 1, max |u| = {max_u:.3g} {length}) of the last "
         f"written frame, {when}; grey: the undeformed shape."]
+    if found:
+        drawn = {"plane": "a black line hatched on the obstacle's side" if flat else
+                 "a grey patch", "sphere": "a black circle" if flat else "a grey ball"}
+        counts = {k: sum(1 for f in found if f[0] == k) for k in ("plane", "sphere")}
+        text_lines[-1] += " The obstacles at that time: " + " and ".join(
+            (f"{n} {k}s (each {drawn[k]})" if n > 1 else f"a {k} ({drawn[k]})")
+            for k, n in counts.items() if n) + "."
+    if contact:
+        force_unit = "N/m" if flat else "N"
+        text_lines[-1] += (f" Last step: min distance {contact[0]:.3g} {length}, contact force "
+                           f"{contact[1]:.3g} {force_unit} (statistics.csv, doc/contact.md).")
     if rc != 0:
         text_lines += ["", f"**The run failed** (exit code {rc}): `{message}`"]
     text_lines += ["", f"Made by `{COMMAND} {rel}` (or without arguments, all scenes).", ""]
@@ -385,6 +552,8 @@ def write_doc(sections, order):
                 old[part.split("\n", 1)[0][3:].strip()] = part.rstrip() + "\n"
     old.update(sections)
     names = [n for n in order if n in old] + [n for n in sections if n not in order]
+    total = sum(float(m) for n in names for m in
+                re.findall(r"run unchanged \(([\d.]+) s\)", old[n]))
     head = ("# Gallery\n\n"
             "The last frame of every shipped scene (`parameters/*.prm`; the hard "
             "cases of `parameters/hard/*.prm` as `hard_*`), each run as shipped "
@@ -394,8 +563,10 @@ def write_doc(sections, order):
             "element is written as 2 x 2 (x 2) cells). Units: m and Pa, or mm and "
             "MPa (shown in kPa) where the scene says so. The compare scenes run as "
             "plain scenes (Newton + KLU, as the files set them), not through "
-            "`vbe compare`.\n\n"
-            f"Made by `{COMMAND}` (all scenes, under two minutes on 2 cores; it "
+            "`vbe compare`. Scenes with contact (`contact_*`) also show their rigid "
+            "obstacles where they are at that time.\n\n"
+            f"Made by `{COMMAND}` (all scenes; their runs, timed below, take "
+            f"{total:.0f} s together on 2 cores; it "
             "installs python3-vtk9, xvfb and xauth with apt-get if missing and "
             "renders in Xvfb when there is no display), or `... make_gallery.py "
             "SCENE.prm ...` for some scenes.\n\n")
@@ -434,10 +605,13 @@ def main(argv):
             heading = name + (f"   t = {frame_time:g} s" if frame_time is not None else "")
             note = (f"run failed (exit {rc}): last written frame" if rc != 0 else
                     f"deformed (scale 1, max |u| = {max_u:.3g} {length}); grey: undeformed")
+            found = obstacles(out_dir, frame_time)
+            flat = grid.GetBounds()[5] - grid.GetBounds()[4] < 1e-12
             title = render(grid, os.path.join(PNG_DIR, name + ".png"), length,
-                           heading, note, rc != 0)
+                           heading, note, rc != 0, found)
             sections[name] = section(name, scene, rc, seconds, message, frame_time,
-                                     title, max_u, length)
+                                     title, max_u, length, found,
+                                     last_contact(out_dir), flat)
     finally:
         if args.keep:
             print(f"runs kept in {scratch}")

@@ -126,12 +126,27 @@ namespace vbe
                         "the largest Young's modulus over the mean size of "
                         "the contact faces (node stiffness like the "
                         "elements' under it).");
+      prm.declare_entry("Friction coefficient",
+                        "0",
+                        Patterns::Double(0),
+                        "Coulomb friction coefficient mu between body and "
+                        "obstacles (0: frictionless). IPC's lagged model: "
+                        "the normal force and the tangent plane of each "
+                        "node are taken from x_n, and the friction "
+                        "potential mu lambda f0(|u_t|) is smoothed below a "
+                        "slip of eps_v dt.");
+      prm.declare_entry("Friction velocity",
+                        "1e-3",
+                        Patterns::Double(0),
+                        "eps_v in m/s: slip velocities below it count as "
+                        "sticking (the smoothing of the friction law); a "
+                        "sticking body creeps at most at this speed.");
       prm.declare_entry("Adaptive stiffness",
                         "true",
                         Patterns::Bool(),
                         "Double kappa after a step whose smallest distance "
                         "fell below d_hat / 10 and is still falling (as "
-                        "IPC does), up to 1000 times its start: keeps the "
+                        "IPC does), up to 2^10 times its start: keeps the "
                         "gap from collapsing under a growing load.");
     });
   }
@@ -147,7 +162,12 @@ namespace vbe
       barrier_distance   = prm.get_double("Barrier distance");
       barrier_stiffness  = prm.get_double("Barrier stiffness");
       adaptive_stiffness = prm.get_bool("Adaptive stiffness");
+      friction_coefficient = prm.get_double("Friction coefficient");
+      friction_velocity    = prm.get_double("Friction velocity");
     });
+    if (friction_coefficient > 0 && !(friction_velocity > 0))
+      context.fail("Contact/Friction velocity",
+                   "must be positive when there is friction");
     obstacles.clear();
     for (const auto &o : dealii::Utilities::split_string_list(text, ';'))
       if (!trimmed(o).empty())

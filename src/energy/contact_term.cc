@@ -35,7 +35,8 @@ namespace vbe
     const auto &fe          = disc.fe;
     const auto &unit_points = fe.get_unit_support_points();
     dealii::FEFaceValues<dim> face_values(disc.mapping, fe, disc.face_quadrature,
-                                          dealii::update_JxW_values);
+                                          dealii::update_values |
+                                            dealii::update_JxW_values);
     const auto &ids       = parameters.boundary_ids;
     double      face_size = 0.0, n_faces = 0.0;
     for (const auto &cell : disc.dof_handler.active_cell_iterators())
@@ -57,7 +58,12 @@ namespace vbe
               area += face_values.JxW(q);
             face_size += dim == 3 ? std::sqrt(area) : area;
             n_faces += 1.0;
-            std::vector<unsigned int> on_face;
+            // Each node's weight is its shape function's integral over the
+            // face (what a uniform pressure loads it with), where all are
+            // positive; P2 triangles give their vertices zero, so there
+            // the area is split evenly.
+            std::vector<std::pair<unsigned int, double>> on_face;
+            bool                                         positive = true;
             for (unsigned int i = 0; i < fe.n_dofs_per_cell(); ++i)
               if (fe.has_support_on_face(i, f))
                 {
@@ -68,11 +74,17 @@ namespace vbe
                     {
                       node.X = disc.mapping.transform_unit_to_real_cell(
                         cell, unit_points[i]);
-                      on_face.push_back(base);
+                      double integral = 0.0;
+                      for (const unsigned int q :
+                           face_values.quadrature_point_indices())
+                        integral +=
+                          face_values.shape_value(i, q) * face_values.JxW(q);
+                      positive = positive && integral > 1e-12 * area;
+                      on_face.emplace_back(base, integral);
                     }
                 }
-            for (const unsigned int base : on_face)
-              nodes[base].weight += area / on_face.size();
+            for (const auto &[base, integral] : on_face)
+              nodes[base].weight += positive ? integral : area / on_face.size();
           }
         for (const auto &[base, node] : nodes)
           if (node.weight > 0)
@@ -209,28 +221,71 @@ namespace vbe
             x[c] += u(node.local_dofs[c]);
             q[c] = du(node.local_dofs[c]);
           }
-        for (unsigned int k = 0; k < parameters.obstacles.size(); ++k)
-          {
-            const auto &o = parameters.obstacles[k];
-            if (o.kind == ContactParameters::Obstacle::Kind::plane)
-              {
-                dealii::Tensor<1, dim> n;
-                const double           d    = distance(k, x, n, nullptr);
-                const double           rate = n * q;
-                if (rate < 0)
-                  step = std::min(step, std::max(d, 0.0) / -rate);
-                continue;
-              }
-            // |p + s q| = r: the smaller root of a s^2 + 2 b s + c = 0.
-            const dealii::Tensor<1, dim> p = x - dealii::Point<dim>(centre[k]);
-            const double a = q * q, b = p * q, c = p * p - o.radius * o.radius;
-            const double discriminant = b * b - a * c;
-            if (b < 0 && discriminant >= 0)
-              step = std::min(step, std::max(c, 0.0) /
-                                      (-b + std::sqrt(discriminant)));
-          }
+        step = std::min(step, time_of_impact(x, q));
       }
     return step;
+  }
+
+  template <int dim>
+  double
+  ContactTerm<dim>::time_of_impact(const dealii::Point<dim>     &x,
+                                   const dealii::Tensor<1, dim> &q) const
+  {
+    double step = std::numeric_limits<double>::infinity();
+    for (unsigned int k = 0; k < parameters.obstacles.size(); ++k)
+      {
+        const auto &o = parameters.obstacles[k];
+        if (o.kind == ContactParameters::Obstacle::Kind::plane)
+          {
+            dealii::Tensor<1, dim> n;
+            const double           d    = distance(k, x, n, nullptr);
+            const double           rate = n * q;
+            if (rate < 0)
+              step = std::min(step, std::max(d, 0.0) / -rate);
+            continue;
+          }
+        // |p + s q| = r: the smaller root of a s^2 + 2 b s + c = 0.
+        const dealii::Tensor<1, dim> p = x - dealii::Point<dim>(centre[k]);
+        const double a = q * q, b = p * q, c = p * p - o.radius * o.radius;
+        const double discriminant = b * b - a * c;
+        if (b < 0 && discriminant >= 0)
+          step = std::min(step, std::max(c, 0.0) / (-b + std::sqrt(discriminant)));
+      }
+    return step;
+  }
+
+  template <int dim>
+  double
+  ContactTerm<dim>::step_to_contact(const VectorType &from,
+                                    const VectorType &to) const
+  {
+    VectorType start, end;
+    disc.reinit_ghosted_vector(start);
+    disc.reinit_ghosted_vector(end);
+    start = from;
+    end   = to;
+    dealii::Vector<double> a(disc.fe.n_dofs_per_cell()), b(a);
+    double                 step = std::numeric_limits<double>::infinity();
+    for (const auto &cell : disc.dof_handler.active_cell_iterators())
+      {
+        const auto &nodes = cell_nodes[cell->active_cell_index()];
+        if (nodes.empty())
+          continue;
+        cell->get_dof_values(start, a);
+        cell->get_dof_values(end, b);
+        for (const Node &node : nodes)
+          {
+            dealii::Point<dim>     x = node.X;
+            dealii::Tensor<1, dim> q;
+            for (unsigned int c = 0; c < dim; ++c)
+              {
+                x[c] += a(node.local_dofs[c]);
+                q[c] = b(node.local_dofs[c]) - a(node.local_dofs[c]);
+              }
+            step = std::min(step, time_of_impact(x, q));
+          }
+      }
+    return dealii::Utilities::MPI::min(step, disc.communicator());
   }
 
   template <int dim>

@@ -1,6 +1,7 @@
 #include <vbe/energy/contact_term.h>
 #include <vbe/energy/dead_load_terms.h>
 #include <vbe/energy/elastic_term.h>
+#include <vbe/energy/friction_term.h>
 #include <vbe/energy/gravity_term.h>
 #include <vbe/energy/incremental_potential.h>
 #include <vbe/energy/inertia_term.h>
@@ -106,6 +107,14 @@ namespace vbe
             check_initial_contact();
             potential.add_term(contact);
             energies.add_term(contact);
+            if (scene.contact.friction_coefficient > 0)
+              {
+                // Dissipation: in E_n, not among the stored energies.
+                friction = std::make_shared<FrictionTerm<dim>>(
+                  disc, contact, scene.contact.friction_coefficient,
+                  scene.contact.friction_velocity);
+                potential.add_term(friction);
+              }
           }
         // 1/2 v^T M v is the inertia term with dt = 1 and chi = 0.
         auto kinetic_term = std::make_shared<InertiaTerm<dim>>(
@@ -144,6 +153,7 @@ namespace vbe
       /** Body force, traction, pressure: those the scene declares. */
       std::vector<std::shared_ptr<DeadLoadTerm<dim>>> dead_loads;
       std::shared_ptr<ContactTerm<dim>>      contact; // if obstacles
+      std::shared_ptr<FrictionTerm<dim>>     friction; // if mu > 0
 
       ConvergenceTest                        convergence;
       MatrixType                             mass_matrix;
@@ -310,6 +320,8 @@ namespace vbe
           sim.dead_loads.begin(), sim.dead_loads.end());
         if (sim.contact)
           timed.push_back(sim.contact);
+        if (sim.friction)
+          timed.push_back(sim.friction); // after the contact: same time
         integrator->follow_time(timed);
         if (resumed)
           integrator->restore_state(resumed->u, resumed->v,

@@ -81,7 +81,10 @@ namespace vbe
         const double step = std::min(dt, parameters.end_time - current_time);
         const double t_new = current_time + step;
         for (const auto &term : timed_terms)
-          term->set_time(t_new);
+          {
+            term->set_time(t_new);
+            term->begin_step(u, step);
+          }
 
         predictor = u;
         if (inertia)
@@ -99,8 +102,14 @@ namespace vbe
         report.potential_predictor = inertia ? potential.value(predictor) :
                                                report.potential_start;
         report.initial_guess = "previous";
+        const auto reachable = [&]() {
+          for (const auto &term : timed_terms)
+            if (!term->admits_guess(x, predictor))
+              return false;
+          return true;
+        };
         if (inertia && initial_guess == "predictor" &&
-            std::isfinite(report.potential_predictor))
+            std::isfinite(report.potential_predictor) && reachable())
           {
             x                    = predictor;
             report.initial_guess = "predictor";

@@ -152,8 +152,9 @@ endif()
 
 # Contact (issue 13): a resting block carries its weight, impacts at large
 # dt never penetrate, a homogeneous squeeze matches its closed form, a ball
-# bounces with falling energy, KINSOL runs, a resume is exact.
-foreach(case resting_block impact squeeze ball_drop kinsol resume)
+# bounces with falling energy, KINSOL runs, a resume is exact, friction
+# slides and sticks where Coulomb says.
+foreach(case resting_block impact squeeze ball_drop kinsol resume friction)
   vbe_python_test(NAME contact_${case} SCRIPT check_contact.py
     LABELS scene contact
     TIMEOUT 300

@@ -29,6 +29,14 @@
 --case kinsol: the impact with KINSOL: it runs (with retries: KINSOL sees
     only the gradient, an infeasible trial is a recoverable error to it)
     and ends at the same rest state as Newton within 1e-5 of the weight.
+--case friction: the block on a 30 degree incline (gravity tilted instead
+    of the floor). With mu = 0.3 < tan 30 it slides with a = g (sin 30 -
+    mu cos 30), and backward Euler gives the centre's velocity a t_n
+    exactly for a rigid block under constant forces: within 2% (the first
+    steps settle the normal force). With mu = 0.8 > tan 30 it sticks:
+    after the first steps (lagged friction follows the normal force as it
+    builds up) it creeps slower than eps_v = 1e-3 m/s, the smoothing's
+    bound, and moves less than 1% of the sliding distance.
 --case resume: the squeeze with a checkpoint every 10 steps, resumed from
     the older checkpoint of the end: the same statistics to 1e-12 (the
     adapted barrier stiffness is part of the checkpoint).
@@ -231,13 +239,51 @@ def resume(c, args, work):
             "rows, largest relative difference %.3g" % (len(a), len(b), worst))
 
 
+def friction(c, args, work):
+    theta = math.radians(30)
+    g = 9.81
+    moved = {}
+    for mu in ("0.3", "0.8"):
+        out = os.path.join(work, "incline_" + mu)
+        scene = os.path.join(work, "incline_%s.prm" % mu)
+        text = BLOCK % {"d_hat": "0", "out": out}
+        text = sc.set_entry(text, "Loads", "Gravity", "%.12g, %.12g"
+                            % (g * math.sin(theta), -g * math.cos(theta)))
+        text = sc.set_entry(text, "Contact", "Friction coefficient", mu)
+        text = sc.set_entry(text, "Time", "Time step", "0.01")
+        text = sc.set_entry(text, "Time", "End time", "0.5")
+        text = sc.set_entry(text, "Output", "Probe points", "0.05, 0.0501")
+        with open(scene, "w") as f:
+            f.write(text)
+        stats = run_scene(c, args, scene, out)
+        check_never_penetrates(c, stats, None, "incline, mu = " + mu)
+        probes = sc.read_csv(os.path.join(out, "probes.csv"))
+        moved[mu] = probes[-1]["ux"]
+        velocity = (probes[-1]["ux"] - probes[-2]["ux"]) / 0.01
+        if mu == "0.3":
+            a = g * (math.sin(theta) - 0.3 * math.cos(theta))
+            print("mu 0.3: velocity %.6g m/s at t = 0.5, backward Euler %.6g"
+                  % (velocity, a * 0.5))
+            c.check(abs(velocity / (a * 0.5) - 1) < 0.02, "sliding: velocity %.6g, "
+                    "expected %.6g" % (velocity, a * 0.5))
+        else:
+            creep = (probes[-1]["ux"] - probes[-11]["ux"]) / 0.1
+            print("mu 0.8: creeps at %.3g m/s over the last 0.1 s" % creep)
+            c.check(abs(creep) < 1e-3, "sticking block creeps at %.3g m/s, more "
+                    "than eps_v = 1e-3 m/s" % creep)
+    print("displacement along the incline: %r" % moved)
+    c.check(abs(moved["0.8"]) < 0.01 * abs(moved["0.3"]),
+            "sticking block moved %.3g m (sliding %.3g m)" % (moved["0.8"], moved["0.3"]))
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--vbe", required=True)
     parser.add_argument("--work-dir", required=True)
     parser.add_argument("--parameters", required=True, help="parameters/ folder")
     parser.add_argument("--case", required=True, choices=[
-        "resting_block", "impact", "squeeze", "ball_drop", "kinsol", "resume"])
+        "resting_block", "impact", "squeeze", "ball_drop", "kinsol", "resume",
+        "friction"])
     args = parser.parse_args()
     args.parameters = os.path.abspath(args.parameters)
     c = sc.Checker("contact_" + args.case)
@@ -249,7 +295,8 @@ def main():
                 "%.10g N/m, Newton at %.10g" % (kinsol["10"], newton["10"]))
     else:
         {"resting_block": resting_block, "impact": impact, "squeeze": squeeze,
-         "ball_drop": ball_drop, "resume": resume}[args.case](c, args, work)
+         "ball_drop": ball_drop, "resume": resume,
+         "friction": friction}[args.case](c, args, work)
     c.finish()
 
 

@@ -6,6 +6,7 @@
 
 #include <vbe/energy/contact_term.h>
 #include <vbe/energy/elastic_term.h>
+#include <vbe/energy/friction_term.h>
 #include <vbe/energy/incremental_potential.h>
 #include <vbe/fem/discretization.h>
 #include <vbe/material/material_registry.h>
@@ -188,6 +189,77 @@ namespace
     check_derivatives<3>(1, false);
     check_derivatives<3>(2, false);
     check_derivatives<3>(2, true);
+  }
+
+  // Friction lagged from a state near the plane, evaluated at states that
+  // slip below and above the smoothing width: derivatives by finite
+  // differences, and a positive semi-definite Hessian.
+  template <int dim>
+  void
+  check_friction_derivatives(const unsigned int degree)
+  {
+    Fixture<dim> f(degree, false, obstacles<dim>(), false);
+    auto friction = std::make_shared<FrictionTerm<dim>>(f.disc, f.contact, 0.4, 0.1);
+    IncrementalPotential<dim> potential(f.disc);
+    potential.add_term(friction);
+    std::mt19937 rng(5);
+    VectorType   u_n, u, d, g, g_plus, g_minus, Hd, work;
+    for (VectorType *v : {&u_n, &u, &d, &g, &g_plus, &g_minus, &Hd, &work})
+      f.disc.reinit_vector(*v);
+    fill_random(u_n, rng, 0.005);
+    friction->begin_step(u_n, 0.01); // eps = 1e-3 m
+    for (const double slip : {3e-4, 1e-2}) // inside and beyond eps
+      {
+        fill_random(u, rng, slip);
+        u += u_n;
+        fill_random(d, rng, 1.0);
+        MatrixType H;
+        f.disc.reinit_matrix(H);
+        const PotentialValue at_u =
+          potential.evaluate(u, EvaluationLevel::hessian, &g, &H);
+        ASSERT_GT(at_u.value, 0.0);
+        const double h = 1e-8;
+        work           = u;
+        work.add(h, d);
+        const double E_plus =
+          potential.evaluate(work, EvaluationLevel::gradient, &g_plus).value;
+        work = u;
+        work.add(-h, d);
+        const double E_minus =
+          potential.evaluate(work, EvaluationLevel::gradient, &g_minus).value;
+        EXPECT_NEAR((E_plus - E_minus) / (2 * h), g * d, 1e-6 * std::abs(g * d))
+          << "dim " << dim << " slip " << slip;
+        H.vmult(Hd, d);
+        VectorType difference(g_plus);
+        difference -= g_minus;
+        difference /= 2 * h;
+        difference -= Hd;
+        // Beyond eps in 2D the Hessian vanishes (a single tangent
+        // direction): then only the quotient's round-off, eps |g| / h ~
+        // 1e-8 |g|, is left to bound.
+        EXPECT_LT(difference.l2_norm(), 1e-5 * Hd.l2_norm() + 1e-6 * g.l2_norm())
+          << "dim " << dim << " slip " << slip;
+        EXPECT_GE(d * Hd, 0.0); // convex in x
+      }
+  }
+
+  TEST(FrictionTerm, DerivativesMatchFiniteDifferences)
+  {
+    for (const double eps : {1e-3, 1.0})
+      for (const double y : {0.1 * eps, 0.7 * eps, 3 * eps})
+        {
+          const double hh = 1e-7 * eps;
+          const auto   f  = FrictionTerm<2>::smoothed_norm(y, eps);
+          EXPECT_NEAR((FrictionTerm<2>::smoothed_norm(y + hh, eps)[0] -
+                       FrictionTerm<2>::smoothed_norm(y - hh, eps)[0]) / (2 * hh),
+                      f[1], 1e-7);
+        }
+    // C1 at eps, and |f0(y) - y| <= eps / 3.
+    EXPECT_NEAR(FrictionTerm<2>::smoothed_norm(1 - 1e-12, 1)[0], 1.0, 1e-10);
+    EXPECT_NEAR(FrictionTerm<2>::smoothed_norm(1 - 1e-12, 1)[1], 1.0, 1e-10);
+    check_friction_derivatives<2>(1);
+    check_friction_derivatives<2>(2);
+    check_friction_derivatives<3>(1);
   }
 
   // The step to the first touch, exactly: just before it the state is

@@ -34,6 +34,9 @@ namespace vbe
     double barrier_distance  = 0.0; // d_hat in m; 0: 1e-3 x body diagonal
     double barrier_stiffness = 0.0; // kappa in Pa/m; 0: automatic
     bool   adaptive_stiffness = true;
+    /** Coulomb friction (IPC's lagged, smoothed model); 0: frictionless. */
+    double friction_coefficient = 0.0;
+    double friction_velocity    = 1e-3; // eps_v in m/s: below it, sticking
 
     bool
     active() const

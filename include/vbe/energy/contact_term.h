@@ -31,9 +31,11 @@ namespace vbe
    * the log barrier b(d) = -(d - d_hat)^2 ln(d / d_hat) for 0 < d < d_hat
    * (zero beyond, +inf at and below 0) and d_i the distance of surface
    * node i (x = X + u, a support point of the element) to each obstacle.
-   * The weight w_i is the node's share of the contact faces' area (each
-   * face's area split evenly among its nodes), so B approximates a surface
-   * integral and does not change with the mesh. The largest feasible step
+   * The weight w_i is the integral of the node's shape function over the
+   * contact faces (the share of a uniform pressure it carries; where an
+   * element gives a node zero, as P2 triangles do, the face's area is
+   * split evenly), so B approximates a surface integral and a flat face
+   * pressed uniformly rests flat. The largest feasible step
    * solves d(x + s dx) = 0 exactly (continuous collision detection against
    * planes and spheres), so a line search never accepts a penetrating
    * state. With degree-1 elements no point of a face crosses a plane when
@@ -73,10 +75,23 @@ namespace vbe
     void
     set_time(double time) override;
 
-    /** Moves free nodes that the obstacles' move put closer than d_hat / 2
+    /** Moves free nodes that the obstacles' move put closer than d_hat / 4
      * (or inside) out to d_hat / 2 along the obstacle's normal. */
     void
     make_admissible(VectorType &x) const override;
+
+    /** True if no node touches an obstacle on the way to @p guess. */
+    bool
+    admits_guess(const VectorType &start, const VectorType &guess) const override
+    {
+      return step_to_contact(start, guess) > 1.0;
+    }
+
+    /** The fraction of the straight path from X + @p from to X + @p to
+     * (owned vectors) at which a node first touches an obstacle; infinity
+     * if none does (collective). A start guess beyond 1 is reachable. */
+    double
+    step_to_contact(const VectorType &from, const VectorType &to) const;
 
     /** Smallest distance and total force at @p u (owned vector; collective). */
     ContactMeasure
@@ -105,11 +120,6 @@ namespace vbe
       return last_min_distance;
     }
 
-    /** b(d), b'(d) and b''(d) (zero for d >= d_hat; for tests too). */
-    static std::array<double, 3>
-    barrier(double d, double d_hat);
-
-  private:
     /** A surface node of an owned cell: its dofs, reference position and
      * area weight (summed over the cell's contact faces). */
     struct Node
@@ -122,6 +132,34 @@ namespace vbe
     double
     distance(unsigned int k, const dealii::Point<dim> &x,
              dealii::Tensor<1, dim> &n, dealii::Tensor<2, dim> *hessian) const;
+
+    /** The contact nodes of the owned cell of this active cell index. */
+    const std::vector<Node> &
+    nodes_of(const unsigned int active_cell_index) const
+    {
+      return cell_nodes[active_cell_index];
+    }
+    unsigned int
+    n_obstacles() const
+    {
+      return parameters.obstacles.size();
+    }
+    /** The barrier's normal force on a node of @p weight at distance d. */
+    double
+    normal_force(const double d, const double weight) const
+    {
+      return d > 0 && d < d_hat ? -kappa * weight * barrier(d, d_hat)[1] : 0.0;
+    }
+
+    /** b(d), b'(d) and b''(d) (zero for d >= d_hat; for tests too). */
+    static std::array<double, 3>
+    barrier(double d, double d_hat);
+
+  private:
+    /** The smallest s > 0 at which x + s q touches an obstacle (or inf). */
+    double
+    time_of_impact(const dealii::Point<dim> &x, const dealii::Tensor<1, dim> &q) const;
+
 
     const Discretization<dim> &disc;
     ContactParameters          parameters;

@@ -29,5 +29,25 @@ namespace vbe
     {
       (void)x;
     }
+
+    /** Whether a minimizer may start at @p guess when it could start at
+     * @p start: false when the straight path between them leaves the
+     * term's domain (a predictor that jumps past an obstacle). */
+    virtual bool
+    admits_guess(const VectorType &start, const VectorType &guess) const
+    {
+      (void)start;
+      (void)guess;
+      return true;
+    }
+
+    /** An attempt of a step of length @p dt starts from x_n = X + @p u_n
+     * (for data lagged from x_n, such as friction); nothing by default. */
+    virtual void
+    begin_step(const VectorType &u_n, double dt)
+    {
+      (void)u_n;
+      (void)dt;
+    }
   };
 } // namespace vbe

@@ -322,7 +322,7 @@ namespace vbe
                         std::to_string(report.gradient_norm) +
                         " above the tolerance";
         if (!final_value.feasible)
-          report.reason += "; its last state is infeasible (J <= 0)";
+          report.reason += "; its last state is infeasible (J <= 0, or a node inside an obstacle)";
         if (infeasible_calls > 0)
           report.reason += "; " + std::to_string(infeasible_calls) +
                            " evaluations at infeasible states were refused";

@@ -1,0 +1,113 @@
+#include <vbe/energy/friction_term.h>
+
+#include <cmath>
+
+namespace vbe
+{
+  template <int dim>
+  FrictionTerm<dim>::FrictionTerm(const Discretization<dim>               &d,
+                                  std::shared_ptr<const ContactTerm<dim>> c,
+                                  const double coefficient,
+                                  const double slip_velocity)
+    : disc(d)
+    , contact(std::move(c))
+    , mu(coefficient)
+    , eps_v(slip_velocity)
+    , lagged(d.triangulation.n_active_cells())
+  {}
+
+  template <int dim>
+  std::array<double, 2>
+  FrictionTerm<dim>::smoothed_norm(const double y, const double eps)
+  {
+    if (y >= eps)
+      return {y, 1.0};
+    return {-y * y * y / (3 * eps * eps) + y * y / eps + eps / 3,
+            -y * y / (eps * eps) + 2 * y / eps};
+  }
+
+  template <int dim>
+  void
+  FrictionTerm<dim>::begin_step(const VectorType &u_n, const double dt)
+  {
+    eps = eps_v * dt;
+    VectorType ghosted;
+    disc.reinit_ghosted_vector(ghosted);
+    ghosted = u_n;
+    dealii::Vector<double> local(disc.fe.n_dofs_per_cell());
+    const unsigned int     n_obstacles = contact->n_obstacles();
+    for (const auto &cell : disc.dof_handler.active_cell_iterators())
+      {
+        const auto &nodes = contact->nodes_of(cell->active_cell_index());
+        auto       &lag   = lagged[cell->active_cell_index()];
+        lag.assign(nodes.size() * n_obstacles, Lagged());
+        if (nodes.empty())
+          continue;
+        cell->get_dof_values(ghosted, local);
+        for (unsigned int i = 0; i < nodes.size(); ++i)
+          {
+            dealii::Point<dim> x = nodes[i].X;
+            for (unsigned int c = 0; c < dim; ++c)
+              x[c] += local(nodes[i].local_dofs[c]);
+            for (unsigned int k = 0; k < n_obstacles; ++k)
+              {
+                Lagged     &l = lag[i * n_obstacles + k];
+                const double d = contact->distance(k, x, l.n, nullptr);
+                l.lambda       = contact->normal_force(d, nodes[i].weight);
+                l.x_n          = x;
+              }
+          }
+      }
+  }
+
+  template <int dim>
+  void
+  FrictionTerm<dim>::add_cell_contribution(const CellData<dim> &cell,
+                                           const EvaluationLevel level,
+                                           CellContribution     &out) const
+  {
+    const auto &nodes = contact->nodes_of(cell.cell->active_cell_index());
+    const auto &lag   = lagged[cell.cell->active_cell_index()];
+    if (nodes.empty() || lag.size() != nodes.size() * contact->n_obstacles())
+      return;
+    const auto        &u           = *cell.local_u;
+    const unsigned int n_obstacles = contact->n_obstacles();
+    for (unsigned int i = 0; i < nodes.size(); ++i)
+      for (unsigned int k = 0; k < n_obstacles; ++k)
+        {
+          const Lagged &l = lag[i * n_obstacles + k];
+          if (l.lambda <= 0)
+            continue;
+          dealii::Tensor<1, dim> slip;
+          for (unsigned int c = 0; c < dim; ++c)
+            slip[c] = nodes[i].X[c] + u(nodes[i].local_dofs[c]) - l.x_n[c];
+          slip -= (slip * l.n) * l.n; // u_t = P (x - x_n)
+          const double y = slip.norm();
+          const auto   f = smoothed_norm(y, eps);
+          const double s = mu * l.lambda;
+          out.value += s * f[0];
+          out.magnitude += std::abs(s * f[0]);
+          if (level == EvaluationLevel::value)
+            continue;
+          // f1(y) / y, finite at y = 0: 2/eps - y/eps^2 below eps.
+          const double g = y >= eps ? 1.0 / y : 2.0 / eps - y / (eps * eps);
+          for (unsigned int c = 0; c < dim; ++c)
+            out.gradient(nodes[i].local_dofs[c]) += s * g * slip[c];
+          if (level != EvaluationLevel::hessian)
+            continue;
+          // d(f1/y)/dy / y: -1/(eps^2 y) below eps, -1/y^3 above.
+          const double h =
+            y >= eps ? -1.0 / (y * y * y) : (y > 0 ? -1.0 / (eps * eps * y) : 0.0);
+          for (unsigned int a = 0; a < dim; ++a)
+            for (unsigned int b = 0; b < dim; ++b)
+              {
+                const double P = (a == b ? 1.0 : 0.0) - l.n[a] * l.n[b];
+                out.hessian(nodes[i].local_dofs[a], nodes[i].local_dofs[b]) +=
+                  s * (g * P + h * slip[a] * slip[b]);
+              }
+        }
+  }
+
+  template class FrictionTerm<2>;
+  template class FrictionTerm<3>;
+} // namespace vbe
