@@ -300,9 +300,9 @@ EXPLANATIONS += [
      "all: u <- u - H0^-1 g(u) with the Hessian of the step's start (the "
      "nodes beyond d_hat, so no barrier stiffness in it) and Anderson's "
      "extrapolation jump through the floor and end at |g| = inf. The report "
-     "says '(J <= 0)', but stable_neo_hookean and fixed_corotated are "
-     "defined at J <= 0: the infeasible last state is a penetrating one (the "
-     "message names only the elastic cause; reported as a bug)."),
+     "names both causes of infeasibility ('J <= 0, or a node inside an "
+     "obstacle'); stable_neo_hookean and fixed_corotated are defined at "
+     "J <= 0, so here the last state is a penetrating one."),
     (("contact_ball_drop_0.3", "kinsol-fp-aa", None),
      "Every step converged and no node penetrated (min distance 2.8e-5 m), "
      "but 24 to 28 attempts failed during the two landings (50 iterations "
@@ -572,11 +572,14 @@ never exceed E_0.
    --set "Time/End time=3"`: the disc rolls by 33.8 degrees (11.25 onto
    its first facet, then one facet of 22.5 more) and rests on a facet,
    total energy -30.94 J against -30.70 J balanced on the vertex.
-12. **Projected Newton converges linearly on the squeezed bar**: 40 to 50
-   iterations per step (the shipped scene, projection none: 2 to 3), one
-   step of contact_squeeze / newton / stable_neo_hookean needed more than
-   50 and was retried (finding 6: the quadrature-point projection clamps
-   the compressed bar's negative eigenvalues).
+12. **Projected Newton on the squeezed bar**: 6 to 7 iterations per step
+   (587 to 649 over its 100 steps; the shipped scene, projection none: 2 to
+   3). With the first contact weights (each face's area split evenly among
+   its nodes) it needed 40 to 50 and one step was retried: the uneven
+   weights left the degree-2 faces wavy against the plates, and the
+   quadrature-point projection clamps the negative eigenvalues that this
+   bending creates (finding 6). The weights are now the shape functions'
+   integrals (doc/contact.md).
 
 Reproduce: `bench/hard_cases` (162 runs, 2 at a time; the 135 without
 contact took about 6 minutes; set `VBE` to another binary), `bench/hard_cases
