@@ -36,6 +36,16 @@ namespace vbe
                                        const std::string        &where)
   {
     model                    = prm.get("Model");
+    // The pattern lets some damaged names through (found by fuzzing):
+    // check against the registry itself, so that no name reaches
+    // create_material that it does not know.
+    bool known = false;
+    for (const auto &m : registered_materials())
+      known = known || m.name == model;
+    if (!known)
+      context.fail(where + "/Model", "unknown material model '" + model +
+                                       "'; choose one of " +
+                                       material_selection_pattern());
     constants.youngs_modulus = prm.get_double("Young's modulus");
     constants.poissons_ratio = prm.get_double("Poisson's ratio");
     constants.density        = prm.get_double("Density");
