@@ -12,6 +12,7 @@
 #include <deal.II/base/mpi.h>
 
 #include <cstdlib>
+#include <stdexcept>
 #include <iostream>
 #include <string>
 #include <thread>
@@ -45,6 +46,14 @@ usage:
 exit codes: 0 success, 1 the simulation failed (see its report), 2 bad
 input or usage, 3 internal error. Under MPI: mpirun -np N vbe run FILE.prm
 )";
+
+  /** A mistake on the command line (not in a scene): the usage follows.
+   * Its own type, so that no exception from deeper code is taken for one. */
+  class UsageError : public std::runtime_error
+  {
+  public:
+    using std::runtime_error::runtime_error;
+  };
 
   // Threads per rank such that ranks x threads fills, and does not
   // oversubscribe, the cores of this node.
@@ -81,7 +90,7 @@ main(int argc, char **argv)
         {
           const bool markdown = argc > 2 && std::string(argv[2]) == "--markdown";
           if (argc > 3 || (argc == 3 && !markdown))
-            throw std::invalid_argument("usage: vbe parameters [--markdown]");
+            throw UsageError("usage: vbe parameters [--markdown]");
           if (root)
             std::cout << (markdown ? vbe::parameter_reference_markdown() :
                                      vbe::parameter_reference_text());
@@ -91,7 +100,7 @@ main(int argc, char **argv)
           command == "sweep")
         {
           if (argc < 3)
-            throw std::invalid_argument("usage: vbe " + command +
+            throw UsageError("usage: vbe " + command +
                                         " FILE.prm [--set Entry=value ...]");
           std::vector<std::string> overrides, variants;
           vbe::RunOptions          options;
@@ -110,7 +119,7 @@ main(int argc, char **argv)
               else if (arg.rfind("--set=", 0) == 0)
                 overrides.push_back(arg.substr(6));
               else
-                throw std::invalid_argument("unexpected argument '" + arg +
+                throw UsageError("unexpected argument '" + arg +
                                             "'");
             }
           if (command == "sweep")
@@ -144,7 +153,7 @@ main(int argc, char **argv)
             }
           return 0;
         }
-      throw std::invalid_argument(command.empty() ?
+      throw UsageError(command.empty() ?
                                     std::string("no command given") :
                                     "unknown command '" + command + "'");
     }
@@ -154,7 +163,7 @@ main(int argc, char **argv)
         std::cerr << "vbe: error: " << e.what() << '\n';
       return 2;
     }
-  catch (const std::invalid_argument &e)
+  catch (const UsageError &e)
     {
       if (root)
         std::cerr << "vbe: " << e.what() << "\n\n" << usage;
