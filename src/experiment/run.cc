@@ -307,6 +307,7 @@ namespace vbe
         , timer(timing_text, dealii::TimerOutput::never,
                 dealii::TimerOutput::wall_times)
       {
+        identity = make_identity();
         if (!options.resume_from.empty())
           load_checkpoint(); // checked whole before anything is touched
         prepare_output_directory(); // only now, with the scene known good
@@ -427,6 +428,7 @@ namespace vbe
         VectorType      u, v;
       };
       std::optional<Resumed> resumed;
+      CheckpointIdentity     identity;
       double                 wall_offset = 0.0; // wall time before a resume
       Clock::time_point      last_checkpoint = Clock::now();
       unsigned int           last_checkpoint_step = 0;
@@ -438,8 +440,11 @@ namespace vbe
         return wall_offset + seconds_since(start);
       }
 
+      // What a checkpoint of this run must match, fixed at its start: the
+      // mesh file is read once, and a file edited during the run cannot
+      // pass for the one the run was built from.
       CheckpointIdentity
-      identity() const
+      make_identity() const
       {
         CheckpointIdentity id;
         id.scene_hash = settings_fingerprint(scene.settings);
@@ -460,7 +465,7 @@ namespace vbe
         r.folder = find_checkpoint(options.resume_from);
         sim.disc.reinit_vector(r.u);
         sim.disc.reinit_vector(r.v);
-        r.state = read_checkpoint(r.folder, dir, identity(),
+        r.state = read_checkpoint(r.folder, dir, identity,
                                   sim.disc.dof_handler.locally_owned_dofs(),
                                   r.u, r.v, comm);
         if (sim.contact)
@@ -505,7 +510,7 @@ namespace vbe
           state.term_state = {
             {"barrier_stiffness", sim.contact->stiffness()},
             {"previous_min_distance", sim.contact->previous_min_distance()}};
-        write_checkpoint(dir, state, identity(),
+        write_checkpoint(dir, state, identity,
                          sim.disc.dof_handler.locally_owned_dofs(),
                          integrator->displacement(), integrator->velocity(),
                          comm);
