@@ -163,9 +163,7 @@ namespace vbe
     const auto &u     = *cell.local_u;
     for (const Node &node : nodes)
       {
-        dealii::Point<dim> x = node.X;
-        for (unsigned int c = 0; c < dim; ++c)
-          x[c] += u(node.local_dofs[c]);
+        const dealii::Point<dim> x = node.position(u);
         for (unsigned int k = 0; k < parameters.obstacles.size(); ++k)
           {
             dealii::Tensor<1, dim> n;
@@ -308,9 +306,7 @@ namespace vbe
         cell->get_dof_values(ghosted, local);
         for (const Node &node : nodes)
           {
-            dealii::Point<dim> position = node.X;
-            for (unsigned int c = 0; c < dim; ++c)
-              position[c] += local(node.local_dofs[c]);
+            dealii::Point<dim> position = node.position(local);
             for (unsigned int k = 0; k < parameters.obstacles.size(); ++k)
               {
                 dealii::Tensor<1, dim> n;
@@ -349,9 +345,7 @@ namespace vbe
         cell->get_dof_values(ghosted, local);
         for (const Node &node : nodes)
           {
-            dealii::Point<dim> x = node.X;
-            for (unsigned int c = 0; c < dim; ++c)
-              x[c] += local(node.local_dofs[c]);
+            const dealii::Point<dim> x = node.position(local);
             for (unsigned int k = 0; k < parameters.obstacles.size(); ++k)
               {
                 dealii::Tensor<1, dim> n;

@@ -46,9 +46,7 @@ namespace vbe
         cell->get_dof_values(ghosted, local);
         for (unsigned int i = 0; i < nodes.size(); ++i)
           {
-            dealii::Point<dim> x = nodes[i].X;
-            for (unsigned int c = 0; c < dim; ++c)
-              x[c] += local(nodes[i].local_dofs[c]);
+            const dealii::Point<dim> x = nodes[i].position(local);
             for (unsigned int k = 0; k < n_obstacles; ++k)
               {
                 Lagged     &l = lag[i * n_obstacles + k];

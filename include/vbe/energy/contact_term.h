@@ -127,6 +127,16 @@ namespace vbe
       std::array<unsigned int, dim> local_dofs;
       dealii::Point<dim>            X;
       double                        weight = 0.0;
+
+      /** x = X + u at the node, from the cell's values @p local of u. */
+      dealii::Point<dim>
+      position(const dealii::Vector<double> &local) const
+      {
+        dealii::Point<dim> x = X;
+        for (unsigned int c = 0; c < dim; ++c)
+          x[c] += local(local_dofs[c]);
+        return x;
+      }
     };
     /** Distance of x to obstacle k, its gradient n (unit) and Hessian. */
     double
