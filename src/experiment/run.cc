@@ -17,6 +17,7 @@
 #include <vbe/scene/input_error.h>
 #include <vbe/solvers/nonlinear/kinsol_minimizer.h>
 #include <vbe/solvers/nonlinear/newton.h>
+#include <vbe/solvers/nonlinear/rol_minimizer.h>
 #include <vbe/time/time_integrator.h>
 
 #include <deal.II/base/conditional_ostream.h>
@@ -628,6 +629,9 @@ namespace vbe
           multigrid.coarse_level = make_linear_coarse_level(sim.disc);
         if (scene.nonlinear.backend == "kinsol")
           return std::make_unique<KinsolMinimizer<dim>>(
+            scene.nonlinear, linear, sim.convergence, multigrid, &timer);
+        if (scene.nonlinear.backend == "rol")
+          return std::make_unique<RolMinimizer<dim>>(
             scene.nonlinear, linear, sim.convergence, multigrid, &timer);
         return std::make_unique<NewtonMinimizer<dim>>(
           scene.nonlinear, linear, sim.convergence, multigrid,

@@ -279,6 +279,28 @@ namespace vbe
   }
 
   LinearSolveReport
+  LinearSolver::apply_preconditioner(VectorType &x, const VectorType &b)
+  {
+    if (mumps || is_direct())
+      return solve(x, b);
+    LinearSolveReport report;
+    if (p_multigrid)
+      p_multigrid->vmult(x, b);
+    else if (preconditioner)
+      preconditioner->vmult(x, b);
+    else
+      {
+        report.message = "no preconditioner was set up";
+        return report;
+      }
+    report.iterations = 1;
+    report.success    = std::isfinite(x.l2_norm());
+    if (!report.success)
+      report.message = "the preconditioner produced a non-finite vector";
+    return report;
+  }
+
+  LinearSolveReport
   LinearSolver::iterative_solve(VectorType       &x,
                                 const VectorType &b,
                                 const double      tolerance)

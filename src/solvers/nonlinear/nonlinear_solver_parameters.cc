@@ -79,15 +79,18 @@ namespace vbe
                         "1e-4",
                         Patterns::Double(0, 0.5),
                         "Sufficient decrease constant c of the backtracking "
-                        "line search: E(x + a dx) <= E(x) + c a g.dx.");
+                        "line search (Newton's and ROL's): E(x + a dx) <= "
+                        "E(x) + c a g.dx.");
       prm.declare_entry("Backtracking factor",
                         "0.5",
                         Patterns::Double(0.01, 0.99),
-                        "Factor by which the line search shrinks the step.");
+                        "Factor by which the line search (Newton's and "
+                        "ROL's backtracking) shrinks the step.");
       prm.declare_entry("Maximum backtracking steps",
                         "40",
                         Patterns::Integer(1),
-                        "Line-search reductions before the iteration fails.");
+                        "Line-search reductions before the iteration fails "
+                        "(ROL: its line search's evaluation limit).");
     }
   } // namespace
 
@@ -97,12 +100,15 @@ namespace vbe
     in_subsection(prm, "Nonlinear solver", [&]() {
       prm.declare_entry("Backend",
                         "newton",
-                        Patterns::Selection("newton|kinsol"),
+                        Patterns::Selection("newton|kinsol|rol"),
                         "Minimizer of the incremental potential: 'newton' "
-                        "(Newton with an energy line search, the reference) "
-                        "or 'kinsol' (SUNDIALS KINSOL on grad E = 0; see the "
-                        "KINSOL subsection).");
+                        "(Newton with an energy line search, the reference), "
+                        "'kinsol' (SUNDIALS KINSOL on grad E = 0; see the "
+                        "KINSOL subsection) or 'rol' (Trilinos ROL's trust "
+                        "region or line search on E; see the ROL "
+                        "subsection).");
       KinsolParameters::declare_parameters(prm);
+      RolParameters::declare_parameters(prm);
       declare_common_entries(prm);
       declare_newton_entries(prm);
     });
@@ -127,6 +133,7 @@ namespace vbe
       regularization_attempts = prm.get_integer("Regularization attempts");
       iteration_budget        = prm.get_integer("Iteration budget");
       kinsol.parse_parameters(prm, context);
+      rol.parse_parameters(prm, context);
     });
     if (iteration_budget > 0 && backend != "newton")
       context.fail("Nonlinear solver/Iteration budget",

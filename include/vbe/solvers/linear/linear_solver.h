@@ -102,6 +102,14 @@ namespace vbe
     LinearSolveReport
     solve(VectorType &x, const VectorType &b, double relative_tolerance = 0);
 
+    /**
+     * One application of the inverse the last setup() prepared: the solve
+     * of a direct solver, one cycle of the iterative solvers'
+     * preconditioner (for an outer Krylov method such as ROL's CG).
+     */
+    LinearSolveReport
+    apply_preconditioner(VectorType &x, const VectorType &b);
+
     bool
     is_direct() const;
 

@@ -2,6 +2,7 @@
 
 #include <vbe/scene/parameter_tools.h>
 #include <vbe/solvers/nonlinear/kinsol_parameters.h>
+#include <vbe/solvers/nonlinear/rol_parameters.h>
 
 #include <string>
 
@@ -28,6 +29,7 @@ namespace vbe
      * unconverged (0: off), as interactive codes do. */
     unsigned int iteration_budget        = 0;
     KinsolParameters kinsol;
+    RolParameters    rol;
 
     static void
     declare_parameters(dealii::ParameterHandler &prm);

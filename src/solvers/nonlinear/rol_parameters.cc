@@ -1,0 +1,155 @@
+#include <vbe/solvers/nonlinear/rol_parameters.h>
+
+namespace vbe
+{
+  namespace Patterns = dealii::Patterns;
+
+  void
+  RolParameters::declare_parameters(dealii::ParameterHandler &prm)
+  {
+    in_subsection(prm, "ROL", [&]() {
+      prm.declare_entry(
+        "Step",
+        "trust_region",
+        Patterns::Selection("trust_region|line_search"),
+        "ROL's globalization: 'trust_region' (a step minimizing the quadratic "
+        "model of E within a radius, accepted by the ratio of actual to "
+        "predicted decrease; see Trust-region subproblem) or 'line_search' "
+        "(a descent direction, see Line-search direction, and a line search "
+        "on E).");
+      prm.declare_entry(
+        "Trust-region subproblem",
+        "truncated_cg",
+        Patterns::Selection("truncated_cg|dogleg|double_dogleg|cauchy_point"),
+        "'truncated_cg': Steihaug-Toint CG on the exact Hessian, preconditioned "
+        "by the Linear solver section's preconditioner (a direct solver "
+        "there gives the exact inverse), stopping at the radius or at "
+        "negative curvature; 'dogleg' and 'double_dogleg': between the "
+        "Cauchy point and the Newton step of a full linear solve (the "
+        "Newton trust region, for problems small enough for a direct "
+        "solver); 'cauchy_point': steepest descent within the radius.");
+      prm.declare_entry(
+        "Line-search direction",
+        "newton_krylov",
+        Patterns::Selection("newton_krylov|newton|lbfgs|steepest_descent"),
+        "'newton_krylov': preconditioned CG on the Newton system (ROL's own "
+        "CG, to Krylov relative tolerance); 'newton': a full solve with the "
+        "Linear solver section; 'lbfgs': limited-memory BFGS (no Hessian at "
+        "all; set Maximum iterations high); 'steepest_descent': -grad E. "
+        "ROL falls back to -grad E where a direction is not one of descent.");
+      prm.declare_entry(
+        "Line search",
+        "roundoff_backtracking",
+        Patterns::Selection(
+          "roundoff_backtracking|backtracking|cubic_interpolation"),
+        "The line search on E: 'roundoff_backtracking' (Armijo backtracking "
+        "that, where E's round-off hides the decrease, accepts a step that "
+        "lowers |grad E|, by half for the full step: Newton's rule, as a ROL "
+        "line search), or ROL's own 'backtracking' (Armijo only) or "
+        "'cubic_interpolation'. Each rejects the +inf of an infeasible "
+        "trial point. Armijo constant, Backtracking factor and Maximum "
+        "backtracking steps of this section apply.");
+      prm.declare_entry("L-BFGS memory",
+                        "10",
+                        Patterns::Integer(1, 200),
+                        "Pairs (s, y) kept by L-BFGS.");
+      prm.declare_entry("Krylov relative tolerance",
+                        "1e-4",
+                        Patterns::Double(1e-14, 1),
+                        "Relative residual at which ROL's CG (truncated_cg, "
+                        "newton_krylov) stops.");
+      prm.declare_entry("Krylov iteration limit",
+                        "200",
+                        Patterns::Integer(1),
+                        "CG iterations per ROL iteration.");
+      prm.declare_entry("Initial radius",
+                        "0",
+                        Patterns::Double(0),
+                        "Trust-region radius of the first time step (and of "
+                        "the first after a failed step or a checkpoint), in "
+                        "units of the body size (its bounding-box "
+                        "diagonal); later steps start from the radius the "
+                        "previous one ended with. 0: ROL's estimate from the "
+                        "Cauchy point (one more energy evaluation).");
+      prm.declare_entry("Maximum radius",
+                        "0",
+                        Patterns::Double(0),
+                        "Largest trust-region radius, in units of the body "
+                        "size. 0: unbounded.");
+      prm.declare_entry(
+        "Solver matrix",
+        "hessian",
+        Patterns::Selection("hessian|projected"),
+        "The matrix the Linear solver section factors or preconditions for "
+        "ROL (its precond and the Newton step of dogleg and newton): "
+        "'hessian' (the matrix of Hessian projection, the one ROL's model "
+        "uses) or 'projected' (the elastic tangent made positive "
+        "semi-definite at each quadrature point: a positive definite "
+        "preconditioner where the exact Hessian is indefinite, at one more "
+        "assembly per iteration unless Hessian projection already "
+        "projects).");
+      prm.declare_entry("Output level",
+                        "0",
+                        Patterns::Integer(0, 3),
+                        "ROL's own iteration table on standard output "
+                        "(rank 0): 0 none, 1 a line per iteration, 2-3 more.");
+    });
+  }
+
+  void
+  RolParameters::parse_parameters(dealii::ParameterHandler &prm,
+                                  const ParseContext &)
+  {
+    in_subsection(prm, "ROL", [&]() {
+      step              = prm.get("Step");
+      subproblem        = prm.get("Trust-region subproblem");
+      direction         = prm.get("Line-search direction");
+      line_search       = prm.get("Line search");
+      lbfgs_memory      = prm.get_integer("L-BFGS memory");
+      krylov_tolerance  = prm.get_double("Krylov relative tolerance");
+      krylov_iterations = prm.get_integer("Krylov iteration limit");
+      initial_radius    = prm.get_double("Initial radius");
+      maximum_radius    = prm.get_double("Maximum radius");
+      solver_matrix     = prm.get("Solver matrix");
+      output_level      = prm.get_integer("Output level");
+    });
+  }
+
+  std::string
+  RolParameters::rol_subproblem_name() const
+  {
+    if (subproblem == "dogleg")
+      return "Dogleg";
+    if (subproblem == "double_dogleg")
+      return "Double Dogleg";
+    if (subproblem == "cauchy_point")
+      return "Cauchy Point";
+    return "Truncated CG";
+  }
+
+  std::string
+  RolParameters::rol_direction_name() const
+  {
+    if (direction == "newton")
+      return "Newton's Method";
+    if (direction == "lbfgs")
+      return "Quasi-Newton Method";
+    if (direction == "steepest_descent")
+      return "Steepest Descent";
+    return "Newton-Krylov";
+  }
+
+  std::string
+  RolParameters::rol_line_search_name() const
+  {
+    return line_search == "cubic_interpolation" ? "Cubic Interpolation" :
+                                                  "Backtracking";
+  }
+
+  bool
+  RolParameters::uses_preconditioner() const
+  {
+    return step == "trust_region" ? subproblem == "truncated_cg" :
+                                    direction == "newton_krylov";
+  }
+} // namespace vbe
