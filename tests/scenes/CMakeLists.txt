@@ -53,6 +53,9 @@ foreach(case
     prism_mesh
     refinements_beyond_memory
     probe_outside_mesh
+    rol_iteration_budget
+    rol_step_not_in_selection
+    rol_tolerance_override
     simplex_degree_3
     simplex_lumped_p2
     solver_not_in_selection
@@ -166,3 +169,22 @@ vbe_python_test(NAME long_run_stability SCRIPT check_long_run.py
   LABELS scene
   TIMEOUT 300
   ARGS --scene ${VBE_SCENES_DIR}/long_run.prm)
+
+# The ROL backend (issue 14): trust region and line search give Newton's
+# answer on the default scene (and on 2 ranks), converge where KINSOL
+# linesearch fails (near incompressibility), and refuse J <= 0 trial points.
+foreach(case default_match near_incompressible feasibility)
+  vbe_python_test(NAME rol_${case} SCRIPT check_rol.py
+    LABELS scene solvers
+    TIMEOUT 300
+    ARGS --parameters ${CMAKE_SOURCE_DIR}/parameters
+         --scene ${VBE_DEFAULT_SCENE} --case ${case})
+endforeach()
+if(VBE_MPIEXEC)
+  vbe_python_test(NAME rol_two_ranks SCRIPT check_rol.py
+    LABELS mpi scene solvers
+    PROCESSORS 2
+    TIMEOUT 300
+    ARGS --parameters ${CMAKE_SOURCE_DIR}/parameters
+         --scene ${VBE_DEFAULT_SCENE} --case two_ranks --mpiexec ${VBE_MPIEXEC})
+endif()

@@ -167,6 +167,25 @@ CASES = {
                                     ["Contact/Boundary ids", "9", "does not exist"]),
     "contact_starts_inside": ("run", None, ["Contact/Obstacles=plane: 0, 0, 1 | 0.05"],
                               ["Contact/Obstacles", "starts inside"]),
+    # ROL (issue 14): an entry outside its selection, in the file and as
+    # an override; a Newton-only entry with the ROL backend.
+    "rol_step_not_in_selection": ("run",
+                                  lambda text: text.replace(
+                                      "subsection Nonlinear solver\n",
+                                      "subsection Nonlinear solver\n"
+                                      "  subsection ROL\n"
+                                      "    set Step = trust\n"
+                                      "  end\n", 1), [],
+                                  ["Step", "trust", "pattern"]),
+    "rol_tolerance_override": ("run", None,
+                               ["Nonlinear solver/ROL/Krylov relative tolerance=2"],
+                               ["Nonlinear solver/ROL/Krylov relative tolerance",
+                                "pattern"]),
+    "rol_iteration_budget": ("run", None,
+                             ["Nonlinear solver/Backend=rol",
+                              "Nonlinear solver/Iteration budget=3"],
+                             ["Nonlinear solver/Iteration budget",
+                              "Newton option", "rol"]),
 }
 
 
