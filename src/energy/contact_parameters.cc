@@ -3,7 +3,6 @@
 #include <deal.II/base/utilities.h>
 
 #include <cmath>
-#include <regex>
 
 namespace vbe
 {
@@ -40,7 +39,6 @@ namespace vbe
         context.fail(entry, "'" + text + "' needs " +
                               std::to_string(context.dimension) +
                               " components before '|'");
-      static const std::regex t("(^|[^A-Za-z0-9_])t($|[^A-Za-z0-9_])");
       if (kind == "plane")
         {
           o.kind = ContactParameters::Obstacle::Kind::plane;
@@ -62,7 +60,7 @@ namespace vbe
           for (double &n : o.normal)
             n /= length;
           o.expressions = second;
-          o.moves       = std::regex_search(second, t);
+          o.moves       = mentions_time(second);
         }
       else if (kind == "sphere")
         {
@@ -75,7 +73,7 @@ namespace vbe
               !std::isfinite(o.radius))
             context.fail(entry, "the radius of '" + text +
                                   "' must be a positive number");
-          o.moves = std::regex_search(first, t);
+          o.moves = mentions_time(first);
         }
       else
         context.fail(entry, "unknown obstacle '" + kind +

@@ -15,10 +15,10 @@ namespace vbe
   ContactTerm<dim>::barrier(const double d, const double d_hat)
   {
     if (d >= d_hat)
-      return {0.0, 0.0, 0.0};
+      return {{0.0, 0.0, 0.0}};
     const double g = d - d_hat, l = std::log(d / d_hat);
-    return {-g * g * l, -2.0 * g * l - g * g / d,
-            -2.0 * l - 4.0 * g / d + g * g / (d * d)};
+    return {{-g * g * l, -2.0 * g * l - g * g / d,
+             -2.0 * l - 4.0 * g / d + g * g / (d * d)}};
   }
 
   template <int dim>

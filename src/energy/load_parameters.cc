@@ -4,7 +4,6 @@
 
 #include <cctype>
 #include <cstdlib>
-#include <regex>
 
 namespace vbe
 {
@@ -12,14 +11,6 @@ namespace vbe
 
   namespace
   {
-    // Whether muparser text names the variable t (not inside a longer name).
-    bool
-    mentions_time(const std::string &expressions)
-    {
-      static const std::regex t("(^|[^A-Za-z0-9_])t($|[^A-Za-z0-9_])");
-      return std::regex_search(expressions, t);
-    }
-
     void
     declare_surface_load(dealii::ParameterHandler &prm,
                          const std::string        &name,

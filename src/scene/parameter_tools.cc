@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <regex>
 #include <sstream>
 
 namespace vbe
@@ -87,6 +88,13 @@ namespace vbe
         }
     }
   } // namespace
+
+  bool
+  mentions_time(const std::string &expressions)
+  {
+    static const std::regex t("(^|[^A-Za-z0-9_])t($|[^A-Za-z0-9_])");
+    return std::regex_search(expressions, t);
+  }
 
   void
   check_expressions(const ParseContext &context,

@@ -64,6 +64,11 @@ namespace vbe
                     const std::string  &variables,
                     unsigned int        n_components = 0);
 
+  /** Whether muparser text names the variable t (not inside a longer
+   * name such as 'theta'): a time-dependent load or obstacle. */
+  bool
+  mentions_time(const std::string &expressions);
+
   /**
    * Runs @p body inside the subsection path @p path of @p prm and leaves
    * it again, also when @p body throws.
