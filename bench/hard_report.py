@@ -19,6 +19,9 @@ BACKENDS = {
                      "Nonlinear solver/KINSOL/Strategy=fixed_point",
                      "Nonlinear solver/KINSOL/Anderson subspace size=5",
                      PROJ],
+    "rol-tr": ["Nonlinear solver/Backend=rol", PROJ],
+    "rol-ls": ["Nonlinear solver/Backend=rol",
+               "Nonlinear solver/ROL/Step=line_search", PROJ],
 }
 MATERIALS = ("stable_neo_hookean", "fixed_corotated", "neo_hookean")
 # Failed steps are retried with dt halved at most 6 times in the matrix
@@ -327,6 +330,76 @@ KINSOL_LS_INCOMPRESSIBLE = (
     "vbe's Newton with the energy line search solves the same problem in 4 "
     "to 11 iterations.")
 
+# ROL (rol-tr, rol-ls). These entries go in front, so that they, and not
+# the newton-worded ones with backend None, explain the ROL cells.
+ROL_KINK = (
+    "The fixed_corotated kink explained under %s / newton / "
+    "fixed_corotated above: ROL takes Newton's iterates exactly. rol-tr's "
+    "truncated CG, preconditioned by klu (an exact inverse of the "
+    "projected Hessian), stops after 1 iteration at the projected Newton "
+    "step inside the radius, and all 700 trust-region iterations of the 7 "
+    "attempts are accepted with rho >= 0.9, so the radius only grows (by "
+    "2.5 per iteration, to %s at the end of the last attempt); rol-ls's "
+    "line search accepts alpha = 1 at every iteration. Both end at "
+    "newton's |g|, %s N (target %s N = 1e-6 |g_0|), still falling only "
+    "linearly (%s over the last 10 iterations, steps of %s m). Neither "
+    "globalization can help: the full steps are accepted, and it is the "
+    "projected direction that creeps.")
+ROL_BALL_DROP_TIMEOUT = (
+    "Too slow, not wrong: the run was stopped at 60 s (%s). Run to the end "
+    "by hand it passes: %s, every step converged, min distance and final "
+    "force equal to newton's to 8 digits. The time goes into the linear "
+    "setup: 1551 dofs, so Solver = auto is cg + amg, and the ROL backend "
+    "rebuilds the AMG hierarchy at every Hessian (forget_preconditioner() "
+    "in set_up_solver; rol_minimizer.h: ROL's CG reports nothing by which "
+    "to judge a lagged one), while newton keeps it across iterations and "
+    "steps (AMG reuse = adaptive). Measured by hand (fixed_corotated, "
+    "rol-tr, the machine shared with another job): linear setup 43.2 s of "
+    "53.6 s for 312 setups (0.14 s each) against newton's 7.96 s of 22.3 s "
+    "for 315; newton with AMG reuse = interval, rebuild interval 1 needs "
+    "78 s (63.6 s in the setup); rol-tr with Linear solver/Solver = mumps "
+    "19.3 s (neo_hookean).")
+EXPLANATIONS[:0] = [
+    (("inversion_mirror", b, "fixed_corotated"),
+     ROL_KINK % ("inversion_mirror", "2.6e36 m", "62.998088", "0.135",
+                 "113.7 -> 63.0", "1.5e-7"))
+    for b in ("rol-tr", "rol-ls")] + [
+    (("inversion_point", b, "fixed_corotated"),
+     ROL_KINK % ("inversion_point", "7.5e36 m", "2.092699", "0.072",
+                 "3.66 -> 2.09", "5e-8"))
+    for b in ("rol-tr", "rol-ls")] + [
+    (("contact_impact", b, "neo_hookean"),
+     "Not a solver failure: the reference moves. Every step converged and "
+     "nothing penetrated; the criterion compares the force at t = 1 s with "
+     "newton's, and newton / neo_hookean is not at rest then: it stays "
+     "balanced on the bottom vertex (the saddle of finding 11) until t = "
+     "0.85 s, tips off in the step to t = 0.95 s and at t = 1 s is still "
+     "rolling (kinetic energy 0.12 J, E = -30.81 J, F = 303.43 N, 1%% "
+     "above the weight). ROL's first step took dt = 0.1 s at once "
+     "(newton's was retried at 0.05 s), so its dt sequence and its path "
+     "differ: the disc tips off in the step to t = %s s and is at rest on "
+     "a facet at t = 1 s (kinetic energy %s J, E = %s J, the -30.94 J "
+     "of finding 11's rest on a facet, F = %s N, the weight 300.33 N to "
+     "1e-4). So the force differs from newton's by 3.1 N = %s, just over "
+     "the 1%% limit; "
+     "against the weight (newton / stable_neo_hookean's force at rest, "
+     "300.33 N) it would pass." % args)
+    for b, args in (("rol-tr", ("0.35", "1.3e-4", "-30.937", "300.34",
+                                "1.02%")),
+                    ("rol-ls", ("0.45", "1.4e-4", "-30.936", "300.30",
+                                "1.03%")))] + [
+    (("contact_ball_drop_0.3", b, m), ROL_BALL_DROP_TIMEOUT % args)
+    for b, m, args in (
+        ("rol-tr", "fixed_corotated",
+         ("57 of 75 steps done, t = 0.228 s", "55.6 s, 323 iterations "
+          "against newton's 315")),
+        ("rol-tr", "neo_hookean",
+         ("71 of 75 steps done, t = 0.284 s", "70.9 s, 330 iterations "
+          "against newton's 318")),
+        ("rol-ls", "neo_hookean",
+         ("all 75 steps written at 59.1 s, the process not yet ended",
+          "65.7 s, 317 iterations against newton's 318")))]
+
 
 def explanation(r):
     if r["case"].startswith("incompressible") and r["backend"] == "kinsol-ls":
@@ -350,7 +423,8 @@ def plot(results, directory):
     cols = 4
     rows = int(math.ceil(len(cases) / cols))
     fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.0 * rows))
-    styles = {"newton": "-", "kinsol-ls": "--", "kinsol-fp-aa": ":"}
+    styles = {"newton": "-", "kinsol-ls": "--", "kinsol-fp-aa": ":",
+              "rol-tr": "-.", "rol-ls": (0, (5, 1, 1, 1, 1, 1))}
     colors = {"stable_neo_hookean": "C0", "fixed_corotated": "C1",
               "neo_hookean": "C2"}
     for ax, case in zip(axes.flat, cases):
@@ -359,7 +433,8 @@ def plot(results, directory):
                 continue
             t = [s["time"] for s in r["stats"]]
             E = [s["total_energy"] for s in r["stats"]]
-            ax.plot(t, E, styles[r["backend"]], color=colors[r["material"]],
+            ax.plot(t, E, linestyle=styles[r["backend"]],
+                    color=colors[r["material"]],
                     label="%s %s" % (r["backend"], r["material"]))
         ax.set_title(case, fontsize=9)
         ax.set_xlabel("t [s]", fontsize=8)
@@ -407,13 +482,20 @@ def write(results, root, directory, vbe):
              "for stable_neo_hookean and fixed_corotated, numerical for "
              "neo_hookean), `relative_gradient` with Tolerance 1e-6. "
              "kinsol-ls: KINSOL linesearch; kinsol-fp-aa: KINSOL "
-             "fixed_point with Anderson subspace size 5. The matrix lowers "
+             "fixed_point with Anderson subspace size 5; rol-tr: Trilinos "
+             "ROL's trust region with the truncated CG subproblem "
+             "(preconditioned by the Linear solver section, the radius "
+             "from ROL's Cauchy-point estimate at the first step and "
+             "carried from step to step); rol-ls: ROL's line search with "
+             "the newton_krylov direction and roundoff_backtracking "
+             "(the ROL defaults of `Nonlinear solver / ROL`). The matrix "
+             "lowers "
              "`Minimum time step` so that at most about 6 halvings are tried"
              " per failed step, and stops a run after %d s.\n" % 60)
-    L.append("Cell: pass/FAIL, Newton (or KINSOL) iterations summed over "
-             "the accepted steps (a run that fails in its first step shows "
-             "0), the run's wall time from statistics.csv, and the deciding "
-             "measurement.\n")
+    L.append("Cell: pass/FAIL, Newton (or KINSOL, or ROL) iterations summed "
+             "over the accepted steps (a run that fails in its first step "
+             "shows 0), the run's wall time from statistics.csv, and the "
+             "deciding measurement.\n")
     L.append("## Pass criteria\n")
     for k, v in CRITERIA.items():
         cs = ", ".join(c for c in CASES if CASES[c]["kind"] == k)
@@ -453,6 +535,31 @@ def write(results, root, directory, vbe):
             max([x for _, x in rises] + [0]) / scale,
             r["stats"][-1]["wall_seconds"]))
     L.append("")
+    rol = [b for b in BACKENDS if b.startswith("rol")]
+    if any(r["backend"] in rol for r in results):
+        L.append("## ROL against Newton (stable_neo_hookean)\n")
+        L.append("Iterations summed over the accepted steps, retries, wall "
+                 "time of the run (statistics.csv; a failed run: the "
+                 "process time), and the verdict; see the notes below.\n")
+        L.append("| case | " + " | ".join(
+            "%s it / retries / s" % b for b in ["newton"] + rol) + " |")
+        L.append("|---" * (len(rol) + 2) + "|")
+        for case in CASES:
+            row = [case]
+            for b in ["newton"] + rol:
+                r = by.get((case, b, "stable_neo_hookean"))
+                if not r:
+                    row.append("—")
+                    continue
+                steps = r["stats"][1:]
+                wall = (r["stats"][-1]["wall_seconds"] if r["stats"] and
+                        r["returncode"] == 0 else r["elapsed"])
+                row.append("%d / %d / %.1f%s" % (
+                    sum(int(s["newton_iterations"]) for s in steps),
+                    sum(int(s["retries"]) for s in steps), wall,
+                    "" if judge(r)[0] else " FAIL"))
+            L.append("| " + " | ".join(row) + " |")
+        L.append("")
     L.append("## Every failure, and why\n")
     for r in results:
         ok, why = judge(r)
@@ -581,12 +688,84 @@ never exceed E_0.
    bending creates (finding 6). The weights are now the shape functions'
    integrals (doc/contact.md).
 
-Reproduce: `bench/hard_cases` (162 runs, 2 at a time; the 135 without
-contact took about 6 minutes; set `VBE` to another binary), `bench/hard_cases
---from-json` rewrites this file from `doc/results/robustness/matrix.json`;
-`bench/hard_cases --only contact --merge --jobs 1` runs the 27 contact runs
-alone and merges them into it (241 s, one at a time); `ctest -L hard` runs
-the reference configurations of the cases without contact (13 tests, about
-30 s on 2 cores).
+13. **ROL's first trust-region radius is far too small on the scaled
+   objective** (weakness of the ROL backend): ROL sees f = (E - E_0) / S
+   with S the round-off scale of E (1.5e9 for the E = 1e8 bar), so f and
+   its derivatives are 1e-9 to 1e-6, and ROL's Cauchy-point estimate of
+   the initial radius (TRUtils::initialRadius) compares g^T B g and its
+   cubic term with an absolute eps: it falls back to the step length 1
+   along -grad f and returns a radius of |grad f|. `build/vbe run
+   parameters/hard/near_incompressible.prm --set "Discretization/Finite
+   element degree=1" --set "Nonlinear solver/Backend=rol" --set
+   "Nonlinear solver/Hessian projection=quadrature_point" --set
+   "Nonlinear solver/ROL/Output level=1"`: delta_0 = 8.254411e-09 m =
+   gnorm, the CG steps of the first 7 iterations end at the radius
+   (flagCG 3) while it grows by 2.5 per iteration, 13 iterations against
+   newton's 3; with `ROL/Initial radius = 0.01` 3 (Q2: 10 and 13 against
+   14 and 18, newton 8 and 11). The same costs 6 to 8 iterations in the
+   first huge_dt step (huge_dt_1: delta_0 = 5.9e-7 m, and the radius
+   reaches the step sizes of 1e-4 m only in iteration 7). The shift and
+   scale "change no step" of the Newton-type directions, but they do
+   change this estimate.
+14. **The ROL backend rebuilds the AMG hierarchy at every Hessian**
+   (performance): the three ROL timeouts in contact_ball_drop_0.3 (1551
+   dofs, cg + amg) spend 81% of the run in the linear setup (0.14 s per
+   setup against newton's 0.025 s with adaptive reuse); with a direct
+   solver the same run takes 19 s. See the failure list.
+15. **ROL's iteration log rows are incomplete** (reporting): every ROL row
+   of `Iteration log` has step_length 1, linear_iterations 0 and
+   energy_noise 0, also where ROL's line search cut the step
+   (incompressible_q2_nu0.499 / rol-ls: ROL's own table shows alpha =
+   0.25 in iteration 1, the log 1). Independent of the backend, the log
+   repeats the last failed attempt of a step that fails at the minimum
+   time step (attempts 0 to 7 for 7 attempts, the last two identical;
+   newton too).
+
+## ROL (rol-tr, rol-ls)
+
+ROL minimizes E itself, as newton does, so it passes where KINSOL
+linesearch fails for want of an energy merit function: all 9
+near_incompressible runs (rol-ls in newton's 3, 8 and 11 iterations;
+rol-tr in 13, 14 and 18, finding 13), extreme_stretch with all three
+materials (kinsol-ls: 3 iterations, then its residual line search fails;
+both ROL columns end in newton's minimum, within the 1e-6 energy
+criterion) and contact_impact with stable_neo_hookean and fixed_corotated
+(kinsol-ls and kinsol-fp-aa fail all three: the +inf of a penetrating
+trial point makes ROL's trust region shrink and its line search backtrack,
+where KINSOL gives up). It also has none of kinsol-fp-aa's spurious
+retries (huge_dt, contrast). Its failures are newton's (the
+fixed_corotated kink, 2 per column), a reference that is still moving
+(contact_impact / neo_hookean) and the run time of the AMG setup
+(contact_ball_drop_0.3, 3 runs): none is a wrong answer, and run to the
+end the ball drops pass.
+
+Iterations against newton (the runs both pass, 47 per column): rol-ls
+takes newton's iterates: identical sums in 29 runs, within 3% in all but
+2 (contact_impact with fixed_corotated and neo_hookean, where a different
+dt sequence after the first retries gives 251 and 247 iterations against
+284 and 282, with 4 and 3 retries against 10 and 11); in total 13285
+against 13374. With a direct solver its CG is one exact solve and
+roundoff_backtracking is newton's rule, so this is newton's algorithm
+under another driver. rol-tr is identical on the
+inverted starts (truncated CG ends inside the radius, every step is
+accepted with rho >= 0.9, and the radius only grows), costs 4 to 10 more
+iterations wherever it starts afresh (huge_dt, near_incompressible,
+contrast: finding 13), needs fewer at contact_squeeze (553 to 555 against
+587 to 598) and takes other paths through contact_impact's failed first
+steps (432 iterations and 10 retries with stable_neo_hookean); 13289
+against 13059 in total. Wall times are comparable only roughly: the ROL
+columns ran one at a time on a machine shared with another job, the
+others two at a time (finding 10).
+
+Reproduce: `bench/hard_cases` (270 runs, 2 at a time; the 135 without
+contact and ROL took about 6 minutes; set `VBE` to another binary),
+`bench/hard_cases --from-json` rewrites this file from
+`doc/results/robustness/matrix.json`; `bench/hard_cases --only contact
+--merge --jobs 1` runs the contact runs alone and merges them into it (27
+runs without ROL: 241 s, one at a time); `bench/hard_cases --backends
+rol-tr,rol-ls --merge --jobs 1` runs the two ROL columns (108 runs, 552 s
+one at a time) and keeps the other backends' results; `ctest -L hard`
+runs the reference configurations of the cases without contact (13 tests,
+about 30 s on 2 cores).
 
 """
