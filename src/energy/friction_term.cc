@@ -21,9 +21,9 @@ namespace vbe
   FrictionTerm<dim>::smoothed_norm(const double y, const double eps)
   {
     if (y >= eps)
-      return {y, 1.0};
-    return {-y * y * y / (3 * eps * eps) + y * y / eps + eps / 3,
-            -y * y / (eps * eps) + 2 * y / eps};
+      return {{y, 1.0}};
+    return {{-y * y * y / (3 * eps * eps) + y * y / eps + eps / 3,
+             -y * y / (eps * eps) + 2 * y / eps}};
   }
 
   template <int dim>

@@ -262,20 +262,27 @@ namespace vbe
         report.iterations += lagged_iterations;
         return report;
       }
-    if (report.success && parameters.amg_reuse == "adaptive")
-      {
-        // CG iterations per decade of residual reduction: comparable
-        // between solves of different tolerance (Eisenstat-Walker).
-        const double per_decade =
-          std::max(report.iterations, 1u) /
-          std::max(1.0, -std::log10(std::max(tolerance, 1e-16)));
-        if (reference_iterations_per_decade == 0)
-          reference_iterations_per_decade = per_decade;
-        else if (per_decade >
-                 parameters.amg_rebuild_factor * reference_iterations_per_decade)
-          rebuild_requested = true;
-      }
+    if (report.success)
+      judge_reuse(report.iterations, tolerance);
     return report;
+  }
+
+  void
+  LinearSolver::judge_reuse(const unsigned int iterations,
+                            const double       tolerance)
+  {
+    if (parameters.amg_reuse != "adaptive")
+      return;
+    // Krylov iterations per decade of residual reduction: comparable
+    // between solves of different tolerance (Eisenstat-Walker).
+    const double per_decade =
+      std::max(iterations, 1u) /
+      std::max(1.0, -std::log10(std::max(tolerance, 1e-16)));
+    if (reference_iterations_per_decade == 0)
+      reference_iterations_per_decade = per_decade;
+    else if (per_decade >
+             parameters.amg_rebuild_factor * reference_iterations_per_decade)
+      rebuild_requested = true;
   }
 
   LinearSolveReport

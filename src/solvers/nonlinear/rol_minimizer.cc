@@ -100,6 +100,7 @@ namespace vbe
         MatrixType                      *hessian;
         MatrixType                      *solver_matrix;
         LinearSolver                    *solver;
+        double                           krylov_tolerance;
         dealii::TimerOutput             *timer;
       };
 
@@ -163,6 +164,7 @@ namespace vbe
         zero_constrained(out);
         out /= scale;
         ++counts.hessian_products;
+        ++products_since_setup;
       }
 
       void
@@ -197,11 +199,16 @@ namespace vbe
         ++counts.accepted_steps;
         IterationRecord record;
         record.iteration = counts.accepted_steps;
-        record.max_step  = last_step;
-        record.step_length = 1.0;
+        record.max_step    = last_step;
+        record.step_length = 1.0; // the line search's alpha: see set_step_length
+        const unsigned int linear_work =
+          counts.hessian_products + counts.solver_iterations;
+        record.linear_iterations = linear_work - linear_work_at_accept;
+        linear_work_at_accept    = linear_work;
         if (cached_at(trial))
           {
             accepted_magnitude   = cached_magnitude;
+            record.energy_noise  = scale * accepted_noise();
             record.energy        = start_energy + scale * cached_value;
             record.gradient_norm = scale * cached_gradient.l2_norm();
           }
@@ -212,6 +219,15 @@ namespace vbe
       accepted_point() const
       {
         return accepted;
+      }
+
+      /** The line-search factor of the last accepted step (ROL's state
+       * knows it; the status test, which sees that state, passes it on). */
+      void
+      set_step_length(const double alpha)
+      {
+        if (!history.empty())
+          history.back().step_length = alpha;
       }
 
       /** E and grad E at @p point from the cache, if it holds them. */
@@ -362,7 +378,12 @@ namespace vbe
         else
           assemble_hessian(point);
         auto scope = time_section(s.timer, "linear setup");
-        s.solver->forget_preconditioner();
+        // ROL's CG iterations with the last preconditioner decide, as an
+        // inner CG's would, whether a lagged AMG hierarchy is rebuilt.
+        if (products_since_setup > 0)
+          s.solver->report_outer_iterations(products_since_setup,
+                                            s.krylov_tolerance);
+        products_since_setup = 0;
         const LinearSolveReport r = s.solver->setup(*matrix);
         if (!r.success)
           throw std::runtime_error("linear solver setup failed (" + r.message +
@@ -405,6 +426,9 @@ namespace vbe
       bool   cache_valid   = false;
       bool   hessian_ready = false;
       bool   solver_ready  = false;
+      unsigned int products_since_setup = 0;
+      // Hessian products and solver iterations at the last accept.
+      unsigned int linear_work_at_accept = 0;
     };
 
     /**
@@ -485,7 +509,7 @@ namespace vbe
     {
     public:
       CommonStatusTest(const ConvergenceTest         &convergence,
-                       const PotentialObjective<dim> &objective,
+                       PotentialObjective<dim>       &objective,
                        const double                   scale,
                        const double                   initial_gradient_norm,
                        const double                   time_step,
@@ -520,6 +544,9 @@ namespace vbe
         // state, whose searchSize is the radius or the line-search step.
         const auto &typed =
           static_cast<const ROL::TypeU::AlgorithmState<double> &>(state);
+        if (!trust_region && objective.counts.accepted_steps > accepted_seen)
+          objective.set_step_length(typed.searchSize);
+        accepted_seen = objective.counts.accepted_steps;
         // ROL takes no step (length 0) when its line search runs out of
         // evaluations.
         if (!trust_region && stepped && typed.searchSize == 0)
@@ -555,10 +582,11 @@ namespace vbe
       }
 
       const ConvergenceTest         &convergence;
-      const PotentialObjective<dim> &objective;
+      PotentialObjective<dim>       &objective;
       const double                   scale, initial_gradient_norm, time_step;
       const unsigned int             max_iterations;
       const bool                     newton_type, trust_region;
+      unsigned int                   accepted_seen = 0;
       const unsigned int             line_search_limit;
     };
 
@@ -684,7 +712,7 @@ namespace vbe
     const double scale = std::max(start.magnitude, 1e-300);
     const typename PotentialObjective<dim>::Setup setup{
       &potential, projection, projected_solver_matrix, &hessian,
-      &solver_matrix, &linear_solver, timer};
+      &solver_matrix, &linear_solver, parameters.rol.krylov_tolerance, timer};
     PotentialObjective<dim> objective(setup, u, start, gradient, scale);
     const RolParameters &settings = parameters.rol;
     const bool newton_type = settings.step == "trust_region" ?
@@ -776,8 +804,9 @@ namespace vbe
       }
     report.reason = "ROL " + method_name(settings) + ": ";
     report.reason += failure.empty() ? status->reason : failure;
-    report.reason += " after " + std::to_string(report.iterations) +
-                     " iterations";
+    if (report.reason.find(" iterations") == std::string::npos)
+      report.reason += " after " + std::to_string(report.iterations) +
+                       " iterations";
     if (counts.infeasible_trials > 0)
       report.reason += "; " + std::to_string(counts.infeasible_trials) +
                        " trial points were infeasible (J <= 0 or an "

@@ -63,14 +63,16 @@ namespace vbe
                         Patterns::Integer(1),
                         "CG iterations per ROL iteration.");
       prm.declare_entry("Initial radius",
-                        "0",
+                        "0.01",
                         Patterns::Double(0),
                         "Trust-region radius of the first time step (and of "
                         "the first after a failed step or a checkpoint), in "
                         "units of the body size (its bounding-box "
                         "diagonal); later steps start from the radius the "
                         "previous one ended with. 0: ROL's estimate from the "
-                        "Cauchy point (one more energy evaluation).");
+                        "Cauchy point, which on the scaled potential falls "
+                        "back to |grad f| and is far too small "
+                        "(doc/solvers.md).");
       prm.declare_entry("Maximum radius",
                         "0",
                         Patterns::Double(0),

@@ -110,6 +110,18 @@ namespace vbe
     LinearSolveReport
     apply_preconditioner(VectorType &x, const VectorType &b);
 
+    /**
+     * What an outer Krylov method that applied the preconditioner (ROL's
+     * CG) did with it: @p iterations to the relative residual
+     * @p tolerance. Feeds the adaptive AMG reuse as an inner solve does.
+     */
+    void
+    report_outer_iterations(const unsigned int iterations,
+                            const double       tolerance)
+    {
+      judge_reuse(iterations, tolerance);
+    }
+
     bool
     is_direct() const;
 
@@ -122,6 +134,12 @@ namespace vbe
     /** Builds the preconditioner of the iterative solvers for @p matrix. */
     LinearSolveReport
     build_preconditioner(const MatrixType &matrix);
+
+    /** Asks for a rebuild before the next setup when @p iterations per
+     * decade of residual reduction have grown past the rebuild factor
+     * times those after the last rebuild (AMG reuse 'adaptive'). */
+    void
+    judge_reuse(unsigned int iterations, double tolerance);
 
     /** The AztecOO solve with the current preconditioner. */
     LinearSolveReport

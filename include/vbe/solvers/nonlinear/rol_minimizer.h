@@ -39,13 +39,13 @@ namespace vbe
              VectorType                      &u,
              double                           time_step) override;
 
-    /** Forgets the trust-region radius carried from the last step. (The
-     * preconditioner is rebuilt at every Hessian anyway: ROL's CG reports
-     * nothing by which to judge a lagged one.) */
+    /** Forgets the trust-region radius carried from the last step and
+     * the lagged preconditioner. */
     void
     forget_reused_state() override
     {
       carried_radius = 0.0;
+      linear_solver.forget_preconditioner();
     }
 
   private:
