@@ -172,8 +172,9 @@ vbe_python_test(NAME long_run_stability SCRIPT check_long_run.py
 
 # The ROL backend (issue 14): trust region and line search give Newton's
 # answer on the default scene (and on 2 ranks), converge where KINSOL
-# linesearch fails (near incompressibility), and refuse J <= 0 trial points.
-foreach(case default_match near_incompressible feasibility)
+# linesearch fails (near incompressibility), refuse J <= 0 trial points, and
+# replace an inverse that is not positive by the projected Hessian's.
+foreach(case default_match near_incompressible feasibility indefinite)
   vbe_python_test(NAME rol_${case} SCRIPT check_rol.py
     LABELS scene solvers
     TIMEOUT 300

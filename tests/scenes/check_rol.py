@@ -12,6 +12,12 @@ Cases:
   near_incompressible  parameters/hard/near_incompressible.prm (Q1,
                      nu = 0.499): KINSOL linesearch fails, ROL's trust
                      region and line search converge to Newton's answer.
+  indefinite         parameters/compare_large_dt.prm to 0.5 s (exact
+                     Hessian, dt = 0.1 s): where H^-1 is not positive the
+                     projected Hessian takes over (counted), and every
+                     accepted step meets the common test by its own
+                     iteration log (|g| <= Tolerance |g_0|), never by a
+                     zero step.
   feasibility        parameters/hard/extreme_stretch.prm stretched 4x in
                      one step with Neo-Hookean (undefined at J <= 0): ROL
                      meets trial points with J <= 0, refuses them (+inf),
@@ -186,7 +192,31 @@ def feasibility(c, args):
                           10 * (len(ref) - 1) * tau)
 
 
-CASES = {"default_match": default_match, "two_ranks": two_ranks,
+def indefinite(c, args):
+    scene = os.path.join(args.parameters, "compare_large_dt.prm")
+    tau = scene_tolerance(scene)
+    _, stats, _ = vbe_run(c, args, scene, "rol-tr", ROL + KLU + [
+        "Time/End time=0.5", "Nonlinear solver/Iteration log=it.csv"])
+    check_all_converged(c, "rol-tr", stats)
+    c.check(sum(r["projected_fallbacks"] for r in stats) > 0,
+            "the exact Hessian's inverse was not positive somewhere and the "
+            "projected Hessian took over (the case exercises the fallback)")
+    log = sc.read_csv(os.path.join(args.work, "rol-tr", "it.csv"))
+    for row in stats:
+        step = int(row["step"])
+        if step == 0:
+            continue
+        mine = [r for r in log if int(r["step"]) == step]
+        last = max(int(r["attempt"]) for r in mine)
+        mine = [r for r in mine if int(r["attempt"]) == last]
+        g0, g = mine[0]["gradient_norm"], mine[-1]["gradient_norm"]
+        c.check(g <= max(1e-10, tau * g0) and
+                sc.close(g, row["gradient_norm"], 1e-10, 0),
+                "step %d: |g| = %.3e <= %.1e |g_0| = %.3e (statistics.csv: "
+                "%.3e)" % (step, g, tau, tau * g0, row["gradient_norm"]))
+
+
+CASES = {"default_match": default_match, "indefinite": indefinite, "two_ranks": two_ranks,
          "near_incompressible": near_incompressible,
          "feasibility": feasibility}
 

@@ -80,6 +80,7 @@ namespace vbe
       unsigned int hessian_products    = 0;
       unsigned int solver_iterations   = 0;
       unsigned int infeasible_trials   = 0;
+      unsigned int projected_fallbacks = 0;
       unsigned int accepted_steps      = 0;
     };
 
@@ -99,8 +100,10 @@ namespace vbe
         bool                             projected_solver_matrix;
         MatrixType                      *hessian;
         MatrixType                      *solver_matrix;
+        bool                            *solver_matrix_ready; // allocated
         LinearSolver                    *solver;
         double                           krylov_tolerance;
+        std::string                      method; // for the iteration log
         dealii::TimerOutput             *timer;
       };
 
@@ -201,6 +204,7 @@ namespace vbe
         record.iteration = counts.accepted_steps;
         record.max_step    = last_step;
         record.step_length = 1.0; // the line search's alpha: see set_step_length
+        record.direction   = s.method;
         const unsigned int linear_work =
           counts.hessian_products + counts.solver_iterations;
         record.linear_iterations = linear_work - linear_work_at_accept;
@@ -364,8 +368,13 @@ namespace vbe
         if (solver_ready && same(point, solver_point))
           return;
         const MatrixType *matrix = s.hessian;
-        if (s.projected_solver_matrix)
+        if (projected)
           {
+            if (!*s.solver_matrix_ready)
+              {
+                disc.reinit_matrix(*s.solver_matrix);
+                *s.solver_matrix_ready = true;
+              }
             VectorType gradient;
             disc.reinit_vector(gradient);
             auto scope = time_section(s.timer, "assembly");
@@ -411,6 +420,18 @@ namespace vbe
           throw std::runtime_error("linear solve failed (" + r.message + ")");
         counts.solver_iterations += r.iterations;
         zero_constrained(result);
+        // v^T M^-1 v <= 0: the inverse of an indefinite Hessian, which
+        // ROL's CG cannot use (it returns a zero step, which ROL accepts)
+        // and whose Newton step need not descend. From here on, this
+        // minimization uses the projected Hessian for it.
+        if (!projected && s.projection == HessianProjection::none &&
+            !(work * result > 0))
+          {
+            projected    = true;
+            solver_ready = false;
+            ++counts.projected_fallbacks;
+            return apply_inverse(out, v, x, one_cycle);
+          }
         result *= scale;
       }
 
@@ -426,6 +447,7 @@ namespace vbe
       bool   cache_valid   = false;
       bool   hessian_ready = false;
       bool   solver_ready  = false;
+      bool   projected     = s.projected_solver_matrix;
       unsigned int products_since_setup = 0;
       // Hessian products and solver iterations at the last accept.
       unsigned int linear_work_at_accept = 0;
@@ -557,15 +579,19 @@ namespace vbe
         const double roundoff =
           1e-13 * std::max(convergence.length_scale,
                            objective.accepted_point().linfty_norm());
-        if (newton_type && stepped && objective.last_step <= roundoff)
+        if (newton_type && stepped && objective.last_step > 0 &&
+            objective.last_step <= roundoff)
           return stop("converged (step at round-off)", true);
         if (state.iter >= static_cast<int>(max_iterations))
           return stop("no convergence in " + std::to_string(max_iterations) +
                       " iterations (|g| = " + std::to_string(g) + ")");
-        if (trust_region &&
-            typed.searchSize < 1e-15 * convergence.length_scale)
-          return stop("the trust-region radius fell below 1e-15 of the "
-                      "body size");
+        // The radius is in ROL's trust-region norm (the preconditioner's
+        // for truncated CG): judged against the first trial step's length.
+        if (first_step == 0 && state.iter > 0 && std::isfinite(state.snorm))
+          first_step = state.snorm;
+        if (trust_region && typed.searchSize < 1e-12 * first_step)
+          return stop("the trust-region radius fell below 1e-12 of the "
+                      "first trial step");
         return true;
       }
 
@@ -587,14 +613,13 @@ namespace vbe
       const unsigned int             max_iterations;
       const bool                     newton_type, trust_region;
       unsigned int                   accepted_seen = 0;
+      double                         first_step    = 0.0;
       const unsigned int             line_search_limit;
     };
 
     /** ROL's parameter list for @p settings. */
     ROL::ParameterList
-    rol_parameter_list(const NonlinearSolverParameters &parameters,
-                       const double                     length_scale,
-                       const double                     carried_radius)
+    rol_parameter_list(const NonlinearSolverParameters &parameters)
     {
       const RolParameters &settings = parameters.rol;
       ROL::ParameterList   list;
@@ -612,12 +637,15 @@ namespace vbe
 
       auto &region = list.sublist("Step").sublist("Trust Region");
       region.set("Subproblem Solver", settings.rol_subproblem_name());
-      region.set("Initial Radius",
-                 carried_radius > 0         ? carried_radius :
-                 settings.initial_radius > 0 ? settings.initial_radius * length_scale :
-                                               -1.0);
+      // 0: unbounded, so that the first trial is the subproblem's full
+      // step, as a line search first tries alpha = 1 (ROL's own estimate
+      // from the Cauchy point falls back to |grad f| on the scaled f:
+      // measured, 13 iterations instead of 3 near incompressibility).
+      region.set("Initial Radius", settings.initial_radius > 0 ?
+                                     settings.initial_radius :
+                                     std::numeric_limits<double>::max());
       region.set("Maximum Radius", settings.maximum_radius > 0 ?
-                                     settings.maximum_radius * length_scale :
+                                     settings.maximum_radius :
                                      infinity);
 
       auto &search = list.sublist("Step").sublist("Line Search");
@@ -674,8 +702,6 @@ namespace vbe
     if (!matrices_ready)
       {
         disc.reinit_matrix(hessian);
-        if (projected_solver_matrix)
-          disc.reinit_matrix(solver_matrix);
         matrices_ready = true;
       }
 
@@ -701,6 +727,7 @@ namespace vbe
     report.initial_gradient_norm = gradient.l2_norm();
     report.gradient_norm         = report.initial_gradient_norm;
     report.history.push_back({0, start.value, report.initial_gradient_norm});
+    report.history.back().direction = method_name(parameters.rol);
     if (convergence.gradient_converged(report.initial_gradient_norm,
                                        report.initial_gradient_norm))
       {
@@ -711,8 +738,11 @@ namespace vbe
 
     const double scale = std::max(start.magnitude, 1e-300);
     const typename PotentialObjective<dim>::Setup setup{
-      &potential, projection, projected_solver_matrix, &hessian,
-      &solver_matrix, &linear_solver, parameters.rol.krylov_tolerance, timer};
+      &potential,      projection,
+      projected_solver_matrix, &hessian,
+      &solver_matrix,  &solver_matrix_ready,
+      &linear_solver,  parameters.rol.krylov_tolerance,
+      method_name(parameters.rol), timer};
     PotentialObjective<dim> objective(setup, u, start, gradient, scale);
     const RolParameters &settings = parameters.rol;
     const bool newton_type = settings.step == "trust_region" ?
@@ -725,7 +755,7 @@ namespace vbe
       parameters.max_backtracking_steps));
 
     ROL::ParameterList list =
-      rol_parameter_list(parameters, convergence.length_scale, carried_radius);
+      rol_parameter_list(parameters);
     RolVector x(Teuchos::rcp(new VectorType(u)));
     const auto g = x.clone();
     const bool talk =
@@ -735,7 +765,6 @@ namespace vbe
     std::ostream &out = talk ? std::cout : silent;
     std::string failure;
     int         rol_iterations = 0;
-    double      final_radius   = 0.0;
     try
       {
         std::unique_ptr<ROL::TypeU::Algorithm<double>> algorithm;
@@ -753,7 +782,6 @@ namespace vbe
         algorithm->setStatusTest(status, false);
         algorithm->run(x, *g, objective, out);
         rol_iterations = algorithm->getState()->iter;
-        final_radius   = algorithm->getState()->searchSize;
       }
     catch (const std::exception &e)
       {
@@ -775,6 +803,7 @@ namespace vbe
     report.hessian_evaluations = counts.hessian_evaluations;
     report.linear_iterations   = counts.hessian_products + counts.solver_iterations;
     report.feasibility_cuts    = counts.infeasible_trials;
+    report.projected_fallbacks = counts.projected_fallbacks;
     report.iterations          = static_cast<unsigned int>(
       std::max(rol_iterations, static_cast<int>(counts.accepted_steps)));
     for (const auto &record : objective.history)
@@ -789,12 +818,6 @@ namespace vbe
       (status->converged ||
        convergence.gradient_converged(report.gradient_norm,
                                       report.initial_gradient_norm));
-    // The next step starts from this step's radius (ROL's own estimate
-    // from the Cauchy point is often far too small: measured, three wasted
-    // iterations per step on the default scene); after a failure, afresh.
-    carried_radius = report.converged && settings.step == "trust_region" ?
-                       final_radius :
-                       0.0;
     if (report.converged)
       {
         u             = result;

@@ -62,22 +62,24 @@ namespace vbe
                         "200",
                         Patterns::Integer(1),
                         "CG iterations per ROL iteration.");
-      prm.declare_entry("Initial radius",
-                        "0.01",
-                        Patterns::Double(0),
-                        "Trust-region radius of the first time step (and of "
-                        "the first after a failed step or a checkpoint), in "
-                        "units of the body size (its bounding-box "
-                        "diagonal); later steps start from the radius the "
-                        "previous one ended with. 0: ROL's estimate from the "
-                        "Cauchy point, which on the scaled potential falls "
-                        "back to |grad f| and is far too small "
-                        "(doc/solvers.md).");
+      prm.declare_entry(
+        "Initial radius",
+        "0",
+        Patterns::Double(0),
+        "Trust-region radius at the start of each time step, in ROL's "
+        "trust-region norm: the Euclidean norm of the displacement (m) for "
+        "dogleg, double_dogleg and cauchy_point; for truncated_cg the "
+        "preconditioner's norm sqrt(s^T P^-1 s), P = S H^-1 (S the round-off "
+        "scale of E at the start), a dimensionless energy norm. 0: "
+        "unbounded, so the first trial is the subproblem's full step, as a "
+        "line search first tries alpha = 1 (ROL's own estimate from the "
+        "Cauchy point is far too small on the scaled potential; "
+        "doc/solvers.md).");
       prm.declare_entry("Maximum radius",
                         "0",
                         Patterns::Double(0),
-                        "Largest trust-region radius, in units of the body "
-                        "size. 0: unbounded.");
+                        "Largest trust-region radius, in the same norm. "
+                        "0: unbounded.");
       prm.declare_entry(
         "Solver matrix",
         "hessian",
@@ -85,11 +87,12 @@ namespace vbe
         "The matrix the Linear solver section factors or preconditions for "
         "ROL (its precond and the Newton step of dogleg and newton): "
         "'hessian' (the matrix of Hessian projection, the one ROL's model "
-        "uses) or 'projected' (the elastic tangent made positive "
-        "semi-definite at each quadrature point: a positive definite "
-        "preconditioner where the exact Hessian is indefinite, at one more "
-        "assembly per iteration unless Hessian projection already "
-        "projects).");
+        "uses; where its inverse turns out not to be positive, v^T H^-1 v "
+        "<= 0, the projected one takes over for the rest of the time step, "
+        "counted in projected_fallbacks) or 'projected' (the elastic "
+        "tangent made positive semi-definite at each quadrature point from "
+        "the start: one more assembly per iteration unless Hessian "
+        "projection already projects).");
       prm.declare_entry("Output level",
                         "0",
                         Patterns::Integer(0, 3),

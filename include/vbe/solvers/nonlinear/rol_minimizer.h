@@ -22,7 +22,10 @@ namespace vbe
    * iterate (J <= 0 for models undefined there, a node reaching an
    * obstacle) has f = +inf, which ROL's line search backtracks from and
    * its trust region shrinks from. The result is judged by the common
-   * convergence measure, through a ROL status test.
+   * convergence measure, through a ROL status test. Where the inverse
+   * ROL asks for turns out not to be positive (v^T M^-1 v <= 0: an
+   * indefinite exact Hessian), the projected Hessian replaces it for the
+   * rest of the step (counted as a projected fallback).
    */
   template <int dim>
   class RolMinimizer : public Minimizer<dim>
@@ -39,12 +42,10 @@ namespace vbe
              VectorType                      &u,
              double                           time_step) override;
 
-    /** Forgets the trust-region radius carried from the last step and
-     * the lagged preconditioner. */
+    /** Forgets the lagged preconditioner. */
     void
     forget_reused_state() override
     {
-      carried_radius = 0.0;
       linear_solver.forget_preconditioner();
     }
 
@@ -55,7 +56,7 @@ namespace vbe
     MatrixType                hessian, solver_matrix;
     LinearSolver              linear_solver;
     dealii::TimerOutput      *timer;
-    bool                      matrices_ready = false;
-    double                    carried_radius = 0.0; // 0: none yet
+    bool                      matrices_ready      = false;
+    bool                      solver_matrix_ready = false; // allocated
   };
 } // namespace vbe

@@ -17,8 +17,8 @@ namespace vbe
     unsigned int lbfgs_memory           = 10;
     double       krylov_tolerance       = 1e-4; // relative
     unsigned int krylov_iterations      = 200;
-    double       initial_radius         = 0.01; // body sizes; 0: ROL's
-    double       maximum_radius         = 0; // in body sizes; 0: none
+    double       initial_radius         = 0; // 0: unbounded first trial
+    double       maximum_radius         = 0; // 0: none
     std::string  solver_matrix          = "hessian"; // or projected
     unsigned int output_level           = 0;
 
