@@ -334,71 +334,78 @@ KINSOL_LS_INCOMPRESSIBLE = (
 # the newton-worded ones with backend None, explain the ROL cells.
 ROL_KINK = (
     "The fixed_corotated kink explained under %s / newton / "
-    "fixed_corotated above: ROL takes Newton's iterates exactly. rol-tr's "
+    "fixed_corotated above: ROL takes Newton's iterates. rol-tr's "
     "truncated CG, preconditioned by klu (an exact inverse of the "
     "projected Hessian), stops after 1 iteration at the projected Newton "
-    "step inside the radius, and all 700 trust-region iterations of the 7 "
-    "attempts are accepted with rho >= 0.9, so the radius only grows (by "
-    "2.5 per iteration, to %s at the end of the last attempt); rol-ls's "
-    "line search accepts alpha = 1 at every iteration. Both end at "
-    "newton's |g|, %s N (target %s N = 1e-6 |g_0|), still falling only "
-    "linearly (%s over the last 10 iterations, steps of %s m). Neither "
-    "globalization can help: the full steps are accepted, and it is the "
-    "projected direction that creeps.")
-ROL_BALL_DROP_TIMEOUT = (
-    "Too slow, not wrong: the run was stopped at 60 s (%s). Run to the end "
-    "by hand it passes: %s, every step converged, min distance and final "
-    "force equal to newton's to 8 digits. The time goes into the linear "
-    "setup: 1551 dofs, so Solver = auto is cg + amg, and the ROL backend "
-    "rebuilds the AMG hierarchy at every Hessian (forget_preconditioner() "
-    "in set_up_solver; rol_minimizer.h: ROL's CG reports nothing by which "
-    "to judge a lagged one), while newton keeps it across iterations and "
-    "steps (AMG reuse = adaptive). Measured by hand (fixed_corotated, "
-    "rol-tr, the machine shared with another job): linear setup 43.2 s of "
-    "53.6 s for 312 setups (0.14 s each) against newton's 7.96 s of 22.3 s "
-    "for 315; newton with AMG reuse = interval, rebuild interval 1 needs "
-    "78 s (63.6 s in the setup); rol-tr with Linear solver/Solver = mumps "
-    "19.3 s (neo_hookean).")
+    "step (2 linear iterations per iteration in the log: one Hessian "
+    "product, one klu solve); each attempt starts at Initial radius = "
+    "0.01 body sizes (1.7e-2), which cuts the first %s Newton steps of "
+    "attempts 1 to %s at the radius (%d of the 700 CG solves), and all "
+    "700 trust-region iterations of the 7 attempts are accepted with "
+    "rho >= 0.9, so the radius only grows (by 2.5 per iteration, to "
+    "1.1e38 at the end of the last attempt); rol-ls's line search accepts "
+    "alpha = 1 at every iteration (step_length 1 in all rows of the "
+    "iteration log). Both end at newton's |g|, %s N (target %s N = 1e-6 "
+    "|g_0|), still falling only linearly (%s over the last 10 "
+    "iterations, steps of %s m). Neither globalization can help: the "
+    "full steps are accepted, and it is the projected direction that "
+    "creeps.")
+CONTACT_IMPACT_ROL_NEO = (
+    "Not a solver failure: the reference moves. Every step converged and "
+    "nothing penetrated; the criterion compares the force at t = 1 s with "
+    "newton's, and newton / neo_hookean is not at rest then: it stays "
+    "balanced on the bottom vertex (the saddle of finding 11) until t = "
+    "0.85 s, tips off in the step to t = 0.95 s and at t = 1 s is still "
+    "rolling (kinetic energy 0.12 J, E = -30.81 J, F = 303.43 N, 1%% above "
+    "the weight). %s So the force differs from newton's by %s N = %s, "
+    "over the 1%% limit; %s")
 EXPLANATIONS[:0] = [
     (("inversion_mirror", b, "fixed_corotated"),
-     ROL_KINK % ("inversion_mirror", "2.6e36 m", "62.998088", "0.135",
-                 "113.7 -> 63.0", "1.5e-7"))
+     ROL_KINK % ("inversion_mirror", "1 to 3", "3", 6, "62.998088",
+                 "0.135", "113.7 -> 63.0", "1.5e-7"))
     for b in ("rol-tr", "rol-ls")] + [
     (("inversion_point", b, "fixed_corotated"),
-     ROL_KINK % ("inversion_point", "7.5e36 m", "2.092699", "0.072",
-                 "3.66 -> 2.09", "5e-8"))
+     ROL_KINK % ("inversion_point", "1 to 4", "4", 10, "2.092699",
+                 "0.072", "3.66 -> 2.09", "5e-8"))
     for b in ("rol-tr", "rol-ls")] + [
-    (("contact_impact", b, "neo_hookean"),
-     "Not a solver failure: the reference moves. Every step converged and "
-     "nothing penetrated; the criterion compares the force at t = 1 s with "
-     "newton's, and newton / neo_hookean is not at rest then: it stays "
-     "balanced on the bottom vertex (the saddle of finding 11) until t = "
-     "0.85 s, tips off in the step to t = 0.95 s and at t = 1 s is still "
-     "rolling (kinetic energy 0.12 J, E = -30.81 J, F = 303.43 N, 1%% "
-     "above the weight). ROL's first step took dt = 0.1 s at once "
-     "(newton's was retried at 0.05 s), so its dt sequence and its path "
-     "differ: the disc tips off in the step to t = %s s and is at rest on "
-     "a facet at t = 1 s (kinetic energy %s J, E = %s J, the -30.94 J "
-     "of finding 11's rest on a facet, F = %s N, the weight 300.33 N to "
-     "1e-4). So the force differs from newton's by 3.1 N = %s, just over "
-     "the 1%% limit; "
-     "against the weight (newton / stable_neo_hookean's force at rest, "
-     "300.33 N) it would pass." % args)
-    for b, args in (("rol-tr", ("0.35", "1.3e-4", "-30.937", "300.34",
-                                "1.02%")),
-                    ("rol-ls", ("0.45", "1.4e-4", "-30.936", "300.30",
-                                "1.03%")))] + [
-    (("contact_ball_drop_0.3", b, m), ROL_BALL_DROP_TIMEOUT % args)
-    for b, m, args in (
-        ("rol-tr", "fixed_corotated",
-         ("57 of 75 steps done, t = 0.228 s", "55.6 s, 323 iterations "
-          "against newton's 315")),
-        ("rol-tr", "neo_hookean",
-         ("71 of 75 steps done, t = 0.284 s", "70.9 s, 330 iterations "
-          "against newton's 318")),
-        ("rol-ls", "neo_hookean",
-         ("all 75 steps written at 59.1 s, the process not yet ended",
-          "65.7 s, 317 iterations against newton's 318")))]
+    (("contact_impact", "rol-ls", "neo_hookean"),
+     CONTACT_IMPACT_ROL_NEO % (
+         "rol-ls's first step took dt = 0.1 s at once (34 iterations; "
+         "newton's was retried at 0.05 s), so its dt sequence and its path "
+         "differ: the disc tips off in the step to t = 0.45 s and is at "
+         "rest on a facet at t = 1 s (kinetic energy 1.4e-4 J, E = -30.936 "
+         "J, the -30.94 J of finding 11's rest on a facet, F = 300.30 N, "
+         "the weight 300.33 N to 1e-4).", "3.1", "1.03%",
+         "against the weight (newton / stable_neo_hookean's force at "
+         "rest, 300.33 N) it would pass. Unchanged by the new ROL "
+         "defaults (klu, and a line search has no radius).")),
+    (("contact_impact", "rol-tr", "neo_hookean"),
+     CONTACT_IMPACT_ROL_NEO % (
+         "rol-tr's first step is retried three times (dt = 0.1, 0.05, "
+         "0.025 s: 'no convergence in 50 iterations' with 10, 12 and 13 "
+         "trial points through the floor refused) and accepted at "
+         "0.0125 s: the predictor carries the disc through the floor, and "
+         "with `ROL/Output level = 1` the radius saw-tooths towards it, "
+         "times 2.5 at each accepted trial and times 1/16 (ROL's shrinking "
+         "rate for a negative rho, here f = +inf) at each trial that "
+         "reaches the floor. The first attempt starts at 0.01 body sizes "
+         "(delta_0 = 2.8e-3) and ends at |g| = 0.035 N, converging by 3.5x "
+         "per iteration, about 9 iterations short of the target 3.7e-7 N "
+         "(1e-9 |g_0|); "
+         "with `ROL/Initial radius = 0` (ROL's Cauchy-point estimate, here "
+         "delta_0 = 1.9e-2) the same attempt converged in 46 iterations "
+         "with 8 refused trials, as in the previous matrix run (dt = 0.1 s "
+         "at once; at rest on a facet at t = 1 s, F = 300.34 N, failing "
+         "the same criterion by 1.02%). Its dt "
+         "sequence differs from newton's, and so does the phase of the "
+         "tipping: balanced on the bottom vertex until t = 0.7875 s (from "
+         "step 6 on each step fails at dt = 0.1 s and is retried at 0.05 "
+         "s, as newton's), tipped off in the step to t = 0.8875 s, and at "
+         "t = 1 s still rolling too (kinetic energy 0.058 J, E = -30.861 "
+         "J, F = 296.93 N).", "6.5", "2.1%",
+         "two runs caught at different moments of the same roll-off, not a "
+         "wrong answer (against the weight, 300.33 N, it is 1.1%).")),
+]
 
 
 def explanation(r):
@@ -484,9 +491,10 @@ def write(results, root, directory, vbe):
              "kinsol-ls: KINSOL linesearch; kinsol-fp-aa: KINSOL "
              "fixed_point with Anderson subspace size 5; rol-tr: Trilinos "
              "ROL's trust region with the truncated CG subproblem "
-             "(preconditioned by the Linear solver section, the radius "
-             "from ROL's Cauchy-point estimate at the first step and "
-             "carried from step to step); rol-ls: ROL's line search with "
+             "(preconditioned by the Linear solver section; the first "
+             "step's radius is `Initial radius` = 0.01 body sizes, later "
+             "steps start from the radius the previous one ended with); "
+             "rol-ls: ROL's line search with "
              "the newton_krylov direction and roundoff_backtracking "
              "(the ROL defaults of `Nonlinear solver / ROL`). The matrix "
              "lowers "
@@ -495,7 +503,11 @@ def write(results, root, directory, vbe):
     L.append("Cell: pass/FAIL, Newton (or KINSOL, or ROL) iterations summed "
              "over the accepted steps (a run that fails in its first step "
              "shows 0), the run's wall time from statistics.csv, and the "
-             "deciding measurement.\n")
+             "deciding measurement. Wall times are those of a shared "
+             "2-core machine: the rol-tr and rol-ls columns ran one at a "
+             "time while another session ran a vbe on the other core, the "
+             "other columns two at a time (finding 10); they compare only "
+             "roughly.\n")
     L.append("## Pass criteria\n")
     for k, v in CRITERIA.items():
         cs = ", ".join(c for c in CASES if CASES[c]["kind"] == k)
@@ -540,7 +552,13 @@ def write(results, root, directory, vbe):
         L.append("## ROL against Newton (stable_neo_hookean)\n")
         L.append("Iterations summed over the accepted steps, retries, wall "
                  "time of the run (statistics.csv; a failed run: the "
-                 "process time), and the verdict; see the notes below.\n")
+                 "process time), and the verdict; see the notes below. "
+                 "The ROL wall times are loaded (one run at a time next to "
+                 "another session's vbe on the other core; newton's column "
+                 "ran two at a time): run by hand one after the other, at "
+                 "another moment on the same machine, "
+                 "contact_ball_drop_0.3 took 9.2 s with newton, 9.3 s with "
+                 "rol-ls and 12.6 s with rol-tr (finding 14).\n")
         L.append("| case | " + " | ".join(
             "%s it / retries / s" % b for b in ["newton"] + rol) + " |")
         L.append("|---" * (len(rol) + 2) + "|")
@@ -659,8 +677,11 @@ never exceed E_0.
    energy (see the failure list). Any backend that solves grad E = 0
    without looking at E can do this; only the energy comparison catches it.
 10. Wall-clock caveat: the matrix ran 2 jobs at a time on a 2-core machine
-   shared with other builds; a run's cell time is its own statistics.csv
-   wall time (failed runs: the process time, including ~2 s start-up).
+   shared with other builds, and the rol-tr and rol-ls columns were rerun
+   one at a time while another session ran a vbe on the other core; a
+   run's cell time is its own statistics.csv wall time (failed runs: the
+   process time, including ~2 s start-up). Compare times only within a
+   column, or roughly.
 11. **The shipped impact ends on an unstable equilibrium** (model
    behaviour, found by the contact cases): contact_impact / newton passes
    but with 10 to 13 retries ('no convergence in 50 iterations' at
@@ -688,74 +709,150 @@ never exceed E_0.
    bending creates (finding 6). The weights are now the shape functions'
    integrals (doc/contact.md).
 
-13. **ROL's first trust-region radius is far too small on the scaled
-   objective** (weakness of the ROL backend): ROL sees f = (E - E_0) / S
-   with S the round-off scale of E (1.5e9 for the E = 1e8 bar), so f and
-   its derivatives are 1e-9 to 1e-6, and ROL's Cauchy-point estimate of
-   the initial radius (TRUtils::initialRadius) compares g^T B g and its
-   cubic term with an absolute eps: it falls back to the step length 1
-   along -grad f and returns a radius of |grad f|. `build/vbe run
-   parameters/hard/near_incompressible.prm --set "Discretization/Finite
-   element degree=1" --set "Nonlinear solver/Backend=rol" --set
-   "Nonlinear solver/Hessian projection=quadrature_point" --set
-   "Nonlinear solver/ROL/Output level=1"`: delta_0 = 8.254411e-09 m =
-   gnorm, the CG steps of the first 7 iterations end at the radius
-   (flagCG 3) while it grows by 2.5 per iteration, 13 iterations against
-   newton's 3; with `ROL/Initial radius = 0.01` 3 (Q2: 10 and 13 against
-   14 and 18, newton 8 and 11). The same costs 6 to 8 iterations in the
-   first huge_dt step (huge_dt_1: delta_0 = 5.9e-7 m, and the radius
-   reaches the step sizes of 1e-4 m only in iteration 7). The shift and
-   scale "change no step" of the Newton-type directions, but they do
-   change this estimate.
-14. **The ROL backend rebuilds the AMG hierarchy at every Hessian**
-   (performance): the three ROL timeouts in contact_ball_drop_0.3 (1551
-   dofs, cg + amg) spend 81% of the run in the linear setup (0.14 s per
-   setup against newton's 0.025 s with adaptive reuse); with a direct
-   solver the same run takes 19 s. See the failure list.
-15. **ROL's iteration log rows are incomplete** (reporting): every ROL row
-   of `Iteration log` has step_length 1, linear_iterations 0 and
-   energy_noise 0, also where ROL's line search cut the step
-   (incompressible_q2_nu0.499 / rol-ls: ROL's own table shows alpha =
-   0.25 in iteration 1, the log 1). Independent of the backend, the log
-   repeats the last failed attempt of a step that fails at the minimum
-   time step (attempts 0 to 7 for 7 attempts, the last two identical;
-   newton too).
+13. **ROL's first trust-region radius** (weakness of the ROL backend,
+   changed; a remaining unit problem). ROL sees f = (E - E_0) / S with S
+   the round-off scale of E (1.5e9 for the E = 1e8 bar), so f and its
+   derivatives are 1e-9 to 1e-6, and ROL's Cauchy-point estimate of the
+   initial radius (TRUtils::initialRadius, the old default `ROL/Initial
+   radius = 0`) fell back to |grad f|: delta_0 = 8.3e-9 on
+   near_incompressible Q1, whose first 7 CG steps ended at the radius (13
+   iterations against newton's 3). `Initial radius` now defaults to 0.01
+   body sizes. rol-tr before -> after (newton), the same for the three
+   materials: near_incompressible Q1 13 -> 3 (3), Q2 nu 0.49 14 -> 10
+   (8), Q2 nu 0.499 18 -> 13 (11); huge_dt_1 17 -> 9 (9), huge_dt_0.2 46
+   -> 38 (38), huge_dt_0.05 102 -> 95 (95 to 98); contrast 39 and 42 ->
+   36 (35). Q2's 2 extra iterations: the first trial is the full
+   projected Newton step, which raises E (newton's line search takes 1/2
+   of it at nu 0.49, rol-ls 1/4 at nu 0.499); ROL rejects it (one
+   iteration), shrinks the radius to 1/4 of it, and its next two steps
+   end at the radius. On the inverted starts the radius cuts the first
+   Newton steps of the first step (+1 to +2 iterations: inversion_mirror
+   250 against 248, the first 3 CG steps ending at the radius). On
+   contact_impact it costs more: the first step's radius saw-tooths
+   against the floor (times 2.5 per accepted trial, 1/16 per
+   trial through it) and the attempts at dt = 0.1, 0.05 and 0.025 s run
+   out of their 50 iterations, where the Cauchy estimate (1.9e-2 against
+   2.8e-3 there) had converged at dt = 0.1 s in 46: 397 / 486 / 345
+   iterations and 18 / 15 / 13 retries (before 432 / 311 / 272 and 10 /
+   12 / 1; newton 272 / 284 / 282 and 13 / 10 / 11), and a different
+   reason for the neo_hookean failure (failure list). Where the first
+   steps end at a small dt, backward Euler damps the impact less and the
+   disc bounces: rol-tr / fixed_corotated, after steps down to dt =
+   1.6e-3 s, rises 0.36 m and lands again at t = 0.62 s, rol-tr /
+   stable_neo_hookean rises 2.4 cm (9.6 cm in the previous run), while
+   newton's and rol-ls's discs, at dt >= 0.05 s, stay within 0.1 mm of
+   the floor; the forces at t = 1 s agree with newton's within 1% all the
+   same. The unit problem:
+   the backend multiplies `Initial radius` (and `Maximum radius`) by the
+   body size as if the radius were a length, but truncated CG measures
+   the step in the preconditioner's norm sqrt(s^T M s), M the Hessian of
+   f, which is not one. `build/vbe run parameters/hard/near_incompressible.prm
+   --set "Materials/Material 0/Poisson's ratio=0.49" --set "Nonlinear
+   solver/Backend=rol" --set "Nonlinear solver/Hessian
+   projection=quadrature_point" --set "Nonlinear solver/ROL/Output
+   level=1"`: delta_0 = 1.01e-2 (0.01 of the 1.01 m diagonal), and ROL
+   reports snorm = 5.8e-5 for the full Newton step, which moves a node by
+   1.30e-2 m (4 x the 3.26e-3 m of the accepted quarter step): longer than
+   0.01 body sizes as a length, 175 times inside the radius in ROL's
+   norm. So what "0.01 body sizes" allows depends on S and on the
+   Hessian: here the first trial is in effect unbounded (which is why the
+   surplus went away), on the 2-D disc of contact_impact it is a real
+   limit.
+14. **AMG reuse in the ROL backend** (performance, fixed). The backend
+   rebuilt the AMG hierarchy at every Hessian, and the three ROL runs of
+   contact_ball_drop_0.3 (1551 dofs: Solver = auto is cg + amg) timed out
+   at 60 s (by hand, rol-tr / fixed_corotated: linear setup 43.2 s of
+   53.6 s, 312 setups at 0.14 s). ROL's CG iterations (the Hessian
+   products since the last setup, against `Krylov relative tolerance`)
+   now feed newton's adaptive reuse. In the matrix (loaded, finding 10)
+   the nine ball-drop runs pass: rol-tr 26.2 / 35.7 / 33.8 s (before 52.3
+   s and two timeouts), rol-ls 18.7 / 24.7 / 23.4 s (before 36.6, 41.5 s
+   and a timeout), newton 19.0 / 25.4 / 25.6 s (two at a time). By hand,
+   stable_neo_hookean, one run after the other: newton 9.2 s (linear
+   setup 5.2 s for 313 setups), rol-ls 9.3 s (6.2 s, 306), rol-tr 12.6 s
+   (7.5 s, 355), rol-tr with `Linear solver/AMG reuse = interval` (rebuild
+   interval 1, the old behaviour) 33.4 s (28.8 s, 317: 0.09 s per
+   rebuild), and never rebuilt (interval 100000) 11.3 s with 0.2 ms per
+   setup but 432 iterations, 5966 linear iterations and 7 retries.
+   rol-ls's iterations hardly change (306 / 310 / 317 against 306 / 309
+   / 317). rol-tr's do: 378 against 328 with a rebuild at every Hessian
+   (the same with Initial radius 0 or 0.01: the radius is carried from
+   step to step), 23 against 11 trial points through the floor refused,
+   1166 against 656 linear iterations; the extra iterations are all in
+   five landing steps (steps 25 to 27, 72 and 75: 21, 11, 28, 21, 28
+   against 13, 8, 16, 11, 11). Truncated CG measures step and radius in
+   the preconditioner's norm, so a lagged hierarchy changes the trust
+   region's shape, not only CG's speed: in step 27 (ROL/Output level =
+   1) the boundary step of 7.7e-3 in iteration 10 is accepted with a
+   fresh hierarchy and reaches the floor with the lagged one, which then
+   needs 28 iterations instead of 16. A weakness of the reuse test: a
+   truncated CG that stops at the radius after one iteration (most
+   iterations of a landing) counts as one that reduced the residual by
+   1e-4 in one iteration, i.e. as an excellent preconditioner.
+15. **ROL's iteration log rows** (reporting, fixed in part). The ROL rows
+   now have the line search's step (incompressible_q2_nu0.499 / rol-ls:
+   step_length 0.25 in iteration 1, ROL's alpha), the linear iterations
+   since the previous row (Hessian products plus preconditioner
+   applications or solver iterations, a rejected trust-region trial's
+   included: 4 in rol-tr's first row there, 2 in the others) and
+   energy_noise (3.3e-5 J there); failure reports no longer repeat "after
+   N iterations". Still: the direction column says newton in every ROL
+   row (trust-region steps included); a failure's |g| is printed with 6
+   decimals, so contact_impact / rol-tr / neo_hookean reports 'no
+   convergence in 50 iterations (|g| = 0.000000)' at dt = 0.1 s in steps
+   12 to 14 (target 1e-9 |g_0|; newton's reports do the same, finding 3);
+   and, independent of the backend, the log repeats the last failed
+   attempt of a step that fails at the minimum time step (attempts 0 to
+   7 for 7 attempts, the last two identical; newton too).
 
 ## ROL (rol-tr, rol-ls)
 
 ROL minimizes E itself, as newton does, so it passes where KINSOL
 linesearch fails for want of an energy merit function: all 9
 near_incompressible runs (rol-ls in newton's 3, 8 and 11 iterations;
-rol-tr in 13, 14 and 18, finding 13), extreme_stretch with all three
+rol-tr in 3, 10 and 13, finding 13), extreme_stretch with all three
 materials (kinsol-ls: 3 iterations, then its residual line search fails;
 both ROL columns end in newton's minimum, within the 1e-6 energy
 criterion) and contact_impact with stable_neo_hookean and fixed_corotated
 (kinsol-ls and kinsol-fp-aa fail all three: the +inf of a penetrating
 trial point makes ROL's trust region shrink and its line search backtrack,
 where KINSOL gives up). It also has none of kinsol-fp-aa's spurious
-retries (huge_dt, contrast). Its failures are newton's (the
-fixed_corotated kink, 2 per column), a reference that is still moving
-(contact_impact / neo_hookean) and the run time of the AMG setup
-(contact_ball_drop_0.3, 3 runs): none is a wrong answer, and run to the
-end the ball drops pass.
+retries (huge_dt, contrast). Rerun with the new ROL defaults (Initial
+radius 0.01 body sizes, finding 13; AMG reuse, finding 14), rol-tr passes
+51 of 54 runs (before 49) and rol-ls 51 (before 50): the three
+contact_ball_drop_0.3 timeouts are gone. The remaining failures are
+newton's (the fixed_corotated kink, 2 per column) and a reference that is
+still moving (contact_impact / neo_hookean, 1 per column; for rol-tr now
+because its own run is still rolling at t = 1 s too): none is a wrong
+answer.
 
-Iterations against newton (the runs both pass, 47 per column): rol-ls
-takes newton's iterates: identical sums in 29 runs, within 3% in all but
-2 (contact_impact with fixed_corotated and neo_hookean, where a different
-dt sequence after the first retries gives 251 and 247 iterations against
-284 and 282, with 4 and 3 retries against 10 and 11); in total 13285
-against 13374. With a direct solver its CG is one exact solve and
+Iterations against newton, over the runs that both complete (exit 0,
+every step converged: contact_impact / neo_hookean counts, the refused
+inverted starts do not), 48 per column: rol-ls takes newton's iterates:
+identical sums in 29 runs, within 3% in all but 2 (contact_impact with
+fixed_corotated and neo_hookean, where a different dt sequence after the
+first retries gives 251 and 247 iterations against 284 and 282, with 4
+and 3 retries against 10 and 11); in total 13603 against 13692 (before,
+47 runs: 13285 against 13374). The new defaults changed its counts by
+at most 1 (contact_ball_drop_0.3 / fixed_corotated: 310 against 309): a
+line search has no radius, and a lagged AMG hierarchy only costs its CG
+more iterations. With a direct solver its CG is one exact solve and
 roundoff_backtracking is newton's rule, so this is newton's algorithm
-under another driver. rol-tr is identical on the
-inverted starts (truncated CG ends inside the radius, every step is
-accepted with rho >= 0.9, and the radius only grows), costs 4 to 10 more
-iterations wherever it starts afresh (huge_dt, near_incompressible,
-contrast: finding 13), needs fewer at contact_squeeze (553 to 555 against
-587 to 598) and takes other paths through contact_impact's failed first
-steps (432 iterations and 10 retries with stable_neo_hookean); 13289
-against 13059 in total. Wall times are comparable only roughly: the ROL
-columns ran one at a time on a machine shared with another job, the
-others two at a time (finding 10).
+under another driver. rol-tr is now within 3% of newton in 32 runs
+(before 14) and identical in 12 (before 9): on the 39 runs without
+contact 10173 against 10126 (before 10285), the surplus of finding 13 is
+gone but for 2 iterations on Q2 near incompressibility, and the inverted
+starts cost 1 to 2 more (the radius cuts their first Newton steps). With
+contact it takes more: contact_impact 397 / 486 / 345 against 272 / 284
+/ 282 (the first step's radius against the floor, finding 13),
+contact_ball_drop_0.3 378 / 362 / 402 against 313 / 315 / 318 (the lagged
+AMG changes the trust region, finding 14), and fewer at contact_squeeze
+(549 to 551 against 587 to 598); in total 14192 against 13692 (before,
+46 runs: 13289 against 13059). Wall times are comparable only roughly:
+the ROL columns ran one at a time while another session ran a vbe on the
+other core, the others two at a time (finding 10); run by hand one after
+the other, the ball drop takes newton 9.2 s, rol-ls 9.3 s and rol-tr
+12.6 s.
 
 Reproduce: `bench/hard_cases` (270 runs, 2 at a time; the 135 without
 contact and ROL took about 6 minutes; set `VBE` to another binary),
@@ -763,9 +860,9 @@ contact and ROL took about 6 minutes; set `VBE` to another binary),
 `doc/results/robustness/matrix.json`; `bench/hard_cases --only contact
 --merge --jobs 1` runs the contact runs alone and merges them into it (27
 runs without ROL: 241 s, one at a time); `bench/hard_cases --backends
-rol-tr,rol-ls --merge --jobs 1` runs the two ROL columns (108 runs, 552 s
-one at a time) and keeps the other backends' results; `ctest -L hard`
-runs the reference configurations of the cases without contact (13 tests,
-about 30 s on 2 cores).
+rol-tr,rol-ls --merge --jobs 1` runs the two ROL columns (108 runs, 412 s
+one at a time, next to another session's vbe) and keeps the other
+backends' results; `ctest -L hard` runs the reference configurations
+of the cases without contact (13 tests, about 30 s on 2 cores).
 
 """
