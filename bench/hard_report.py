@@ -338,12 +338,15 @@ ROL_KINK = (
     "truncated CG, preconditioned by klu (an exact inverse of the "
     "projected Hessian), stops after 1 iteration at the projected Newton "
     "step (2 linear iterations per iteration in the log: one Hessian "
-    "product, one klu solve); each attempt starts at Initial radius = "
-    "0.01 body sizes (1.7e-2), which cuts the first %s Newton steps of "
-    "attempts 1 to %s at the radius (%d of the 700 CG solves), and all "
-    "700 trust-region iterations of the 7 attempts are accepted with "
-    "rho >= 0.9, so the radius only grows (by 2.5 per iteration, to "
-    "1.1e38 at the end of the last attempt); rol-ls's line search accepts "
+    "product, one klu solve); the first trial of each attempt is "
+    "unbounded (`ROL/Initial radius` = 0), and with `ROL/Output level = "
+    "1` all %d trust-region iterations of the 7 attempts are accepted "
+    "(tr_flag 0), none of the CG solves ends at the radius and delta "
+    "stays inf (with the 0.01 body sizes of build 68a53ab the radius cut "
+    "the first Newton steps of the first attempts; on the passing "
+    "inverted starts that cost 1 to 2 iterations, inversion_mirror / "
+    "stable_neo_hookean 250, now newton's 248); rol-ls's line search "
+    "accepts "
     "alpha = 1 at every iteration (step_length 1 in all rows of the "
     "iteration log). Both end at newton's |g|, %s N (target %s N = 1e-6 "
     "|g_0|), still falling only linearly (%s over the last 10 "
@@ -361,11 +364,11 @@ CONTACT_IMPACT_ROL_NEO = (
     "over the 1%% limit; %s")
 EXPLANATIONS[:0] = [
     (("inversion_mirror", b, "fixed_corotated"),
-     ROL_KINK % ("inversion_mirror", "1 to 3", "3", 6, "62.998088",
+     ROL_KINK % ("inversion_mirror", 700, "62.998088",
                  "0.135", "113.7 -> 63.0", "1.5e-7"))
     for b in ("rol-tr", "rol-ls")] + [
     (("inversion_point", b, "fixed_corotated"),
-     ROL_KINK % ("inversion_point", "1 to 4", "4", 10, "2.092699",
+     ROL_KINK % ("inversion_point", 700, "2.092699",
                  "0.072", "3.66 -> 2.09", "5e-8"))
     for b in ("rol-tr", "rol-ls")] + [
     (("contact_impact", "rol-ls", "neo_hookean"),
@@ -377,34 +380,37 @@ EXPLANATIONS[:0] = [
          "J, the -30.94 J of finding 11's rest on a facet, F = 300.30 N, "
          "the weight 300.33 N to 1e-4).", "3.1", "1.03%",
          "against the weight (newton / stable_neo_hookean's force at "
-         "rest, 300.33 N) it would pass. Unchanged by the new ROL "
-         "defaults (klu, and a line search has no radius).")),
+         "rest, 300.33 N) it would pass. Unchanged by the final build "
+         "(the same iterates: a line search has no radius).")),
     (("contact_impact", "rol-tr", "neo_hookean"),
      CONTACT_IMPACT_ROL_NEO % (
          "rol-tr's first step is retried three times (dt = 0.1, 0.05, "
-         "0.025 s: 'no convergence in 50 iterations' with 10, 12 and 13 "
-         "trial points through the floor refused) and accepted at "
-         "0.0125 s: the predictor carries the disc through the floor, and "
-         "with `ROL/Output level = 1` the radius saw-tooths towards it, "
-         "times 2.5 at each accepted trial and times 1/16 (ROL's shrinking "
-         "rate for a negative rho, here f = +inf) at each trial that "
-         "reaches the floor. The first attempt starts at 0.01 body sizes "
-         "(delta_0 = 2.8e-3) and ends at |g| = 0.035 N, converging by 3.5x "
-         "per iteration, about 9 iterations short of the target 3.7e-7 N "
-         "(1e-9 |g_0|); "
-         "with `ROL/Initial radius = 0` (ROL's Cauchy-point estimate, here "
-         "delta_0 = 1.9e-2) the same attempt converged in 46 iterations "
-         "with 8 refused trials, as in the previous matrix run (dt = 0.1 s "
-         "at once; at rest on a facet at t = 1 s, F = 300.34 N, failing "
-         "the same criterion by 1.02%). Its dt "
+         "0.025 s: 'no convergence in 50 iterations', with 13, 14 and 11 "
+         "trial points through the floor refused, f = +inf) and accepted "
+         "at 0.0125 s (42 iterations, 9 refused). The unbounded first "
+         "trial (`ROL/Initial radius` = 0) does not help: with `ROL/Output "
+         "level = 1` the full step (snorm 0.495 in ROL's norm at dt = 0.1 "
+         "s) and the next at 1/4 of it both reach the floor, the radius is "
+         "then 7.7e-3 and saw-tooths down, times 2.5 at each accepted "
+         "boundary step and 1/16 of the trial (ROL's shrinking rate for a "
+         "negative rho) at each refused one, so by 2.5^2/16 = 0.39 per "
+         "cycle, to 2.7e-5 at iteration 25; 47 of the 50 CG solves end at "
+         "the radius, only iterations 49 and 50 are interior, and the "
+         "attempt ends at |g| = 16.9 N (|g_0| = 374 N, target 1e-9 |g_0|). "
+         "At dt = 0.025 s it gets further (|g| = 1.4e-4 N after 50, "
+         "falling 3.4x per iteration, target 1.4e-6 N). The same first "
+         "step as with build 68a53ab's 0.01 body sizes (3 retries, 42 to "
+         "45 iterations); ROL's Cauchy-point estimate (the first build) "
+         "had converged at dt = 0.1 s in 46 with 8 refused trials. Its dt "
          "sequence differs from newton's, and so does the phase of the "
-         "tipping: balanced on the bottom vertex until t = 0.7875 s (from "
+         "tipping: balanced on the bottom vertex until t = 0.7375 s (from "
          "step 6 on each step fails at dt = 0.1 s and is retried at 0.05 "
-         "s, as newton's), tipped off in the step to t = 0.8875 s, and at "
-         "t = 1 s still rolling too (kinetic energy 0.058 J, E = -30.861 "
-         "J, F = 296.93 N).", "6.5", "2.1%",
+         "s, as newton's), tipped off in the step to t = 0.8375 s (50 "
+         "iterations at dt = 0.1 s), and at t = 1 s still rolling too "
+         "(kinetic energy 0.018 J, E = -30.885 J, F = 298.65 N).", "4.8",
+         "1.6%",
          "two runs caught at different moments of the same roll-off, not a "
-         "wrong answer (against the weight, 300.33 N, it is 1.1%).")),
+         "wrong answer (against the weight, 300.33 N, it is 0.6%).")),
 ]
 
 
@@ -491,9 +497,9 @@ def write(results, root, directory, vbe):
              "kinsol-ls: KINSOL linesearch; kinsol-fp-aa: KINSOL "
              "fixed_point with Anderson subspace size 5; rol-tr: Trilinos "
              "ROL's trust region with the truncated CG subproblem "
-             "(preconditioned by the Linear solver section; the first "
-             "step's radius is `Initial radius` = 0.01 body sizes, later "
-             "steps start from the radius the previous one ended with); "
+             "(preconditioned by the Linear solver section; `Initial "
+             "radius` = 0: every time step's first trial is unbounded, the "
+             "subproblem's full step); "
              "rol-ls: ROL's line search with "
              "the newton_krylov direction and roundoff_backtracking "
              "(the ROL defaults of `Nonlinear solver / ROL`). The matrix "
@@ -505,8 +511,9 @@ def write(results, root, directory, vbe):
              "shows 0), the run's wall time from statistics.csv, and the "
              "deciding measurement. Wall times are those of a shared "
              "2-core machine: the rol-tr and rol-ls columns ran one at a "
-             "time while another session ran a vbe on the other core, the "
-             "other columns two at a time (finding 10); they compare only "
+             "time while other sessions built and ran vbe (load average 4 "
+             "to 5), the other columns two at a time (finding 10); they "
+             "compare only "
              "roughly.\n")
     L.append("## Pass criteria\n")
     for k, v in CRITERIA.items():
@@ -554,11 +561,13 @@ def write(results, root, directory, vbe):
                  "time of the run (statistics.csv; a failed run: the "
                  "process time), and the verdict; see the notes below. "
                  "The ROL wall times are loaded (one run at a time next to "
-                 "another session's vbe on the other core; newton's column "
+                 "other sessions' builds and runs; newton's column "
                  "ran two at a time): run by hand one after the other, at "
                  "another moment on the same machine, "
                  "contact_ball_drop_0.3 took 9.2 s with newton, 9.3 s with "
-                 "rol-ls and 12.6 s with rol-tr (finding 14).\n")
+                 "rol-ls and 12.6 s with rol-tr (build 68a53ab, whose "
+                 "ball-drop iteration counts the final build repeats "
+                 "exactly; finding 14).\n")
         L.append("| case | " + " | ".join(
             "%s it / retries / s" % b for b in ["newton"] + rol) + " |")
         L.append("|---" * (len(rol) + 2) + "|")
@@ -678,7 +687,7 @@ never exceed E_0.
    without looking at E can do this; only the energy comparison catches it.
 10. Wall-clock caveat: the matrix ran 2 jobs at a time on a 2-core machine
    shared with other builds, and the rol-tr and rol-ls columns were rerun
-   one at a time while another session ran a vbe on the other core; a
+   one at a time while other sessions built and ran vbe; a
    run's cell time is its own statistics.csv wall time (failed runs: the
    process time, including ~2 s start-up). Compare times only within a
    column, or roughly.
@@ -710,54 +719,53 @@ never exceed E_0.
    integrals (doc/contact.md).
 
 13. **ROL's first trust-region radius** (weakness of the ROL backend,
-   changed; a remaining unit problem). ROL sees f = (E - E_0) / S with S
-   the round-off scale of E (1.5e9 for the E = 1e8 bar), so f and its
-   derivatives are 1e-9 to 1e-6, and ROL's Cauchy-point estimate of the
-   initial radius (TRUtils::initialRadius, the old default `ROL/Initial
-   radius = 0`) fell back to |grad f|: delta_0 = 8.3e-9 on
-   near_incompressible Q1, whose first 7 CG steps ended at the radius (13
-   iterations against newton's 3). `Initial radius` now defaults to 0.01
-   body sizes. rol-tr before -> after (newton), the same for the three
-   materials: near_incompressible Q1 13 -> 3 (3), Q2 nu 0.49 14 -> 10
-   (8), Q2 nu 0.499 18 -> 13 (11); huge_dt_1 17 -> 9 (9), huge_dt_0.2 46
-   -> 38 (38), huge_dt_0.05 102 -> 95 (95 to 98); contrast 39 and 42 ->
-   36 (35). Q2's 2 extra iterations: the first trial is the full
-   projected Newton step, which raises E (newton's line search takes 1/2
-   of it at nu 0.49, rol-ls 1/4 at nu 0.499); ROL rejects it (one
-   iteration), shrinks the radius to 1/4 of it, and its next two steps
-   end at the radius. On the inverted starts the radius cuts the first
-   Newton steps of the first step (+1 to +2 iterations: inversion_mirror
-   250 against 248, the first 3 CG steps ending at the radius). On
-   contact_impact it costs more: the first step's radius saw-tooths
-   against the floor (times 2.5 per accepted trial, 1/16 per
-   trial through it) and the attempts at dt = 0.1, 0.05 and 0.025 s run
-   out of their 50 iterations, where the Cauchy estimate (1.9e-2 against
-   2.8e-3 there) had converged at dt = 0.1 s in 46: 397 / 486 / 345
-   iterations and 18 / 15 / 13 retries (before 432 / 311 / 272 and 10 /
-   12 / 1; newton 272 / 284 / 282 and 13 / 10 / 11), and a different
-   reason for the neo_hookean failure (failure list). Where the first
-   steps end at a small dt, backward Euler damps the impact less and the
-   disc bounces: rol-tr / fixed_corotated, after steps down to dt =
-   1.6e-3 s, rises 0.36 m and lands again at t = 0.62 s, rol-tr /
-   stable_neo_hookean rises 2.4 cm (9.6 cm in the previous run), while
-   newton's and rol-ls's discs, at dt >= 0.05 s, stay within 0.1 mm of
-   the floor; the forces at t = 1 s agree with newton's within 1% all the
-   same. The unit problem:
-   the backend multiplies `Initial radius` (and `Maximum radius`) by the
-   body size as if the radius were a length, but truncated CG measures
-   the step in the preconditioner's norm sqrt(s^T M s), M the Hessian of
-   f, which is not one. `build/vbe run parameters/hard/near_incompressible.prm
-   --set "Materials/Material 0/Poisson's ratio=0.49" --set "Nonlinear
-   solver/Backend=rol" --set "Nonlinear solver/Hessian
-   projection=quadrature_point" --set "Nonlinear solver/ROL/Output
-   level=1"`: delta_0 = 1.01e-2 (0.01 of the 1.01 m diagonal), and ROL
-   reports snorm = 5.8e-5 for the full Newton step, which moves a node by
-   1.30e-2 m (4 x the 3.26e-3 m of the accepted quarter step): longer than
-   0.01 body sizes as a length, 175 times inside the radius in ROL's
-   norm. So what "0.01 body sizes" allows depends on S and on the
-   Hessian: here the first trial is in effect unbounded (which is why the
-   surplus went away), on the 2-D disc of contact_impact it is a real
-   limit.
+   fixed in the final build 896f86c; contact_impact remains). ROL sees
+   f = (E - E_0) / S with S the round-off scale of E (1.5e9 for the
+   E = 1e8 bar), so f and its derivatives are 1e-9 to 1e-6. Three
+   builds: the first used ROL's Cauchy-point estimate
+   (TRUtils::initialRadius), which on f falls back to |grad f| (delta_0 =
+   8.3e-9 on near_incompressible Q1: its first 7 CG steps ended at the
+   radius); 68a53ab started the first step at 0.01 body sizes and later
+   steps at the radius the previous one ended with, a length where
+   truncated CG measures the step in the preconditioner's norm (on
+   near_incompressible nu 0.49 delta_0 = 1.01e-2 against snorm = 5.8e-5
+   for the full Newton step, which moves a node by 1.30e-2 m: 175 times
+   inside the radius); the final build starts every time step unbounded
+   (`ROL/Initial radius` = 0, the subproblem's full step first; a
+   positive value is in ROL's norm) with the radius floor relative to the
+   first trial step. rol-tr iterations, Cauchy -> 0.01 -> unbounded
+   (newton), the same for the three materials: near_incompressible Q1
+   13 -> 3 -> 3 (3), Q2 nu 0.49 14 -> 10 -> 10 (8), Q2 nu 0.499 18 -> 13
+   -> 13 (11); huge_dt_1 17 -> 9 -> 9 (9), huge_dt_0.2 46 -> 38 -> 38
+   (38), huge_dt_0.05 102 -> 95 -> 95 (95 to 98); contrast 39 and 42 ->
+   36 -> 36 (35). The inverted starts, whose first Newton steps the 0.01
+   radius cut (+1 to +2: inversion_mirror 250), now have newton's counts
+   (248), and so do 21 of the 48 completed runs (before 12); extreme_twist
+   2092 / 2063 / 1962 against 2093 / 2064 / 1963 (newton 2090 / 2061 /
+   1959). Q2's 2 extra iterations are not the radius: `build/vbe run
+   parameters/hard/near_incompressible.prm --set "Materials/Material
+   0/Poisson's ratio=0.49" --set "Nonlinear solver/Backend=rol" --set
+   "Nonlinear solver/Hessian projection=quadrature_point" --set
+   "Nonlinear solver/ROL/Output level=1"`: delta_0 = inf, the first
+   trial (the full projected Newton step, snorm 5.76e-5) raises E and is
+   rejected (newton's line search takes 1/2 of it, rol-ls 1/4 at nu
+   0.499), delta = 1.44e-5 (1/4 of it), iterations 2 and 3 end at the
+   radius, 4 to 10 are interior. contact_impact is not helped: the full
+   step and the quarter step of the first attempt both reach the floor,
+   after which ROL's own update (x 2.5 per accepted boundary step, 1/16
+   of a refused trial) makes the radius saw-tooth down by 0.39 per
+   cycle, and the first step still fails at dt = 0.1, 0.05 and 0.025 s
+   (failure list, contact_impact / rol-tr / neo_hookean): 386 / 499 /
+   327 iterations and 16 / 15 / 12 retries (68a53ab: 397 / 486 / 345 and
+   18 / 15 / 13; Cauchy: 432 / 311 / 272 and 10 / 12 / 1; newton 272 /
+   284 / 282 and 13 / 10 / 11). Where the first steps end at a small dt,
+   backward Euler damps the impact less and the disc bounces: rol-tr /
+   fixed_corotated, after steps down to dt = 1.6e-3 s, rises 0.36 m and
+   lands again at t = 0.62 s, rol-tr / stable_neo_hookean rises 7.7 cm
+   (2.4 cm with 68a53ab), while newton's and rol-ls's discs, at dt >=
+   0.05 s, stay within 0.1 mm of the floor; the forces at t = 1 s agree
+   with newton's within 1% all the same (300.34 / 302.25 N against
+   300.33 / 301.18 N).
 14. **AMG reuse in the ROL backend** (performance, fixed). The backend
    rebuilt the AMG hierarchy at every Hessian, and the three ROL runs of
    contact_ball_drop_0.3 (1551 dofs: Solver = auto is cg + amg) timed out
@@ -765,9 +773,12 @@ never exceed E_0.
    53.6 s, 312 setups at 0.14 s). ROL's CG iterations (the Hessian
    products since the last setup, against `Krylov relative tolerance`)
    now feed newton's adaptive reuse. In the matrix (loaded, finding 10)
-   the nine ball-drop runs pass: rol-tr 26.2 / 35.7 / 33.8 s (before 52.3
-   s and two timeouts), rol-ls 18.7 / 24.7 / 23.4 s (before 36.6, 41.5 s
-   and a timeout), newton 19.0 / 25.4 / 25.6 s (two at a time). By hand,
+   the nine ball-drop runs pass: rol-tr 29.0 / 23.2 / 18.4 s with the
+   final build (26.2 / 35.7 / 33.8 s with 68a53ab, 52.3 s and two
+   timeouts before the reuse), rol-ls 18.5 / 19.6 / 19.2 s (18.7 / 24.7 /
+   23.4 s; before 36.6, 41.5 s and a timeout), newton 19.0 / 25.4 / 25.6
+   s (two at a time); the iteration counts of the two builds are the
+   same, so the times differ by the load only. By hand (build 68a53ab),
    stable_neo_hookean, one run after the other: newton 9.2 s (linear
    setup 5.2 s for 313 setups), rol-ls 9.3 s (6.2 s, 306), rol-tr 12.6 s
    (7.5 s, 355), rol-tr with `Linear solver/AMG reuse = interval` (rebuild
@@ -775,15 +786,19 @@ never exceed E_0.
    rebuild), and never rebuilt (interval 100000) 11.3 s with 0.2 ms per
    setup but 432 iterations, 5966 linear iterations and 7 retries.
    rol-ls's iterations hardly change (306 / 310 / 317 against 306 / 309
-   / 317). rol-tr's do: 378 against 328 with a rebuild at every Hessian
-   (the same with Initial radius 0 or 0.01: the radius is carried from
-   step to step), 23 against 11 trial points through the floor refused,
-   1166 against 656 linear iterations; the extra iterations are all in
+   / 317). rol-tr's do: 378 against 328 with a rebuild at every Hessian,
+   23 against 11 trial points through the floor refused, 1166 against
+   656 linear iterations (355 against 317 setups). The final build
+   (unbounded first radius at every step) repeats these counts exactly;
+   remeasured with it by hand, one run after the other but more loaded
+   (load average 4 to 5 on 2 cores): 32.7 s (linear setup 19.6 s)
+   against 93.3 s (83.2 s) with the rebuild, the same ratio of about 2.7
+   as the 12.6 s against 33.4 s above. The extra iterations are all in
    five landing steps (steps 25 to 27, 72 and 75: 21, 11, 28, 21, 28
    against 13, 8, 16, 11, 11). Truncated CG measures step and radius in
    the preconditioner's norm, so a lagged hierarchy changes the trust
    region's shape, not only CG's speed: in step 27 (ROL/Output level =
-   1) the boundary step of 7.7e-3 in iteration 10 is accepted with a
+   1, build 68a53ab) the boundary step of 7.7e-3 in iteration 10 is accepted with a
    fresh hierarchy and reaches the floor with the lagged one, which then
    needs 28 iterations instead of 16. A weakness of the reuse test: a
    truncated CG that stops at the radius after one iteration (most
@@ -796,8 +811,10 @@ never exceed E_0.
    applications or solver iterations, a rejected trust-region trial's
    included: 4 in rol-tr's first row there, 2 in the others) and
    energy_noise (3.3e-5 J there); failure reports no longer repeat "after
-   N iterations". Still: the direction column says newton in every ROL
-   row (trust-region steps included); a failure's |g| is printed with 6
+   N iterations"; the direction column names the ROL method ('trust
+   region (truncated_cg)', 'line search (newton_krylov)'; until 896f86c
+   it said newton in every ROL row). Still: a failure's |g| is printed
+   with 6
    decimals, so contact_impact / rol-tr / neo_hookean reports 'no
    convergence in 50 iterations (|g| = 0.000000)' at dt = 0.1 s in steps
    12 to 14 (target 1e-9 |g_0|; newton's reports do the same, finding 3);
@@ -807,6 +824,9 @@ never exceed E_0.
 
 ## ROL (rol-tr, rol-ls)
 
+Measured with the final build (896f86c: `ROL/Initial radius` = 0, every
+time step's first trial unbounded; where the inverse ROL asks for is not
+positive the projected Hessian takes over for the rest of the step).
 ROL minimizes E itself, as newton does, so it passes where KINSOL
 linesearch fails for want of an energy merit function: all 9
 near_incompressible runs (rol-ls in newton's 3, 8 and 11 iterations;
@@ -817,41 +837,44 @@ criterion) and contact_impact with stable_neo_hookean and fixed_corotated
 (kinsol-ls and kinsol-fp-aa fail all three: the +inf of a penetrating
 trial point makes ROL's trust region shrink and its line search backtrack,
 where KINSOL gives up). It also has none of kinsol-fp-aa's spurious
-retries (huge_dt, contrast). Rerun with the new ROL defaults (Initial
-radius 0.01 body sizes, finding 13; AMG reuse, finding 14), rol-tr passes
-51 of 54 runs (before 49) and rol-ls 51 (before 50): the three
-contact_ball_drop_0.3 timeouts are gone. The remaining failures are
-newton's (the fixed_corotated kink, 2 per column) and a reference that is
-still moving (contact_impact / neo_hookean, 1 per column; for rol-tr now
-because its own run is still rolling at t = 1 s too): none is a wrong
-answer.
+retries (huge_dt, contrast). rol-tr and rol-ls pass 51 of 54 runs each,
+the same runs as with build 68a53ab. The remaining failures are newton's
+(the fixed_corotated kink, 2 per column: every iteration accepted at
+full length, the projected direction creeps) and a reference that is
+still moving (contact_impact / neo_hookean, 1 per column: rol-tr's own
+disc is still rolling at t = 1 s too, rol-ls's is at rest): none is a
+wrong answer. projected_fallbacks is 0 in all 108 runs: the matrix uses
+`Hessian projection = quadrature_point`, so the matrix ROL inverts is
+already positive semi-definite (the fallback is for projection none).
 
 Iterations against newton, over the runs that both complete (exit 0,
 every step converged: contact_impact / neo_hookean counts, the refused
-inverted starts do not), 48 per column: rol-ls takes newton's iterates:
-identical sums in 29 runs, within 3% in all but 2 (contact_impact with
-fixed_corotated and neo_hookean, where a different dt sequence after the
-first retries gives 251 and 247 iterations against 284 and 282, with 4
-and 3 retries against 10 and 11); in total 13603 against 13692 (before,
-47 runs: 13285 against 13374). The new defaults changed its counts by
-at most 1 (contact_ball_drop_0.3 / fixed_corotated: 310 against 309): a
-line search has no radius, and a lagged AMG hierarchy only costs its CG
-more iterations. With a direct solver its CG is one exact solve and
-roundoff_backtracking is newton's rule, so this is newton's algorithm
-under another driver. rol-tr is now within 3% of newton in 32 runs
-(before 14) and identical in 12 (before 9): on the 39 runs without
-contact 10173 against 10126 (before 10285), the surplus of finding 13 is
-gone but for 2 iterations on Q2 near incompressibility, and the inverted
-starts cost 1 to 2 more (the radius cuts their first Newton steps). With
-contact it takes more: contact_impact 397 / 486 / 345 against 272 / 284
-/ 282 (the first step's radius against the floor, finding 13),
-contact_ball_drop_0.3 378 / 362 / 402 against 313 / 315 / 318 (the lagged
-AMG changes the trust region, finding 14), and fewer at contact_squeeze
-(549 to 551 against 587 to 598); in total 14192 against 13692 (before,
-46 runs: 13289 against 13059). Wall times are comparable only roughly:
-the ROL columns ran one at a time while another session ran a vbe on the
-other core, the others two at a time (finding 10); run by hand one after
-the other, the ball drop takes newton 9.2 s, rol-ls 9.3 s and rol-tr
+inverted starts do not), 48 per column. rol-ls is unchanged by the final
+build, run for run: it takes newton's iterates, identical sums in 29
+runs, within 3% in all but 2 (contact_impact with fixed_corotated and
+neo_hookean, where a different dt sequence after the first retries gives
+251 and 247 iterations against 284 and 282, with 4 and 3 retries against
+10 and 11); in total 13603 against 13692. With a direct solver its CG is
+one exact solve and roundoff_backtracking is newton's rule, so this is
+newton's algorithm under another driver. rol-tr is identical to newton
+in 21 runs (68a53ab: 12) and within 3% in 32 (32): the unbounded first
+trial gives the inverted starts newton's counts (the 0.01 radius cost 1
+to 2 there) and takes 1 off extreme_twist and up to 5 off
+extreme_stretch; on the 39 runs without contact 10148 against 10126
+(68a53ab 10173, the Cauchy estimate 10285), the rest being Q2 near
+incompressibility (+2: a rejected full first step and two steps at the
+radius, finding 13), extreme_twist (+2 to +3), contrast (+1) and
+huge_dt_0.05 (-1 and -3). With contact it takes more:
+contact_impact 386 / 499 / 327 against 272 / 284 / 282 (the first step
+still fails three times against the floor: the unbounded first trial
+reaches it, finding 13), contact_ball_drop_0.3 378 / 362 / 402 against
+313 / 315 / 318 (unchanged: the lagged AMG changes the trust region,
+finding 14), and fewer at contact_squeeze (549 to 551 against 587 to
+598); in total 14151 against 13692 (68a53ab 14192). Wall times are
+comparable only roughly: the ROL columns ran one at a time while other
+sessions built and ran on the machine, the others two at a time (finding
+10); run by hand one after the other (build 68a53ab, the same ball-drop
+iterations), the ball drop takes newton 9.2 s, rol-ls 9.3 s and rol-tr
 12.6 s.
 
 Reproduce: `bench/hard_cases` (270 runs, 2 at a time; the 135 without
@@ -860,8 +883,8 @@ contact and ROL took about 6 minutes; set `VBE` to another binary),
 `doc/results/robustness/matrix.json`; `bench/hard_cases --only contact
 --merge --jobs 1` runs the contact runs alone and merges them into it (27
 runs without ROL: 241 s, one at a time); `bench/hard_cases --backends
-rol-tr,rol-ls --merge --jobs 1` runs the two ROL columns (108 runs, 412 s
-one at a time, next to another session's vbe) and keeps the other
+rol-tr,rol-ls --merge --jobs 1` runs the two ROL columns (108 runs, 387 s
+one at a time, next to other sessions' builds and runs) and keeps the other
 backends' results; `ctest -L hard` runs the reference configurations
 of the cases without contact (13 tests, about 30 s on 2 cores).
 
