@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """ROL's trust region and line search against Newton (doc/solvers.md, ROL).
 
-    /usr/bin/python3 bench/rol/run.py                     # every scene (~6 min)
+    /usr/bin/python3 bench/rol/run.py                     # every scene (~5 min)
     /usr/bin/python3 bench/rol/run.py --scenes stretch,incompressible_q1
     /usr/bin/python3 bench/rol/run.py --doc-only          # tables and plot from the csv
 
@@ -20,13 +20,20 @@ Scenes (all with KLU, single rank, one run at a time):
 Every hard scene runs with its own Hessian projection (quadrature_point) and,
 where it matters, with 'none' (the exact Hessian, indefinite where the
 material is unstable). Methods: Newton; ROL trust region with truncated CG
-(KLU as preconditioner: its exact inverse) and with dogleg, both with
-'Initial radius = 0' (ROL's Cauchy-point estimate); ROL line search
-(Newton-Krylov, round-off backtracking); some with ROL's own Armijo
-backtracking, L-BFGS, 'Initial radius = 0.01' (the default since 68a53ab)
-or '= 1' (rol-tr-r0.01, rol-tr-r1) or 'Solver matrix = projected' (the
-PSD-projected tangent as the preconditioner of the exact Hessian, radius
-0); KINSOL linesearch on the near-incompressible bar.
+(KLU as preconditioner: its exact inverse) and with dogleg, both with the
+default 'Initial radius = 0' (unbounded: the first trial of every step is
+the subproblem's full step, as a line search first tries alpha = 1); ROL
+line search (Newton-Krylov, round-off backtracking); some with ROL's own
+Armijo backtracking, L-BFGS, a bounded first trial 'Initial radius = 1'
+(rol-tr-r1, in truncated CG's norm: the preconditioner's, dimensionless)
+or 'Solver matrix = projected' (the PSD-projected tangent as the
+preconditioner of the exact Hessian; rol-tr-projected-r1 with the bounded
+first trial too); KINSOL linesearch on the
+near-incompressible bar. Where the exact Hessian is indefinite (large_dt,
+the 'none' rows) the 'projected fallbacks' column counts the steps where
+ROL's inverse was not positive and the projected Hessian took over;
+'worst |g|/|g0|' (from the iteration log) shows that no step stopped
+early.
 
 Output in doc/results/rol/: runs.csv (one row per run), meta.json (total
 time, machine), steps.csv (one row per step of every run), history.csv
@@ -62,17 +69,20 @@ LS = ROL + [NL + "ROL/Step=line_search"]
 METHODS = {
     "newton": [NL + "Backend=newton"],
     "kinsol-ls": [NL + "Backend=kinsol", NL + "KINSOL/Strategy=linesearch"],
-    # Initial radius 0 (ROL's Cauchy-point estimate) pinned where the
-    # radius is not the point, so that these rows do not move with the default
+    # 'Initial radius = 0' (unbounded first trial) pinned, so that these
+    # rows do not move with the default
     "rol-tr": ROL + [NL + "ROL/Trust-region subproblem=truncated_cg",
                      NL + "ROL/Initial radius=0"],
-    "rol-tr-r0.01": ROL + [NL + "ROL/Trust-region subproblem=truncated_cg",
-                           NL + "ROL/Initial radius=0.01"],
+    # a bounded first trial, in truncated CG's (dimensionless) norm
     "rol-tr-r1": ROL + [NL + "ROL/Trust-region subproblem=truncated_cg",
                         NL + "ROL/Initial radius=1"],
     "rol-tr-projected": ROL + [NL + "ROL/Trust-region subproblem=truncated_cg",
                                NL + "ROL/Solver matrix=projected",
                                NL + "ROL/Initial radius=0"],
+    # the same with a bounded first trial (see rol-tr-r1)
+    "rol-tr-projected-r1": ROL + [NL + "ROL/Trust-region subproblem=truncated_cg",
+                                  NL + "ROL/Solver matrix=projected",
+                                  NL + "ROL/Initial radius=1"],
     "rol-dogleg": ROL + [NL + "ROL/Trust-region subproblem=dogleg",
                          NL + "ROL/Initial radius=0"],
     "rol-ls": LS + [NL + "ROL/Line-search direction=newton_krylov"],
@@ -86,39 +96,39 @@ BASIC = ["newton", "rol-tr", "rol-dogleg", "rol-ls"]
 # scene -> (file, overrides, planned steps, [(projection, methods)])
 SCENES = {
     "default": ("parameters/default.prm", ["Time/End time=0.3"], 30,
-                [(None, BASIC + ["rol-tr-r0.01", "rol-tr-r1", "rol-ls-armijo",
-                                 "rol-lbfgs"])]),
+                [(None, BASIC + ["rol-tr-r1", "rol-ls-armijo", "rol-lbfgs"])]),
     "large_dt": ("parameters/default.prm", ["Time/Time step=0.1", "Time/End time=1"], 10,
-                 [(None, BASIC + ["rol-tr-projected"])]),
+                 [(None, BASIC + ["rol-tr-projected", "rol-tr-r1", "rol-tr-projected-r1",
+                                  "rol-ls-armijo"])]),
     "incompressible_q1": ("parameters/hard/near_incompressible.prm",
                           ["Discretization/Finite element degree=1"], 1,
-                          [(None, BASIC + ["rol-tr-r0.01", "rol-tr-r1", "kinsol-ls",
-                                           "rol-lbfgs"])]),
+                          [(None, BASIC + ["rol-tr-r1", "kinsol-ls", "rol-lbfgs"])]),
     "incompressible_q2": ("parameters/hard/near_incompressible.prm", [], 1,
-                          [(None, BASIC + ["rol-tr-r0.01", "rol-tr-r1", "kinsol-ls",
-                                           "rol-lbfgs"])]),
+                          [(None, BASIC + ["rol-tr-r1", "kinsol-ls", "rol-lbfgs"])]),
     "huge_dt": ("parameters/hard/huge_dt.prm", ["Time/Time step=1"], 2,
-                [(QP, BASIC + ["rol-tr-r0.01", "rol-tr-r1", "rol-lbfgs"]),
+                [(QP, BASIC + ["rol-tr-r1", "rol-lbfgs"]),
                  (NONE, BASIC + ["rol-tr-projected"])]),
     "inversion": ("parameters/hard/inversion_flat.prm", [], 60,
                   [(QP, BASIC + ["rol-lbfgs"]), (NONE, BASIC + ["rol-tr-projected"])]),
     "twist": ("parameters/hard/extreme_twist.prm", [], 32,
               [(QP, BASIC),
-               (NONE, BASIC + ["rol-tr-r0.01", "rol-tr-r1", "rol-tr-projected"])]),
+               (NONE, BASIC + ["rol-tr-r1", "rol-tr-projected"])]),
     "stretch": ("parameters/hard/extreme_stretch.prm", [], 20,
-                [(QP, BASIC + ["rol-lbfgs"]), (NONE, BASIC + ["rol-tr-projected"])]),
+                [(QP, BASIC + ["rol-lbfgs"]),
+                 (NONE, BASIC + ["rol-tr-projected", "rol-tr-r1", "rol-tr-projected-r1"])]),
     "stretch_neo": ("parameters/hard/extreme_stretch.prm",
                     ["Materials/Material 0/Model=neo_hookean", "Time/Time step=1"], 1,
                     [(QP, ["newton", "rol-tr", "rol-dogleg", "rol-ls", "rol-lbfgs"])]),
     "contact": ("parameters/contact_impact.prm", [], 10,
-                [(None, BASIC + ["rol-tr-r0.01", "rol-tr-r1", "rol-lbfgs"])]),
+                [(None, BASIC + ["rol-tr-r1", "rol-lbfgs"])]),
 }
 # The steps whose iterations are plotted: (scene, projection, step, methods, title)
 PLOTS = [
-    ("stretch", NONE, 10, ["newton", "rol-ls", "rol-tr", "rol-tr-projected"],
+    ("stretch", NONE, 10, ["newton", "rol-ls", "rol-tr", "rol-tr-projected",
+                           "rol-tr-projected-r1"],
      "extreme_stretch, step 10 (3.0x -> 3.3x), Hessian projection none"),
     ("incompressible_q1", None, 1, ["newton", "rol-ls", "rol-tr",
-                                    "rol-dogleg", "rol-tr-r0.01", "rol-tr-r1"],
+                                    "rol-dogleg", "rol-tr-r1"],
      "near_incompressible Q1, nu = 0.499, the one load step"),
 ]
 STEP_KEYS = ("step", "time", "dt", "newton_iterations", "linear_iterations", "retries",
@@ -128,7 +138,8 @@ STEP_KEYS = ("step", "time", "dt", "newton_iterations", "linear_iterations", "re
              "wall_seconds")
 RUN_FIELDS = ("scene", "projection", "method", "exit", "converged_steps", "planned_steps",
               "retries", "iterations", "energy_evaluations", "hessian_evaluations",
-              "linear_iterations", "feasibility_cuts", "fallbacks", "wall_seconds",
+              "linear_iterations", "feasibility_cuts", "projected_fallbacks",
+              "fallbacks", "worst_relative_gradient", "wall_seconds",
               "final_energy", "max_energy_difference", "max_gradient_norm", "command",
               "error")
 
@@ -190,8 +201,9 @@ def run(vbe, scene, projection, method, work, timeout):
         "hessian_evaluations": total("hessian_evaluations"),
         "linear_iterations": total("linear_iterations"),
         "feasibility_cuts": total("feasibility_cuts"),
-        "fallbacks": total("projected_fallbacks") + total("regularized_fallbacks") +
-        total("gradient_fallbacks"),
+        "projected_fallbacks": total("projected_fallbacks"),
+        "fallbacks": total("regularized_fallbacks") + total("gradient_fallbacks"),
+        "worst_relative_gradient": worst_relative_gradient(log),
         # the run's own clock (statistics.csv) without the ~1.5 s start-up;
         # a run that wrote no step: the process time
         "wall_seconds": float(steps[-1]["wall_seconds"]) if steps else elapsed,
@@ -206,6 +218,28 @@ def run(vbe, scene, projection, method, work, timeout):
         ("stopped after %d s" % timeout if rc == "timeout" else ""),
     }
     return result, steps, log
+
+
+def worst_relative_gradient(log):
+    """max over the steps of |g_end| / |g_0| in the last attempt of each step
+    (the iteration log): a step that stopped early shows here."""
+    last = {}
+    for r in log:
+        key = int(r["step"])
+        a = int(r["attempt"])
+        if key not in last or a > last[key][0]:
+            last[key] = (a, [])
+        if a == last[key][0]:
+            last[key][1].append(r)
+    worst = float("nan")
+    for _, rows in last.values():
+        g0 = [float(r["gradient_norm"]) for r in rows if int(r["iteration"]) == 0]
+        if not g0 or g0[0] <= 0:
+            continue
+        ratio = float(rows[-1]["gradient_norm"]) / g0[0]
+        if math.isfinite(ratio) and not ratio <= worst:
+            worst = ratio
+    return worst
 
 
 def energy_difference(steps, reference):
@@ -238,13 +272,18 @@ def measure(vbe, scenes, work, timeout):
                                       method=method, **row))
                 key = plotted.get((scene, projection, method))
                 if key is not None:
+                    at = [x["time"] for x in rows if int(x["step"]) == key]
                     for row in log:
                         if int(row["step"]) == key:
                             history.append(dict(
                                 scene=scene, projection=r["projection"], method=method,
-                                step=key, attempt=row["attempt"],
+                                step=key, time=at[0] if at else "", attempt=row["attempt"],
                                 iteration=row["iteration"], energy=row["energy"],
-                                gradient_norm=row["gradient_norm"]))
+                                gradient_norm=row["gradient_norm"],
+                                step_length=row.get("step_length", ""),
+                                max_step=row.get("max_step", ""),
+                                linear_iterations=row.get("linear_iterations", ""),
+                                direction=row.get("direction", "")))
     return runs, steps, history
 
 
@@ -269,21 +308,35 @@ def g3(x):
     return "%.3g" % x
 
 
+def same_time(history, scene, projection, step):
+    """The history rows of a plotted step, without the methods whose step of
+    that number is at another time than Newton's (dt was halved in or before it:
+    another state); and the methods left out."""
+    h = [r for r in history if r["scene"] == scene and r["projection"] == projection and
+         int(r["step"]) == step]
+    ref = {r.get("time", "") for r in h if r["method"] == "newton"}
+    if not ref or "" in ref:
+        return h, []
+    out = sorted({r["method"] for r in h if r.get("time", "") not in ref})
+    return [r for r in h if r["method"] not in out], out
+
+
 def plot(history, path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     styles = {"newton": ("k", "o"), "kinsol-ls": ("tab:gray", "x"),
               "rol-ls": ("tab:blue", "s"), "rol-tr": ("tab:red", "^"),
-              "rol-tr-projected": ("tab:purple", "v"), "rol-dogleg": ("tab:orange", "d"),
-              "rol-tr-r0.01": ("tab:olive", "<"), "rol-tr-r1": ("tab:green", ">")}
+              "rol-tr-projected": ("tab:purple", "v"),
+              "rol-tr-projected-r1": ("tab:brown", "P"), "rol-dogleg": ("tab:orange", "d"),
+              "rol-tr-r1": ("tab:green", ">")}
     fig, axes = plt.subplots(len(PLOTS), 2, figsize=(11, 4.2 * len(PLOTS)))
     for row, (scene, projection, step, methods, title) in enumerate(PLOTS):
         proj = projection or "scene"
         series = {}
+        kept, _ = same_time(history, scene, proj, step)
         for m in methods:
-            h = [r for r in history if r["scene"] == scene and r["projection"] == proj and
-                 r["method"] == m and int(r["step"]) == step]
+            h = [r for r in kept if r["method"] == m]
             if h:  # the last attempt (a failed one, if the step was retried, is left out)
                 last = max(int(r["attempt"]) for r in h)
                 series[m] = [(int(r["iteration"]), float(r["energy"]),
@@ -333,32 +386,43 @@ def report(runs, history, seconds, machine):
          "%s, single rank, one run at a time; %s. KLU everywhere. Projection: the "
          "scene's Hessian projection (`scene`: the file's own) or the one given. "
          "Iterations, evaluations and linear iterations are summed over the accepted "
-         "steps (statistics.csv). Linear iterations: ROL's Hessian-vector products "
-         "plus preconditioner applications (truncated CG) or solves; Newton's: one "
-         "per KLU solve. Cuts: Newton's steps capped to keep J > 0 or a node off an "
-         "obstacle; ROL's trial points refused for that (+inf). Fallbacks: Newton's "
-         "projected / regularized / gradient directions. dE: max over the steps of "
-         "|E - E_newton| / max(1, |E_newton|), against Newton with the same "
-         "projection (at the steps both have). wall: the run's own clock "
+         "steps (statistics.csv); ROL's iterations include its rejected "
+         "trust-region trials, its H evals every Hessian assembly (the projected "
+         "one included). Linear iterations: ROL's Hessian-vector products (its CG) "
+         "plus the linear-solver iterations of its Newton steps (dogleg, "
+         "`newton`; KLU: one per solve); Newton's: one per KLU solve. Cuts: "
+         "Newton's steps capped to keep J > 0 or a node off an obstacle; ROL's "
+         "trial points refused for that (+inf). proj. fb: projected fallbacks "
+         "(ROL: steps where the inverse of the exact Hessian was not positive "
+         "and the projected Hessian took over; Newton: its projected "
+         "direction); other fb: Newton's regularized / gradient directions. "
+         "worst g/g0: max over the steps of |grad E| at the end over |grad E| "
+         "at the step's start (iteration log, last attempt). dE: max over the "
+         "steps of |E - E_newton| / max(1, |E_newton|), against Newton with the "
+         "same projection (at the steps both have). wall: the run's own clock "
          "(statistics.csv, without the start-up of about 1.5 s; `*`: no step "
-         "converged, the process time). steps ok: converged steps / planned steps "
-         "(more than planned: dt was halved)." % (
+         "converged, the process time), measured while another session ran a "
+         "vbe on the machine's other core: loaded, compare within a scene only "
+         "roughly. steps ok: converged steps / planned steps (more than planned: "
+         "dt was halved)." % (
              machine, "total %.0f s" % seconds if seconds else "time not recorded"), "",
          "| scene | projection | method | exit | steps ok | retries | iterations | "
-         "E evals | H evals | linear its | cuts | fallbacks | wall s | E end | dE | note |",
-         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+         "E evals | H evals | linear its | cuts | proj. fb | other fb | worst g/g0 | "
+         "wall s | E end | dE | note |",
+         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in runs:
         e_end = float(r["final_energy"])
         wall = "%.2f" % float(r["wall_seconds"])
         if int(r["converged_steps"]) == 0:
             wall += "*"
         L.append("| %s | %s | %s | %s | %s/%s | %s | %s | %s | %s | %s | %s | %s | %s | "
-                 "%s | %s | %s |" % (
+                 "%s | %s | %s | %s | %s |" % (
                      r["scene"], r["projection"], r["method"], r["exit"],
                      r["converged_steps"], r["planned_steps"], r["retries"],
                      r["iterations"], r["energy_evaluations"], r["hessian_evaluations"],
-                     r["linear_iterations"], r["feasibility_cuts"], r["fallbacks"],
-                     wall, "-" if math.isnan(e_end) else "%.10g" % e_end,
+                     r["linear_iterations"], r["feasibility_cuts"],
+                     r.get("projected_fallbacks", ""), r["fallbacks"],
+                     g3(r.get("worst_relative_gradient", "")), wall, "-" if math.isnan(e_end) else "%.10g" % e_end,
                      g3(r["max_energy_difference"]),
                      r["error"].replace("|", "\\|")[:260]))
     L += ["", "## The plotted steps", "",
@@ -366,14 +430,14 @@ def report(runs, history, seconds, machine):
           "Iterations (accepted steps; ROL's rejected trust-region trials are not "
           "rows of the iteration log) until E is within 1e-9 max(1, |E_min|) of "
           "the lowest energy any method reached in the step, and until |grad E| "
-          "<= 1e-6 |grad E_0| (the scenes' test); the last column: where E ended "
+          "<= 1e-6 |grad E_0| (the hard scenes' test; default.prm's is 1e-9); the "
+          "last column: where E ended "
           "above E_min.", "",
           "| step | method | iterations to E_min | iterations to the tolerance | "
           "E_end - E_min [J] |", "|---|---|---|---|---|"]
     for scene, projection, step, methods, title in PLOTS:
         proj = projection or "scene"
-        h = [r for r in history if r["scene"] == scene and r["projection"] == proj and
-             int(r["step"]) == step]
+        h, left_out = same_time(history, scene, proj, step)
         finite = [float(r["energy"]) for r in h if math.isfinite(float(r["energy"]))]
         if not finite:
             continue
@@ -381,12 +445,16 @@ def report(runs, history, seconds, machine):
         g0 = [float(r["gradient_norm"]) for r in h if int(r["iteration"]) == 0]
         g_target = 1e-6 * max(g0) if g0 else 0.0
         for m in methods:
-            e_it, g_it, end = reached(history, scene, proj, step, m, e_min, g_target)
+            if m in left_out:
+                L.append("| %s | %s | (its step %d is at another time: dt was halved; "
+                         "left out) | | |" % (title, m, step))
+                continue
+            e_it, g_it, end = reached(h, scene, proj, step, m, e_min, g_target)
             L.append("| %s | %s | %s | %s | %s |" % (title, m, e_it, g_it, end))
     L += ["", "Commands, e.g.: " + "; ".join(
         "`%s`" % r["command"] for r in runs
         if r["scene"] == "stretch" and r["projection"] == NONE and
-        r["method"] in ("newton", "rol-tr-projected")) + ".", ""]
+        r["method"] in ("newton", "rol-tr-projected-r1")) + ".", ""]
     return "\n".join(L)
 
 
@@ -429,8 +497,9 @@ def main():
         write_csv(os.path.join(OUT, "steps.csv"), steps,
                   ["scene", "projection", "method"] + list(STEP_KEYS))
         write_csv(os.path.join(OUT, "history.csv"), history,
-                  ["scene", "projection", "method", "step", "attempt", "iteration",
-                   "energy", "gradient_norm"])
+                  ["scene", "projection", "method", "step", "time", "attempt", "iteration",
+                   "energy", "gradient_norm", "step_length", "max_step",
+                   "linear_iterations", "direction"])
     plot(history, os.path.join(OUT, "rol.png"))
     text = report(runs, history, meta["seconds"], meta["machine"])
     with open(os.path.join(OUT, "rol.md"), "w") as f:
