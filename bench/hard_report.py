@@ -824,9 +824,17 @@ never exceed E_0.
 
 ## ROL (rol-tr, rol-ls)
 
-Measured with the final build (896f86c: `ROL/Initial radius` = 0, every
-time step's first trial unbounded; where the inverse ROL asks for is not
-positive the projected Hessian takes over for the rest of the step).
+The matrix above is the current default, `ROL/Initial radius` = 1 (in
+ROL's trust-region norm; the preconditioner's for truncated CG): rol-tr
+passes 52 of 54 and rol-ls 51 (the whole matrix 217 of 270); rol-tr's
+contact_impact / neo_hookean now passes (414 / 482 / 335 iterations on
+contact_impact against newton's 272 / 284 / 282), and rol-tr totals 14170
+iterations against newton's 13692. The numbers below were measured with
+the build before it (896f86c: `ROL/Initial radius` = 0, every time step's
+first trial unbounded), which differs from the default only in rol-tr:
+14151 iterations in total, 52 -> 51 passes. In both, where the inverse ROL
+asks for is not positive the projected Hessian takes over for the rest of
+the step.
 ROL minimizes E itself, as newton does, so it passes where KINSOL
 linesearch fails for want of an energy merit function: all 9
 near_incompressible runs (rol-ls in newton's 3, 8 and 11 iterations;

@@ -637,10 +637,9 @@ namespace vbe
 
       auto &region = list.sublist("Step").sublist("Trust Region");
       region.set("Subproblem Solver", settings.rol_subproblem_name());
-      // 0: unbounded, so that the first trial is the subproblem's full
-      // step, as a line search first tries alpha = 1 (ROL's own estimate
-      // from the Cauchy point falls back to |grad f| on the scaled f:
-      // measured, 13 iterations instead of 3 near incompressibility).
+      // ROL's own estimate from the Cauchy point falls back to |grad f| on
+      // the scaled f (measured: 13 iterations instead of 3 near
+      // incompressibility), so the scene sets it; 0: unbounded.
       region.set("Initial Radius", settings.initial_radius > 0 ?
                                      settings.initial_radius :
                                      std::numeric_limits<double>::max());

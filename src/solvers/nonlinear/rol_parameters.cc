@@ -64,17 +64,18 @@ namespace vbe
                         "CG iterations per ROL iteration.");
       prm.declare_entry(
         "Initial radius",
-        "0",
+        "1",
         Patterns::Double(0),
         "Trust-region radius at the start of each time step, in ROL's "
         "trust-region norm: the Euclidean norm of the displacement (m) for "
         "dogleg, double_dogleg and cauchy_point; for truncated_cg the "
-        "preconditioner's norm sqrt(s^T P^-1 s), P = S H^-1 (S the round-off "
-        "scale of E at the start), a dimensionless energy norm. 0: "
-        "unbounded, so the first trial is the subproblem's full step, as a "
-        "line search first tries alpha = 1 (ROL's own estimate from the "
-        "Cauchy point is far too small on the scaled potential; "
-        "doc/solvers.md).");
+        "preconditioner's norm sqrt(s^T P^-1 s), P = S H^-1 with S the "
+        "round-off scale of E at the start, so that 1 bounds the model's "
+        "decrease by about S/2: a step may change E by about its own size. "
+        "0: unbounded (the subproblem's full step first); where truncated "
+        "CG meets negative curvature it then steps to an unbounded "
+        "boundary, and the radius cannot shrink back in time "
+        "(doc/solvers.md measures both).");
       prm.declare_entry("Maximum radius",
                         "0",
                         Patterns::Double(0),

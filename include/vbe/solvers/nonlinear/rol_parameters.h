@@ -17,7 +17,7 @@ namespace vbe
     unsigned int lbfgs_memory           = 10;
     double       krylov_tolerance       = 1e-4; // relative
     unsigned int krylov_iterations      = 200;
-    double       initial_radius         = 0; // 0: unbounded first trial
+    double       initial_radius         = 1; // 0: unbounded first trial
     double       maximum_radius         = 0; // 0: none
     std::string  solver_matrix          = "hessian"; // or projected
     unsigned int output_level           = 0;
