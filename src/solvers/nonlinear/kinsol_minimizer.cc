@@ -60,32 +60,8 @@ namespace vbe
     MinimizerReport report;
     VectorType      gradient;
     disc.reinit_vector(gradient);
-    PotentialValue start;
-    {
-      auto scope = time_section(timer, "assembly");
-      start      = potential.evaluate(u, EvaluationLevel::gradient, &gradient);
-    }
-    ++report.energy_evaluations;
-    if (!start.feasible)
-      {
-        report.reason = "the initial guess is infeasible (J <= 0 at a "
-                        "quadrature point of a model undefined there)";
-        report.infeasible_start = true;
-        report.final_energy = start.value;
-        return report;
-      }
-    report.initial_energy        = start.value;
-    report.initial_gradient_norm = gradient.l2_norm();
-    report.history.push_back({0, start.value, report.initial_gradient_norm});
-    if (convergence.gradient_converged(report.initial_gradient_norm,
-                                       report.initial_gradient_norm))
-      {
-        report.converged     = true;
-        report.reason        = "converged";
-        report.final_energy  = start.value;
-        report.gradient_norm = report.initial_gradient_norm;
-        return report;
-      }
+    if (!evaluate_start(potential, u, convergence, timer, gradient, report))
+      return report;
 
     // Scaling: u in units of the body size, grad E in units of its size at
     // the initial guess, so that KINSOL's norms are dimensionless.

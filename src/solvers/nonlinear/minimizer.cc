@@ -43,6 +43,52 @@ namespace vbe
              SymmetricMatrixKind::positive_definite;
   }
 
+  template <int dim>
+  std::optional<PotentialValue>
+  evaluate_start(const IncrementalPotential<dim> &potential,
+                 const VectorType                &u,
+                 const ConvergenceTest           &convergence,
+                 dealii::TimerOutput             *timer,
+                 VectorType                      &gradient,
+                 MinimizerReport                 &report)
+  {
+    PotentialValue start;
+    {
+      auto scope = time_section(timer, "assembly");
+      start      = potential.evaluate(u, EvaluationLevel::gradient, &gradient);
+    }
+    ++report.energy_evaluations;
+    report.final_energy = start.value;
+    if (!start.feasible)
+      {
+        report.reason = "the initial guess is infeasible (J <= 0 at a "
+                        "quadrature point of a model undefined there)";
+        report.infeasible_start = true;
+        return std::nullopt;
+      }
+    report.initial_energy        = start.value;
+    report.initial_gradient_norm = gradient.l2_norm();
+    report.gradient_norm         = report.initial_gradient_norm;
+    report.history.push_back({0, start.value, report.initial_gradient_norm});
+    if (convergence.gradient_converged(report.initial_gradient_norm,
+                                       report.initial_gradient_norm))
+      {
+        report.converged = true;
+        report.reason    = "converged";
+        return std::nullopt;
+      }
+    return start;
+  }
+
+  template std::optional<PotentialValue>
+  evaluate_start(const IncrementalPotential<2> &, const VectorType &,
+                 const ConvergenceTest &, dealii::TimerOutput *, VectorType &,
+                 MinimizerReport &);
+  template std::optional<PotentialValue>
+  evaluate_start(const IncrementalPotential<3> &, const VectorType &,
+                 const ConvergenceTest &, dealii::TimerOutput *, VectorType &,
+                 MinimizerReport &);
+
   std::optional<dealii::TimerOutput::Scope>
   time_section(dealii::TimerOutput *timer, const std::string &name)
   {

@@ -285,11 +285,7 @@ namespace vbe
       bool
       cached_at(const VectorType &point)
       {
-        if (!cache_valid)
-          return false;
-        work = point;
-        work -= cached_point;
-        return work.linfty_norm() == 0.0;
+        return cache_valid && same(point, cached_point);
       }
 
       // Value and gradient together: a trial point is usually accepted,
@@ -707,33 +703,13 @@ namespace vbe
     MinimizerReport report;
     VectorType      gradient;
     disc.reinit_vector(gradient);
-    PotentialValue start;
-    {
-      auto scope = time_section(timer, "assembly");
-      start      = potential.evaluate(u, EvaluationLevel::gradient, &gradient);
-    }
-    ++report.energy_evaluations;
-    if (!start.feasible)
-      {
-        report.reason = "the initial guess is infeasible (J <= 0 at a "
-                        "quadrature point of a model undefined there)";
-        report.infeasible_start = true;
-        report.final_energy     = start.value;
-        return report;
-      }
-    report.initial_energy        = start.value;
-    report.final_energy          = start.value;
-    report.initial_gradient_norm = gradient.l2_norm();
-    report.gradient_norm         = report.initial_gradient_norm;
-    report.history.push_back({0, start.value, report.initial_gradient_norm});
-    report.history.back().direction = method_name(parameters.rol);
-    if (convergence.gradient_converged(report.initial_gradient_norm,
-                                       report.initial_gradient_norm))
-      {
-        report.converged = true;
-        report.reason    = "converged";
-        return report;
-      }
+    const std::optional<PotentialValue> start_value =
+      evaluate_start(potential, u, convergence, timer, gradient, report);
+    if (!report.history.empty())
+      report.history.back().direction = method_name(parameters.rol);
+    if (!start_value)
+      return report;
+    const PotentialValue &start = *start_value;
 
     const double scale = std::max(start.magnitude, 1e-300);
     const typename PotentialObjective<dim>::Setup setup{

@@ -88,6 +88,22 @@ namespace vbe
   std::optional<dealii::TimerOutput::Scope>
   time_section(dealii::TimerOutput *timer, const std::string &name);
 
+  /**
+   * The start every backend without a Hessian at u_0 shares: E and grad E
+   * at @p u (into @p gradient), counted, with the initial energy, |g_0|
+   * and the first history row in @p report. Returns E at u, or nothing
+   * when @p report is already complete: an infeasible start, or one that
+   * meets the convergence test.
+   */
+  template <int dim>
+  std::optional<PotentialValue>
+  evaluate_start(const IncrementalPotential<dim> &potential,
+                 const VectorType                &u,
+                 const ConvergenceTest           &convergence,
+                 dealii::TimerOutput             *timer,
+                 VectorType                      &gradient,
+                 MinimizerReport                 &report);
+
   /** @brief A nonlinear backend: minimizes E over u (constraints kept). */
   template <int dim>
   class Minimizer
