@@ -28,7 +28,7 @@ namespace
   {
     explicit Problem(const unsigned int degree)
       : scene(make_scene(degree))
-      , disc(scene, MPI_COMM_WORLD)
+      , disc(vbe::discretization_settings(scene), MPI_COMM_WORLD)
       , potential(disc)
     {
       const std::map<dealii::types::material_id, double> rho = {{0, 1000.0}};

@@ -5,8 +5,8 @@
 #include <vbe/experiment/run.h>
 #include <vbe/experiment/sweep.h>
 #include <vbe/io/output_error.h>
-#include <vbe/scene/input_error.h>
-#include <vbe/scene/scene.h>
+#include <vbe/base/input_error.h>
+#include <vbe/experiment/scene.h>
 
 #include <deal.II/base/exceptions.h>
 #include <deal.II/base/mpi.h>

@@ -1,7 +1,7 @@
 #include <vbe/experiment/compare.h>
 #include <vbe/experiment/variant_runs.h>
 #include <vbe/io/csv_writer.h>
-#include <vbe/scene/input_error.h>
+#include <vbe/base/input_error.h>
 
 #include <deal.II/base/mpi.h>
 

@@ -14,7 +14,7 @@
 #include <vbe/io/probes.h>
 #include <vbe/io/solution_writer.h>
 #include <vbe/material/material_registry.h>
-#include <vbe/scene/input_error.h>
+#include <vbe/base/input_error.h>
 #include <vbe/solvers/nonlinear/kinsol_minimizer.h>
 #include <vbe/solvers/nonlinear/newton.h>
 #include <vbe/solvers/nonlinear/rol_minimizer.h>
@@ -63,7 +63,7 @@ namespace vbe
     {
       Simulation(const Scene &scene, MPI_Comm comm)
         : scene(scene)
-        , disc(scene, comm)
+        , disc(discretization_settings(scene), comm)
         , potential(disc)
         , energies(disc)
         , kinetic(disc)

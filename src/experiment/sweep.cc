@@ -1,6 +1,6 @@
 #include <vbe/experiment/sweep.h>
 #include <vbe/io/csv_writer.h>
-#include <vbe/scene/input_error.h>
+#include <vbe/base/input_error.h>
 
 #include <deal.II/base/mpi.h>
 

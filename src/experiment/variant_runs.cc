@@ -20,7 +20,7 @@ namespace vbe
                        std::vector<double> &points,
                        std::vector<double> &weights)
     {
-      const Discretization<dim> disc(scene, comm);
+      const Discretization<dim> disc(discretization_settings(scene), comm);
       dealii::FEValues<dim> fe_values(disc.mapping, disc.fe, disc.quadrature,
                                       dealii::update_quadrature_points |
                                         dealii::update_JxW_values);

@@ -1,9 +1,9 @@
 #include <vbe/fem/discretization.h>
 #include <vbe/fem/memory_estimate.h>
 #include <vbe/fem/rigid_body_modes.h>
-#include <vbe/scene/mesh_factory.h>
+#include <vbe/fem/mesh_factory.h>
 
-#include <vbe/scene/input_error.h>
+#include <vbe/base/input_error.h>
 
 #include <deal.II/base/function_parser.h>
 #include <deal.II/base/quadrature_lib.h>
@@ -41,17 +41,17 @@ namespace vbe
 
     // What deal.II 9.4 offers on simplices, checked before it is used.
     void
-    check_simplex_settings(const Scene &scene)
+    check_simplex_settings(const DiscretizationSettings &settings)
     {
-      const auto &d = scene.discretization;
+      const auto &d = settings.discretization;
       if (d.fe_degree > 2)
-        throw InputError(scene.file,
+        throw InputError(settings.file,
                          "Discretization/Finite element degree",
                          "is " + std::to_string(d.fe_degree) +
                            ", but the mesh has triangles/tetrahedra, whose "
                            "FE_SimplexP elements have degree 1 or 2");
       if (d.quadrature_points > 4)
-        throw InputError(scene.file,
+        throw InputError(settings.file,
                          "Discretization/Quadrature points",
                          "is " + std::to_string(d.quadrature_points) +
                            ", but simplex Gauss rules (QGaussSimplex) go up "
@@ -60,23 +60,23 @@ namespace vbe
       // (and on triangles they are zero at the vertices): no positive
       // diagonal mass to lump to.
       if (d.lumped_mass && d.fe_degree >= 2)
-        throw InputError(scene.file,
+        throw InputError(settings.file,
                          "Discretization/Lumped mass",
                          "row-sum lumping of P2 on triangles/tetrahedra gives "
                          "zero or negative vertex masses; use the consistent "
                          "mass (Lumped mass = false) or degree 1");
     }
 
-    // Refuses, before refining, a scene that would not fit (collective).
+    // Refuses, before refining, a settings that would not fit (collective).
     void
-    check_memory(const Scene       &scene,
+    check_memory(const DiscretizationSettings &settings,
                  const double       coarse_cells,
                  const bool         simplex,
                  MPI_Comm           comm)
     {
       const MemoryEstimate need = estimate_memory(
-        scene, coarse_cells, simplex, dealii::Utilities::MPI::n_mpi_processes(comm));
-      const double limit = memory_limit_bytes(scene, comm);
+        settings, coarse_cells, simplex, dealii::Utilities::MPI::n_mpi_processes(comm));
+      const double limit = memory_limit_bytes(settings, comm);
       if (need.bytes <= limit)
         return;
       std::ostringstream why;
@@ -84,11 +84,11 @@ namespace vbe
           << need.bytes / 1073741824.0 << " GiB per rank (" << need.cells
           << " cells, " << need.dofs << " dofs), more than the "
           << limit / 1073741824.0 << " GiB "
-          << (scene.discretization.memory_limit_gib > 0 ?
+          << (settings.discretization.memory_limit_gib > 0 ?
                 "of Discretization/Memory limit" :
                 "available per rank on this machine")
           << "; use fewer refinements, or set Discretization/Memory limit";
-      throw InputError(scene.file, "Mesh/Global refinements", why.str());
+      throw InputError(settings.file, "Mesh/Global refinements", why.str());
     }
 
     // The refined mesh, distributed: hypercubes on p4est; simplices
@@ -97,24 +97,26 @@ namespace vbe
     // reads the coarse mesh and makes the same deterministic choices).
     template <int dim>
     std::unique_ptr<dealii::parallel::DistributedTriangulationBase<dim>>
-    make_triangulation(const Scene &scene, MPI_Comm comm, bool &simplex)
+    make_triangulation(const DiscretizationSettings &settings,
+                       MPI_Comm                      comm,
+                       bool                         &simplex)
     {
       dealii::Triangulation<dim> coarse;
-      create_coarse_mesh(scene, coarse);
+      create_coarse_mesh(settings, coarse);
       simplex = !coarse.all_reference_cells_are_hyper_cube();
       if (simplex)
-        check_simplex_settings(scene);
-      check_memory(scene, coarse.n_active_cells(), simplex, comm);
+        check_simplex_settings(settings);
+      check_memory(settings, coarse.n_active_cells(), simplex, comm);
       if (!simplex)
         {
           auto t =
             std::make_unique<dealii::parallel::distributed::Triangulation<dim>>(
               comm);
           t->copy_triangulation(coarse);
-          t->refine_global(scene.mesh.global_refinements);
+          t->refine_global(settings.mesh.global_refinements);
           return t;
         }
-      coarse.refine_global(scene.mesh.global_refinements);
+      coarse.refine_global(settings.mesh.global_refinements);
       dealii::Triangulation<dim> flat;
       dealii::GridGenerator::flatten_triangulation(coarse, flat);
       dealii::GridTools::partition_triangulation(
@@ -161,11 +163,11 @@ namespace vbe
     }
 
     unsigned int
-    quadrature_points(const Scene &scene)
+    quadrature_points(const DiscretizationSettings &settings)
     {
-      return scene.discretization.quadrature_points > 0 ?
-               scene.discretization.quadrature_points :
-               scene.discretization.fe_degree + 1;
+      return settings.discretization.quadrature_points > 0 ?
+               settings.discretization.quadrature_points :
+               settings.discretization.fe_degree + 1;
     }
 
     // Diagonal of the bounding box of the whole reference mesh (a fully
@@ -198,21 +200,22 @@ namespace vbe
   } // namespace
 
   template <int dim>
-  Discretization<dim>::Discretization(const Scene &scene_,
-                                      MPI_Comm     communicator)
+  Discretization<dim>::Discretization(
+    const DiscretizationSettings &settings_,
+    MPI_Comm                      communicator)
     : triangulation_storage(
-        make_triangulation<dim>(scene_, communicator, simplex))
-    , fe_storage(make_fe<dim>(simplex, scene_.discretization.fe_degree))
+        make_triangulation<dim>(settings_, communicator, simplex))
+    , fe_storage(make_fe<dim>(simplex, settings_.discretization.fe_degree))
     , mapping_storage(make_mapping<dim>(simplex))
     , triangulation(*triangulation_storage)
     , fe(*fe_storage)
-    , quadrature(make_quadrature<dim>(simplex, quadrature_points(scene_)))
+    , quadrature(make_quadrature<dim>(simplex, quadrature_points(settings_)))
     , face_quadrature(
-        make_quadrature<dim - 1>(simplex, quadrature_points(scene_)))
+        make_quadrature<dim - 1>(simplex, quadrature_points(settings_)))
     , mapping(*mapping_storage)
     , dof_handler(triangulation)
     , mpi_communicator(communicator)
-    , scene(scene_)
+    , boundary(settings_.boundary)
   {
     size_of_body = global_box_diagonal(triangulation, communicator);
 
@@ -228,10 +231,10 @@ namespace vbe
     dealii::DoFTools::make_hanging_node_constraints(dof_handler,
                                                     homogeneous_constraints);
     const dealii::Functions::ZeroFunction<dim> zero(dim);
-    for (const auto id : scene.boundary.clamped_ids)
+    for (const auto id : boundary.clamped_ids)
       dealii::VectorTools::interpolate_boundary_values(
         mapping, dof_handler, id, zero, homogeneous_constraints);
-    for (const auto id : scene.boundary.prescribed_ids)
+    for (const auto id : boundary.prescribed_ids)
       dealii::VectorTools::interpolate_boundary_values(
         mapping, dof_handler, id, zero, homogeneous_constraints);
     homogeneous_constraints.close();
@@ -276,18 +279,18 @@ namespace vbe
   {
     std::map<dealii::types::global_dof_index, double> values;
     const dealii::Functions::ZeroFunction<dim>        zero(dim);
-    for (const auto id : scene.boundary.clamped_ids)
+    for (const auto id : boundary.clamped_ids)
       dealii::VectorTools::interpolate_boundary_values(
         mapping, dof_handler, id, zero, values);
-    if (!scene.boundary.prescribed_ids.empty())
+    if (!boundary.prescribed_ids.empty())
       {
         dealii::FunctionParser<dim> motion(dim);
         motion.initialize(variables<dim>(true),
-                          scene.boundary.prescribed_displacement,
+                          boundary.prescribed_displacement,
                           {{"pi", M_PI}},
                           true);
         motion.set_time(time);
-        for (const auto id : scene.boundary.prescribed_ids)
+        for (const auto id : boundary.prescribed_ids)
           dealii::VectorTools::interpolate_boundary_values(
             mapping, dof_handler, id, motion, values);
       }

@@ -12,17 +12,17 @@
 namespace vbe
 {
   MemoryEstimate
-  estimate_memory(const Scene       &scene,
+  estimate_memory(const DiscretizationSettings &settings,
                   const double       coarse_cells,
                   const bool         simplex,
                   const unsigned int n_ranks)
   {
-    const unsigned int dim = scene.dimension;
-    const double       p   = scene.discretization.fe_degree;
+    const unsigned int dim = settings.dimension;
+    const double       p   = settings.discretization.fe_degree;
     MemoryEstimate     e;
     // Each refinement splits a cell into 2^dim (hypercubes and simplices).
     e.cells = coarse_cells *
-              std::pow(2.0, double(dim * scene.mesh.global_refinements));
+              std::pow(2.0, double(dim * settings.mesh.global_refinements));
     // Nodes per cell and couplings per row, away from the boundary.
     double nodes_per_cell, couplings;
     if (!simplex)
@@ -48,7 +48,7 @@ namespace vbe
     // Fill of a direct factorization, c n^(4/3) entries of 12 bytes: c ~ 10
     // for MUMPS with METIS (919 MB at 70k Q1 dofs), ~ 100 for KLU's AMD
     // ordering (577 MB at 12k Q2 dofs); auto is direct below 1000 dofs.
-    const std::string &solver = scene.linear.solver;
+    const std::string &solver = settings.linear_solver;
     const double       fill   = solver == "klu" ? 100.0 :
                                 solver == "mumps" ? 10.0 :
                                 (solver == "auto" && e.dofs < 1000) ? 100.0 :
@@ -78,9 +78,9 @@ namespace vbe
   } // namespace
 
   double
-  memory_limit_bytes(const Scene &scene, MPI_Comm comm)
+  memory_limit_bytes(const DiscretizationSettings &settings, MPI_Comm comm)
   {
-    double limit = scene.discretization.memory_limit_gib * 1073741824.0;
+    double limit = settings.discretization.memory_limit_gib * 1073741824.0;
     if (limit <= 0)
       {
         unsigned int local_ranks = 1;

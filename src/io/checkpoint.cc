@@ -1,6 +1,6 @@
 #include <vbe/io/checkpoint.h>
 #include <vbe/io/output_error.h>
-#include <vbe/scene/input_error.h>
+#include <vbe/base/input_error.h>
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/utilities.h>

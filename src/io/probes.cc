@@ -1,5 +1,5 @@
 #include <vbe/io/probes.h>
-#include <vbe/scene/input_error.h>
+#include <vbe/base/input_error.h>
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/quadrature.h>

@@ -4,7 +4,7 @@
 // rho = 1000) from subdivided_hyper_rectangle, clamped at boundary id 0
 // (x = 0), no loads.
 
-#include <vbe/scene/scene.h>
+#include <vbe/experiment/scene.h>
 
 #include <string>
 

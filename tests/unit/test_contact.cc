@@ -117,7 +117,7 @@ namespace
     Fixture(const unsigned int degree, const bool simplex,
             const ContactParameters &contact_parameters, const bool elastic)
       : scene(free_box<dim>(degree, simplex))
-      , disc(scene, MPI_COMM_WORLD)
+      , disc(vbe::discretization_settings(scene), MPI_COMM_WORLD)
       , potential(disc)
       , contact(std::make_shared<ContactTerm<dim>>(disc, contact_parameters, 1e6))
     {

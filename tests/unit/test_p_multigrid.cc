@@ -55,7 +55,7 @@ namespace
                const unsigned int cells,
                const bool         simplex = false)
       : scene(box_scene(degree, cells, simplex))
-      , disc(scene, MPI_COMM_WORLD)
+      , disc(vbe::discretization_settings(scene), MPI_COMM_WORLD)
       , potential(disc)
     {
       std::map<dealii::types::material_id, std::shared_ptr<const Material<3>>>

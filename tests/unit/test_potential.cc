@@ -64,7 +64,7 @@ namespace
   {
     Fixture(const unsigned int degree, const bool lumped, const bool simplex)
       : scene(small_scene<dim>(degree, lumped, simplex))
-      , disc(scene, MPI_COMM_WORLD)
+      , disc(vbe::discretization_settings(scene), MPI_COMM_WORLD)
       , potential(disc)
     {
       std::map<dealii::types::material_id, std::shared_ptr<const Material<dim>>>
@@ -212,7 +212,7 @@ namespace
   {
     Scene scene = small_scene<dim>(simplex && lumped ? 1 : 2, lumped, simplex);
     scene.boundary.clamped_ids.clear(); // let u be any field
-    Discretization<dim> disc(scene, MPI_COMM_WORLD);
+    Discretization<dim> disc(vbe::discretization_settings(scene), MPI_COMM_WORLD);
     const double volume = dim == 2 ? 0.5 : 0.5 * 0.4;
     const double rho = 1000, dt = 0.01;
     const auto   model = create_material<dim>("neo_hookean",
@@ -328,7 +328,7 @@ namespace
   {
     Scene scene = small_scene<2>(1, false);
     scene.boundary.clamped_ids.clear();
-    Discretization<2> disc(scene, MPI_COMM_WORLD);
+    Discretization<2> disc(vbe::discretization_settings(scene), MPI_COMM_WORLD);
     std::map<dealii::types::material_id, std::shared_ptr<const Material<2>>>
       models{{0, create_material<2>("neo_hookean", scene.materials[0].constants)}};
     IncrementalPotential<2> potential(disc);
@@ -353,7 +353,7 @@ namespace
   {
     Scene scene = small_scene<2>(1, false);
     scene.boundary.clamped_ids.clear();
-    Discretization<2> disc(scene, MPI_COMM_WORLD);
+    Discretization<2> disc(vbe::discretization_settings(scene), MPI_COMM_WORLD);
     VectorType        u, dx;
     disc.reinit_vector(u);
     disc.reinit_vector(dx);

@@ -41,7 +41,7 @@ namespace
   {
     Fixture()
       : scene(make_scene())
-      , disc(scene, MPI_COMM_WORLD)
+      , disc(vbe::discretization_settings(scene), MPI_COMM_WORLD)
       , potential(disc)
     {
       const std::map<dealii::types::material_id, double> rho = {{0, 1000.0}};

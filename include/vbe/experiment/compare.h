@@ -1,7 +1,7 @@
 #pragma once
 
 #include <vbe/experiment/variant_runs.h>
-#include <vbe/scene/scene.h>
+#include <vbe/experiment/scene.h>
 
 #include <mpi.h>
 

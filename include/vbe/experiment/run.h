@@ -1,6 +1,6 @@
 #pragma once
 
-#include <vbe/scene/scene.h>
+#include <vbe/experiment/scene.h>
 
 #include <mpi.h>
 

@@ -1,7 +1,7 @@
 #pragma once
 
 #include <vbe/experiment/run.h>
-#include <vbe/scene/scene.h>
+#include <vbe/experiment/scene.h>
 
 #include <mpi.h>
 

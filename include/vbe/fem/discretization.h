@@ -1,6 +1,6 @@
 #pragma once
 
-#include <vbe/scene/scene.h>
+#include <vbe/fem/discretization_settings.h>
 
 #include <deal.II/base/index_set.h>
 #include <deal.II/base/quadrature.h>
@@ -37,7 +37,8 @@ namespace vbe
   class Discretization
   {
   public:
-    Discretization(const Scene &scene, MPI_Comm communicator);
+    Discretization(const DiscretizationSettings &settings,
+                   MPI_Comm                      communicator);
 
     MPI_Comm
     communicator() const
@@ -110,7 +111,7 @@ namespace vbe
 
   private:
     MPI_Comm                          mpi_communicator;
-    const Scene                      &scene;
+    BoundaryParameters                boundary; // the Dirichlet boundaries
     double                            size_of_body = 1.0;
     dealii::TrilinosWrappers::SparsityPattern sparsity;
   };

@@ -1,6 +1,6 @@
 #pragma once
 
-#include <vbe/scene/scene.h>
+#include <vbe/fem/discretization_settings.h>
 
 #include <mpi.h>
 
@@ -15,7 +15,7 @@ namespace vbe
   };
 
   /**
-   * @brief Estimates the memory of @p scene from its coarse mesh, before
+   * @brief Estimates the memory of @p settings from its coarse mesh, before
    * refining: cells x 2^(dim r), dofs and matrix couplings from the
    * element, the measured bytes per dof of vbe's runs (doc/scale.md,
    * doc/performance.md: 6.4 kB per Q1 dof, 8.5 kB per Q2 dof, a per-rank
@@ -25,7 +25,7 @@ namespace vbe
    * too large before building it.
    */
   MemoryEstimate
-  estimate_memory(const Scene &scene,
+  estimate_memory(const DiscretizationSettings &settings,
                   double       coarse_cells,
                   bool         simplex,
                   unsigned int n_ranks);
@@ -37,5 +37,5 @@ namespace vbe
    * verdict. Collective.
    */
   double
-  memory_limit_bytes(const Scene &scene, MPI_Comm comm);
+  memory_limit_bytes(const DiscretizationSettings &settings, MPI_Comm comm);
 } // namespace vbe

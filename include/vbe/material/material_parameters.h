@@ -1,7 +1,7 @@
 #pragma once
 
 #include <vbe/material/material.h>
-#include <vbe/scene/parameter_tools.h>
+#include <vbe/base/parameter_tools.h>
 
 #include <deal.II/base/types.h>
 

@@ -1,4 +1,4 @@
-#include <vbe/scene/mesh_parameters.h>
+#include <vbe/fem/mesh_parameters.h>
 
 #include <deal.II/base/utilities.h>
 

@@ -1,5 +1,5 @@
-#include <vbe/scene/input_error.h>
-#include <vbe/scene/mesh_factory.h>
+#include <vbe/base/input_error.h>
+#include <vbe/fem/mesh_factory.h>
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/utilities.h>
@@ -23,13 +23,13 @@ namespace vbe
     // The cells a subdivided generator would make, before it makes them
     // (a typo in the repetitions must not exhaust memory); 0 if unknown.
     double
-    generated_cells(const Scene &scene, const unsigned int dim)
+    generated_cells(const DiscretizationSettings &settings, const unsigned int dim)
     {
-      const auto &name = scene.mesh.generator_name;
+      const auto &name = settings.mesh.generator_name;
       if (name != "subdivided_hyper_rectangle" && name != "subdivided_hyper_cube")
         return 0;
       const auto fields =
-        dealii::Utilities::split_string_list(scene.mesh.generator_arguments, ':');
+        dealii::Utilities::split_string_list(settings.mesh.generator_arguments, ':');
       if (fields.empty())
         return 0;
       double cells = 1;
@@ -40,10 +40,10 @@ namespace vbe
 
     template <int dim>
     void
-    generate(const Scene &scene, dealii::Triangulation<dim> &triangulation)
+    generate(const DiscretizationSettings &settings, dealii::Triangulation<dim> &triangulation)
     {
-      if (generated_cells(scene, dim) > 1e7)
-        throw InputError(scene.file,
+      if (generated_cells(settings, dim) > 1e7)
+        throw InputError(settings.file,
                          "Mesh/Generator arguments",
                          "the repetitions make more than 1e7 coarse cells; "
                          "make big meshes with Mesh/Global refinements, which "
@@ -52,18 +52,18 @@ namespace vbe
       try
         {
           dealii::GridGenerator::generate_from_name_and_arguments(
-            generated, scene.mesh.generator_name, scene.mesh.generator_arguments);
+            generated, settings.mesh.generator_name, settings.mesh.generator_arguments);
         }
       catch (const std::exception &e)
         {
-          throw InputError(scene.file,
+          throw InputError(settings.file,
                            "Mesh/Generator arguments",
-                           "generator '" + scene.mesh.generator_name +
+                           "generator '" + settings.mesh.generator_name +
                              "' failed: " + exception_message(e));
         }
       for (const auto &cell : generated.active_cell_iterators())
         cell->set_material_id(0); // colorize would number octants
-      if (scene.mesh.simplex_generator)
+      if (settings.mesh.simplex_generator)
         dealii::GridGenerator::convert_hypercube_to_simplex_mesh(generated,
                                                                  triangulation);
       else
@@ -75,9 +75,9 @@ namespace vbe
     // corrupted count (1e9 nodes in a 30 kB file) would exhaust memory
     // instead of failing. Every node or element takes more than 4 bytes.
     void
-    check_gmsh_counts(const Scene &scene)
+    check_gmsh_counts(const DiscretizationSettings &settings)
     {
-      std::ifstream in(scene.mesh.file, std::ios::binary);
+      std::ifstream in(settings.mesh.file, std::ios::binary);
       in.seekg(0, std::ios::end);
       const double bytes = std::max<double>(0, static_cast<double>(in.tellg()));
       in.seekg(0);
@@ -98,9 +98,9 @@ namespace vbe
             counts >> declared; // number of entity blocks
           counts >> declared;   // 2.2: the count; 4.x: nodes or elements
           if (declared > bytes / 4)
-            throw InputError(scene.file,
+            throw InputError(settings.file,
                              "Mesh/File",
-                             "gmsh mesh '" + scene.mesh.file + "': its $" +
+                             "gmsh mesh '" + settings.mesh.file + "': its $" +
                                section + " section declares '" + line +
                                "', more than its " +
                                std::to_string(static_cast<long long>(bytes)) +
@@ -110,29 +110,29 @@ namespace vbe
 
     template <int dim>
     void
-    read_gmsh(const Scene &scene, dealii::Triangulation<dim> &triangulation)
+    read_gmsh(const DiscretizationSettings &settings, dealii::Triangulation<dim> &triangulation)
     {
-      check_gmsh_counts(scene);
+      check_gmsh_counts(settings);
       try
         {
           dealii::GridIn<dim> grid_in;
           grid_in.attach_triangulation(triangulation);
-          std::ifstream in(scene.mesh.file);
+          std::ifstream in(settings.mesh.file);
           grid_in.read_msh(in);
         }
       catch (const std::exception &e)
         {
-          throw InputError(scene.file,
+          throw InputError(settings.file,
                            "Mesh/File",
-                           "cannot read gmsh mesh '" + scene.mesh.file +
+                           "cannot read gmsh mesh '" + settings.mesh.file +
                              "': " + exception_message(e));
         }
       // Prisms, pyramids and mixed meshes would need an hp::FECollection.
       if (!triangulation.all_reference_cells_are_hyper_cube() &&
           !triangulation.all_reference_cells_are_simplex())
-        throw InputError(scene.file,
+        throw InputError(settings.file,
                          "Mesh/File",
-                         "gmsh mesh '" + scene.mesh.file +
+                         "gmsh mesh '" + settings.mesh.file +
                            "' has prisms, pyramids or a mix of cell types; "
                            "vbe reads meshes of quadrilaterals/hexahedra or "
                            "of triangles/tetrahedra");
@@ -141,14 +141,14 @@ namespace vbe
 
   template <int dim>
   void
-  create_coarse_mesh(const Scene &scene, dealii::Triangulation<dim> &triangulation)
+  create_coarse_mesh(const DiscretizationSettings &settings, dealii::Triangulation<dim> &triangulation)
   {
-    const std::string &file = scene.file;
-    if (scene.mesh.source == "generator")
-      generate(scene, triangulation);
+    const std::string &file = settings.file;
+    if (settings.mesh.source == "generator")
+      generate(settings, triangulation);
     else
-      read_gmsh(scene, triangulation);
-    for (const auto &region : scene.mesh.material_regions)
+      read_gmsh(settings, triangulation);
+    for (const auto &region : settings.mesh.material_regions)
       for (const auto &cell : triangulation.cell_iterators_on_level(0))
         {
           const auto centre = cell->center();
@@ -187,21 +187,24 @@ namespace vbe
                                ")");
           }
     };
-    check_boundary(scene.boundary.clamped_ids,
+    check_boundary(settings.boundary.clamped_ids,
                    "Boundary conditions/Clamped boundary ids");
-    check_boundary(scene.boundary.prescribed_ids,
+    check_boundary(settings.boundary.prescribed_ids,
                    "Boundary conditions/Prescribed boundary ids");
-    check_boundary(scene.loads.traction.boundary_ids,
-                   "Loads/Traction/Boundary ids");
-    check_boundary(scene.loads.pressure.boundary_ids,
-                   "Loads/Pressure/Boundary ids");
-    check_boundary(scene.contact.boundary_ids, "Contact/Boundary ids");
+    for (const auto &named : settings.other_boundary_ids)
+      check_boundary(named.ids, named.entry);
     for (const auto id : material_ids)
-      scene.material(id); // throws if the scene does not define it
+      if (std::find(settings.defined_material_ids.begin(),
+                    settings.defined_material_ids.end(),
+                    id) == settings.defined_material_ids.end())
+        throw InputError(file,
+                         "Materials/Material ids",
+                         "the mesh has cells of material id " +
+                           std::to_string(id) + ", which is not listed");
   }
 
   template void
-  create_coarse_mesh<2>(const Scene &, dealii::Triangulation<2> &);
+  create_coarse_mesh<2>(const DiscretizationSettings &, dealii::Triangulation<2> &);
   template void
-  create_coarse_mesh<3>(const Scene &, dealii::Triangulation<3> &);
+  create_coarse_mesh<3>(const DiscretizationSettings &, dealii::Triangulation<3> &);
 } // namespace vbe

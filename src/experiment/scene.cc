@@ -1,5 +1,5 @@
-#include <vbe/scene/input_error.h>
-#include <vbe/scene/scene.h>
+#include <vbe/base/input_error.h>
+#include <vbe/experiment/scene.h>
 
 #include <deal.II/base/utilities.h>
 
@@ -212,6 +212,26 @@ namespace vbe
         throw InputError(file_name, "", exception_message(e));
       }
     return scene;
+  }
+
+  DiscretizationSettings
+  discretization_settings(const Scene &scene)
+  {
+    DiscretizationSettings s;
+    s.file               = scene.file;
+    s.dimension          = scene.dimension;
+    s.mesh               = scene.mesh;
+    s.discretization     = scene.discretization;
+    s.boundary           = scene.boundary;
+    s.other_boundary_ids = {
+      {"Loads/Traction/Boundary ids", scene.loads.traction.boundary_ids},
+      {"Loads/Pressure/Boundary ids", scene.loads.pressure.boundary_ids},
+      {"Contact/Boundary ids", scene.contact.boundary_ids}};
+    s.defined_material_ids.clear();
+    for (const auto &m : scene.materials)
+      s.defined_material_ids.push_back(m.id);
+    s.linear_solver = scene.linear.solver;
+    return s;
   }
 
   const MaterialParameters &

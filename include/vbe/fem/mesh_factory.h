@@ -1,6 +1,6 @@
 #pragma once
 
-#include <vbe/scene/scene.h>
+#include <vbe/fem/discretization_settings.h>
 
 #include <deal.II/grid/tria.h>
 
@@ -9,11 +9,12 @@ namespace vbe
   /**
    * @brief Fills the serial @p triangulation with the scene's coarse mesh
    * (unrefined; all hypercubes or all simplices) and checks that every
-   * boundary id the scene names and every material id of the mesh exist.
+   * boundary id the settings name exists and every cell's material id is
+   * one the scene defines.
    * Throws InputError.
    */
   template <int dim>
   void
-  create_coarse_mesh(const Scene                &scene,
+  create_coarse_mesh(const DiscretizationSettings &settings,
                      dealii::Triangulation<dim> &triangulation);
 } // namespace vbe

@@ -5,10 +5,11 @@
 #include <vbe/experiment/comparison_parameters.h>
 #include <vbe/experiment/sweep_parameters.h>
 #include <vbe/fem/discretization_parameters.h>
+#include <vbe/fem/discretization_settings.h>
 #include <vbe/io/output_parameters.h>
 #include <vbe/material/material_parameters.h>
-#include <vbe/scene/mesh_parameters.h>
-#include <vbe/scene/parameter_tools.h>
+#include <vbe/fem/mesh_parameters.h>
+#include <vbe/base/parameter_tools.h>
 #include <vbe/solvers/linear/linear_solver_parameters.h>
 #include <vbe/solvers/nonlinear/nonlinear_solver_parameters.h>
 #include <vbe/time/time_parameters.h>
@@ -81,6 +82,14 @@ namespace vbe
     const MaterialParameters &
     material(dealii::types::material_id id) const;
   };
+
+  /**
+   * The fem layer's part of @p scene: its mesh, discretization and
+   * boundary sections, the boundary ids that loads and contact name, the
+   * defined material ids and the linear solver (for the memory guard).
+   */
+  DiscretizationSettings
+  discretization_settings(const Scene &scene);
 
   /** Scene files use "set Dimension"; this is the markdown reference. */
   std::string

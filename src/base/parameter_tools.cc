@@ -1,5 +1,5 @@
-#include <vbe/scene/input_error.h>
-#include <vbe/scene/parameter_tools.h>
+#include <vbe/base/input_error.h>
+#include <vbe/base/parameter_tools.h>
 
 #include <deal.II/base/function_parser.h>
 #include <deal.II/base/types.h>

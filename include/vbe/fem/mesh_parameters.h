@@ -1,6 +1,6 @@
 #pragma once
 
-#include <vbe/scene/parameter_tools.h>
+#include <vbe/base/parameter_tools.h>
 
 #include <string>
 #include <vector>

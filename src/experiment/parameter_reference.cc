@@ -1,6 +1,6 @@
 // The generated parameter reference (`vbe parameters [--markdown]`): one
 // walk over the declarations, so the documentation cannot drift from code.
-#include <vbe/scene/scene.h>
+#include <vbe/experiment/scene.h>
 
 #include <boost/property_tree/json_parser.hpp>
 #include <boost/property_tree/ptree.hpp>
