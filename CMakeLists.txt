@@ -57,5 +57,8 @@ find_package(benchmark QUIET)
 if(benchmark_FOUND)
   add_executable(vbe_assembly_benchmark bench/assembly/assembly_benchmark.cc)
   target_link_libraries(vbe_assembly_benchmark vbe_core benchmark::benchmark)
+  # Its cantilever is the unit tests' (tests/support/deformed_cantilever.h).
+  target_include_directories(vbe_assembly_benchmark PRIVATE
+                             ${CMAKE_SOURCE_DIR}/tests/support)
   deal_ii_setup_target(vbe_assembly_benchmark)
 endif()

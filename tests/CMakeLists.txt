@@ -5,6 +5,8 @@ include(GoogleTest)
 file(GLOB VBE_UNIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cc)
 add_executable(vbe_unit_tests ${VBE_UNIT_SOURCES})
 target_link_libraries(vbe_unit_tests vbe_core GTest::gtest)
+# Fixtures shared with the benchmarks (box_scene.h, deformed_cantilever.h).
+target_include_directories(vbe_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 deal_ii_setup_target(vbe_unit_tests)
 gtest_discover_tests(vbe_unit_tests
   PROPERTIES LABELS unit
@@ -73,6 +75,12 @@ if(VBE_PYTHON)
 else()
   message(WARNING "python3 not found: the scene tests are not added")
 endif()
+
+# The layers and sizes that doc/design.md promises (tests/structure).
+add_test(NAME structure_layers_and_sizes
+  COMMAND ${VBE_PYTHON} -B ${CMAKE_CURRENT_SOURCE_DIR}/structure/check_structure.py
+          --root ${PROJECT_SOURCE_DIR})
+set_tests_properties(structure_layers_and_sizes PROPERTIES LABELS structure)
 
 # The parameter reference in doc/ is generated from the code: it must match.
 add_test(NAME doc_parameter_reference_up_to_date

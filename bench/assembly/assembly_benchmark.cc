@@ -3,12 +3,7 @@
 // with 1 and 2 threads; and a streaming copy for the memory bandwidth they
 // are compared with. bench/assembly/run.py turns its JSON into
 // doc/assembly.md.
-#include <vbe/energy/elastic_term.h>
-#include <vbe/energy/gravity_term.h>
-#include <vbe/energy/incremental_potential.h>
-#include <vbe/energy/inertia_term.h>
-#include <vbe/fem/discretization.h>
-#include <vbe/material/material_registry.h>
+#include "deformed_cantilever.h"
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/multithread_info.h>
@@ -23,61 +18,21 @@ namespace
 {
   using namespace vbe;
 
-  /** The cantilever of bench/performance with every term, deformed. */
-  struct Problem
+  /** The cantilever of bench/performance with every term, deformed:
+   * 80 x 16 x 16 Q1 cells (70k dofs) or 40 x 8 x 8 Q2 cells (70k dofs). */
+  struct Problem : vbe_test::DeformedCantilever
   {
     explicit Problem(const unsigned int degree)
-      : scene(make_scene(degree))
-      , disc(vbe::discretization_settings(scene), MPI_COMM_WORLD)
-      , potential(disc)
+      : DeformedCantilever(vbe_test::CantileverShape{
+          degree, degree == 1 ? 80u : 40u, degree == 1 ? 16u : 8u,
+          /*length*/ 1.0, /*width*/ 0.2, /*seed*/ 1, /*amplitude*/ 1e-3})
     {
-      const std::map<dealii::types::material_id, double> rho = {{0, 1000.0}};
-      potential.add_term(std::make_shared<ElasticTerm<3>>(
-        std::map<dealii::types::material_id, std::shared_ptr<const Material<3>>>{
-          {0, create_material<3>("neo_hookean", scene.materials[0].constants)}}));
-      auto inertia = std::make_shared<InertiaTerm<3>>(disc, rho, false);
-      for (VectorType *v : {&u, &du, &gradient})
-        disc.reinit_vector(*v);
-      std::mt19937                           rng(1);
-      std::uniform_real_distribution<double> uniform(-1e-3, 1e-3);
-      for (VectorType *v : {&u, &du})
-        {
-          for (const auto i : v->locally_owned_elements())
-            (*v)[i] = uniform(rng);
-          v->compress(dealii::VectorOperation::insert);
-        }
-      disc.apply_boundary_values(0.0, u);
-      inertia->set_step(0.01, u);
-      potential.add_term(inertia);
-      potential.add_term(std::make_shared<GravityTerm<3>>(
-        dealii::Tensor<1, 3>({0, 0, -9.81}), rho));
+      disc.reinit_vector(gradient);
       disc.reinit_matrix(hessian);
     }
 
-    static Scene
-    make_scene(const unsigned int degree)
-    {
-      // 80 x 16 x 16 Q1 cells (70k dofs) or 40 x 8 x 8 Q2 cells (70k dofs).
-      const unsigned int k = degree == 1 ? 16 : 8;
-      Scene              s;
-      s.file                     = "assembly-benchmark";
-      s.mesh.source              = "generator";
-      s.mesh.generator_name      = "subdivided_hyper_rectangle";
-      s.mesh.generator_arguments = std::to_string(5 * k) + ", " +
-                                   std::to_string(k) + ", " + std::to_string(k) +
-                                   " : 0, 0, 0 : 1, 0.2, 0.2 : true";
-      s.discretization.fe_degree = degree;
-      s.materials                = {MaterialParameters{0, "neo_hookean", {}}};
-      s.boundary.clamped_ids     = {0};
-      s.loads.gravity            = {0, 0, -9.81};
-      return s;
-    }
-
-    Scene                   scene;
-    Discretization<3>       disc;
-    IncrementalPotential<3> potential;
-    VectorType              u, du, gradient;
-    MatrixType              hessian;
+    VectorType gradient;
+    MatrixType hessian;
   };
 
   // Built once per degree; released before MPI (and p4est) finalize.
@@ -105,7 +60,7 @@ namespace
     for (auto _ : state)
       {
         if (pass == 3)
-          benchmark::DoNotOptimize(p.potential.max_feasible_step(p.u, p.du, 1.0));
+          benchmark::DoNotOptimize(p.potential.max_feasible_step(p.u, p.direction, 1.0));
         else
           benchmark::DoNotOptimize(p.potential.evaluate(
             p.u,

@@ -21,6 +21,54 @@ namespace vbe
              -2.0 * l - 4.0 * g / d + g * g / (d * d)}};
   }
 
+  namespace
+  {
+    // The nodes of face @p f of @p cell into @p nodes (by base-element
+    // index), each weighted by its shape function's integral over the face
+    // (what a uniform pressure loads it with) where all are positive; P2
+    // triangles give their vertices zero, so there the area is split
+    // evenly. Returns the face's area.
+    template <int dim, typename Cell, typename Node>
+    double
+    add_face_nodes(const Discretization<dim>    &disc,
+                   const Cell                   &cell,
+                   const unsigned int            f,
+                   dealii::FEFaceValues<dim>    &face_values,
+                   std::map<unsigned int, Node> &nodes)
+    {
+      const auto &fe          = disc.fe;
+      const auto &unit_points = fe.get_unit_support_points();
+      face_values.reinit(cell, f);
+      double area = 0.0;
+      for (const unsigned int q : face_values.quadrature_point_indices())
+        area += face_values.JxW(q);
+      std::vector<std::pair<unsigned int, double>> on_face;
+      bool                                         positive = true;
+      for (unsigned int i = 0; i < fe.n_dofs_per_cell(); ++i)
+        if (fe.has_support_on_face(i, f))
+          {
+            const auto [component, base] = fe.system_to_component_index(i);
+            Node &node                   = nodes[base];
+            node.local_dofs[component]   = i;
+            if (component == 0)
+              {
+                node.X = disc.mapping.transform_unit_to_real_cell(
+                  cell, unit_points[i]);
+                double integral = 0.0;
+                for (const unsigned int q :
+                     face_values.quadrature_point_indices())
+                  integral +=
+                    face_values.shape_value(i, q) * face_values.JxW(q);
+                positive = positive && integral > 1e-12 * area;
+                on_face.emplace_back(base, integral);
+              }
+          }
+      for (const auto &[base, integral] : on_face)
+        nodes[base].weight += positive ? integral : area / on_face.size();
+      return area;
+    }
+  } // namespace
+
   template <int dim>
   ContactTerm<dim>::ContactTerm(const Discretization<dim> &discretization,
                                 const ContactParameters   &parameters_,
@@ -32,9 +80,30 @@ namespace vbe
     , kappa(parameters_.barrier_stiffness)
     , cell_nodes(discretization.triangulation.n_active_cells())
   {
-    const auto &fe          = disc.fe;
-    const auto &unit_points = fe.get_unit_support_points();
-    dealii::FEFaceValues<dim> face_values(disc.mapping, fe, disc.face_quadrature,
+    const double mean_face_size = collect_surface_nodes();
+    if (kappa == 0.0)
+      kappa = body_stiffness / std::max(mean_face_size, 1e-300);
+    initial_kappa = kappa;
+
+    for (const auto &o : parameters.obstacles)
+      {
+        const bool plane = o.kind == ContactParameters::Obstacle::Kind::plane;
+        auto       f = std::make_unique<dealii::FunctionParser<dim>>(plane ? 1 : dim);
+        f->initialize(dim == 2 ? "x,y,t" : "x,y,z,t", o.expressions,
+                      {{"pi", M_PI}}, true);
+        positions.push_back(std::move(f));
+      }
+    centre.resize(parameters.obstacles.size());
+    offset.resize(parameters.obstacles.size());
+    set_time(0.0);
+  }
+
+  template <int dim>
+  double
+  ContactTerm<dim>::collect_surface_nodes()
+  {
+    dealii::FEFaceValues<dim> face_values(disc.mapping, disc.fe,
+                                          disc.face_quadrature,
                                           dealii::update_values |
                                             dealii::update_JxW_values);
     const auto &ids       = parameters.boundary_ids;
@@ -52,39 +121,9 @@ namespace vbe
                  std::find(ids.begin(), ids.end(), face->boundary_id()) ==
                    ids.end()))
               continue;
-            face_values.reinit(cell, f);
-            double area = 0.0;
-            for (const unsigned int q : face_values.quadrature_point_indices())
-              area += face_values.JxW(q);
+            const double area = add_face_nodes(disc, cell, f, face_values, nodes);
             face_size += dim == 3 ? std::sqrt(area) : area;
             n_faces += 1.0;
-            // Each node's weight is its shape function's integral over the
-            // face (what a uniform pressure loads it with), where all are
-            // positive; P2 triangles give their vertices zero, so there
-            // the area is split evenly.
-            std::vector<std::pair<unsigned int, double>> on_face;
-            bool                                         positive = true;
-            for (unsigned int i = 0; i < fe.n_dofs_per_cell(); ++i)
-              if (fe.has_support_on_face(i, f))
-                {
-                  const auto [component, base] = fe.system_to_component_index(i);
-                  Node &node                   = nodes[base];
-                  node.local_dofs[component]   = i;
-                  if (component == 0)
-                    {
-                      node.X = disc.mapping.transform_unit_to_real_cell(
-                        cell, unit_points[i]);
-                      double integral = 0.0;
-                      for (const unsigned int q :
-                           face_values.quadrature_point_indices())
-                        integral +=
-                          face_values.shape_value(i, q) * face_values.JxW(q);
-                      positive = positive && integral > 1e-12 * area;
-                      on_face.emplace_back(base, integral);
-                    }
-                }
-            for (const auto &[base, integral] : on_face)
-              nodes[base].weight += positive ? integral : area / on_face.size();
           }
         for (const auto &[base, node] : nodes)
           if (node.weight > 0)
@@ -93,22 +132,7 @@ namespace vbe
     const MPI_Comm comm = disc.communicator();
     face_size           = dealii::Utilities::MPI::sum(face_size, comm);
     n_faces             = dealii::Utilities::MPI::sum(n_faces, comm);
-    if (kappa == 0.0)
-      kappa = body_stiffness / std::max(face_size / std::max(n_faces, 1.0),
-                                        1e-300);
-    initial_kappa = kappa;
-
-    for (const auto &o : parameters.obstacles)
-      {
-        const bool plane = o.kind == ContactParameters::Obstacle::Kind::plane;
-        auto       f = std::make_unique<dealii::FunctionParser<dim>>(plane ? 1 : dim);
-        f->initialize(dim == 2 ? "x,y,t" : "x,y,z,t", o.expressions,
-                      {{"pi", M_PI}}, true);
-        positions.push_back(std::move(f));
-      }
-    centre.resize(parameters.obstacles.size());
-    offset.resize(parameters.obstacles.size());
-    set_time(0.0);
+    return face_size / std::max(n_faces, 1.0);
   }
 
   template <int dim>

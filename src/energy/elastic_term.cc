@@ -63,6 +63,43 @@ namespace vbe
     return *it->second;
   }
 
+  namespace
+  {
+    // The upper triangle of one quadrature point's A : grad N_i x grad N_j
+    // added to K. w[i][k] = grad N_i . A[c_i][.][k][.] is the row of dof i
+    // against component k, so that K_ij = w[i][c_j] . grad N_j (dim^2 less
+    // work than the full contraction per pair).
+    template <int dim>
+    void
+    add_tangent_at_point(const dealii::FEValues<dim>                  &fe_values,
+                         const std::vector<unsigned int>              &component,
+                         const Tensor<4, dim>                         &A,
+                         const unsigned int                            q,
+                         const double                                  JxW,
+                         std::vector<std::array<Tensor<1, dim>, dim>> &w,
+                         dealii::FullMatrix<double>                   &K)
+    {
+      const unsigned int n_dofs = fe_values.dofs_per_cell;
+      for (unsigned int i = 0; i < n_dofs; ++i)
+        {
+          const Tensor<1, dim> grad_N = fe_values.shape_grad(i, q) * JxW;
+          const unsigned int   c      = component[i];
+          for (unsigned int k = 0; k < dim; ++k)
+            {
+              Tensor<1, dim> row;
+              for (unsigned int J = 0; J < dim; ++J)
+                for (unsigned int L = 0; L < dim; ++L)
+                  row[L] += grad_N[J] * A[c][J][k][L];
+              w[i][k] = row;
+            }
+        }
+      // K is symmetric (a Hessian): the upper triangle, mirrored later.
+      for (unsigned int i = 0; i < n_dofs; ++i)
+        for (unsigned int j = i; j < n_dofs; ++j)
+          K(i, j) += w[i][component[j]] * fe_values.shape_grad(j, q);
+    }
+  } // namespace
+
   template <int dim>
   void
   ElasticTerm<dim>::add_cell_contribution(const CellData<dim> &cell,
@@ -77,8 +114,7 @@ namespace vbe
 
     Tensor<2, dim> P;
     Tensor<4, dim> A;
-    // w[i][k] = grad N_i . A[c_i][.][k][.]: the row of dof i against
-    // component k, so that K_ij = w[i][c_j] . grad N_j (dim^2 less work).
+    // Rows of the tangent per dof and component (add_tangent_at_point).
     std::vector<std::array<Tensor<1, dim>, dim>> w(
       level == EvaluationLevel::hessian ? n_dofs : 0);
     // Element projection needs the elastic part of the cell matrix alone.
@@ -127,23 +163,7 @@ namespace vbe
         if (level != EvaluationLevel::hessian)
           continue;
 
-        for (unsigned int i = 0; i < n_dofs; ++i)
-          {
-            const Tensor<1, dim> grad_N = fe_values.shape_grad(i, q) * JxW;
-            const unsigned int   c      = component[i];
-            for (unsigned int k = 0; k < dim; ++k)
-              {
-                Tensor<1, dim> row;
-                for (unsigned int J = 0; J < dim; ++J)
-                  for (unsigned int L = 0; L < dim; ++L)
-                    row[L] += grad_N[J] * A[c][J][k][L];
-                w[i][k] = row;
-              }
-          }
-        // K is symmetric (a Hessian): the upper triangle, mirrored below.
-        for (unsigned int i = 0; i < n_dofs; ++i)
-          for (unsigned int j = i; j < n_dofs; ++j)
-            K(i, j) += w[i][component[j]] * fe_values.shape_grad(j, q);
+        add_tangent_at_point(fe_values, component, A, q, JxW, w, K);
       }
     // Every term's Hessian is symmetric, so what K held before this term
     // is too, and the lower triangle is the mirror of the upper one.

@@ -153,6 +153,160 @@ namespace vbe
     };
   } // namespace
 
+  namespace
+  {
+    // The worker of an evaluation: one cell's value, gradient and Hessian
+    // from every term, into the thread's copy. Terms are shared and keep no
+    // mutable state; what a thread writes is its scratch and its copy.
+    template <int dim>
+    struct CellPass
+    {
+      const Discretization<dim>                                 &disc;
+      const LocalAssemblyIndices<dim>                           &indices;
+      const VectorType                                          &ghosted_u;
+      const std::vector<std::shared_ptr<const EnergyTerm<dim>>> &terms;
+      const EvaluationLevel                                      level;
+      const HessianProjection                                    projection;
+      // Once a cell is infeasible E is +infinity: the rest is skipped.
+      std::atomic<bool> infeasible{false};
+
+      template <typename Iterator>
+      void
+      operator()(const Iterator         &cell,
+                 EvaluationScratch<dim> &scratch,
+                 EvaluationCopy         &copy)
+      {
+        copy.skipped = infeasible.load(std::memory_order_relaxed);
+        if (copy.skipped)
+          return;
+        scratch.fe_values.reinit(cell);
+        read_cell_values(indices, cell, ghosted_u, true, scratch.local_u);
+        copy.min_J = deformation_gradients(disc, scratch.fe_values,
+                                           scratch.local_u, scratch.F);
+        const CellData<dim> data = cell_data(disc, cell, scratch, projection);
+        reset(cell, copy);
+        CellContribution &local = copy.local;
+        for (unsigned int t = 0; t < terms.size(); ++t)
+          {
+            const double before = local.value;
+            terms[t]->add_cell_contribution(data, level, local);
+            copy.term_values[t] = local.value - before;
+            if (!local.feasible)
+              {
+                infeasible = true;
+                return;
+              }
+          }
+      }
+
+      // The copy, zeroed for this cell at this level.
+      template <typename Iterator>
+      void
+      reset(const Iterator &cell, EvaluationCopy &copy) const
+      {
+        const unsigned int n_dofs = disc.fe.n_dofs_per_cell();
+        CellContribution  &local  = copy.local;
+        local.value               = 0.0;
+        local.magnitude           = 0.0;
+        local.feasible            = true;
+        copy.cell_index           = cell->active_cell_index();
+        if (level != EvaluationLevel::value)
+          {
+            local.gradient.reinit(n_dofs);
+            cell->get_dof_indices(copy.dof_indices);
+          }
+        if (level == EvaluationLevel::hessian)
+          local.hessian.reinit(n_dofs, n_dofs);
+        copy.term_values.assign(terms.size(), 0.0);
+      }
+    };
+
+    // The copier of an evaluation: adds each cell, serially and in cell
+    // order, into this rank's sums and the global gradient and Hessian. A
+    // rerun with the same threads gives the same bits, another thread count
+    // the same numbers to round-off.
+    template <int dim>
+    struct RankSums
+    {
+      const Discretization<dim>       &disc;
+      const LocalAssemblyIndices<dim> &indices;
+      VectorType                      *gradient;
+      MatrixType                      *hessian;
+      PotentialValue                   result;
+      double            min_J           = std::numeric_limits<double>::max();
+      double           *gradient_values = nullptr;
+      Epetra_CrsMatrix *hessian_storage = nullptr;
+
+      void
+      operator()(const EvaluationCopy &copy)
+      {
+        if (copy.skipped || !result.feasible)
+          return;
+        min_J = std::min(min_J, copy.min_J);
+        if (!copy.local.feasible)
+          {
+            result.feasible = false;
+            return;
+          }
+        result.value += copy.local.value;
+        result.magnitude += copy.local.magnitude;
+        for (unsigned int t = 0; t < result.term_values.size(); ++t)
+          result.term_values[t] += copy.term_values[t];
+        if (gradient == nullptr)
+          return;
+        if (const int *rows = indices.rows(copy.cell_index))
+          add_to_storage(copy, rows);
+        else if (hessian != nullptr)
+          disc.homogeneous_constraints.distribute_local_to_global(
+            copy.local.hessian, copy.local.gradient, copy.dof_indices,
+            *hessian, *gradient);
+        else
+          disc.homogeneous_constraints.distribute_local_to_global(
+            copy.local.gradient, copy.dof_indices, *gradient);
+      }
+
+      // No constraint and no other rank: straight into the storage.
+      void
+      add_to_storage(const EvaluationCopy &copy, const int *rows)
+      {
+        const unsigned int n_dofs = copy.local.gradient.size();
+        for (unsigned int i = 0; i < n_dofs; ++i)
+          gradient_values[rows[i]] += copy.local.gradient(i);
+        if (hessian == nullptr)
+          return;
+        const int *columns = indices.columns(copy.cell_index);
+        for (unsigned int i = 0; i < n_dofs; ++i)
+          {
+            // Nonzero: an entry outside the sparsity, which Epetra would
+            // drop; a matrix of another pattern is a bug.
+            const int error = hessian_storage->SumIntoMyValues(
+              rows[i], n_dofs, &copy.local.hessian(i, 0), columns);
+            AssertThrow(error == 0, dealii::ExcInternalError());
+          }
+      }
+    };
+
+    // The sums over the ranks (collective: every rank takes part, feasible
+    // or not); E is +infinity where any rank saw an infeasible cell.
+    PotentialValue
+    reduce_over_ranks(PotentialValue result, const double min_J, MPI_Comm comm)
+    {
+      result.feasible =
+        dealii::Utilities::MPI::min(result.feasible ? 1 : 0, comm) == 1;
+      result.min_J = dealii::Utilities::MPI::min(min_J, comm);
+      if (!result.feasible)
+        {
+          result.value = std::numeric_limits<double>::infinity();
+          return result;
+        }
+      result.value     = dealii::Utilities::MPI::sum(result.value, comm);
+      result.magnitude = dealii::Utilities::MPI::sum(result.magnitude, comm);
+      for (double &v : result.term_values)
+        v = dealii::Utilities::MPI::sum(v, comm);
+      return result;
+    }
+  } // namespace
+
   template <int dim>
   PotentialValue
   IncrementalPotential<dim>::evaluate(const VectorType     &u,
@@ -173,136 +327,44 @@ namespace vbe
     if (need_hessian)
       *hessian = 0.0;
 
-    const unsigned int n_dofs  = disc.fe.n_dofs_per_cell();
-    const unsigned int n_terms = energy_terms.size();
-
-    PotentialValue result;
-    result.term_values.assign(n_terms, 0.0);
-    double min_J = std::numeric_limits<double>::max();
-    // Once a cell is infeasible E is +infinity: the rest is skipped.
-    std::atomic<bool> infeasible{false};
-
-    const auto worker = [&](const auto                 &cell,
-                            EvaluationScratch<dim>   &scratch,
-                            EvaluationCopy           &copy) {
-      copy.skipped = infeasible.load(std::memory_order_relaxed);
-      if (copy.skipped)
-        return;
-      scratch.fe_values.reinit(cell);
-      read_cell_values(local_indices, cell, ghosted_u, true, scratch.local_u);
-      copy.min_J = deformation_gradients(disc, scratch.fe_values,
-                                         scratch.local_u, scratch.F);
-      const CellData<dim> data = cell_data(disc, cell, scratch, projection);
-
-      CellContribution &local = copy.local;
-      local.value     = 0.0;
-      local.magnitude = 0.0;
-      local.feasible  = true;
-      copy.cell_index = cell->active_cell_index();
-      if (need_gradient)
-        {
-          local.gradient.reinit(n_dofs);
-          cell->get_dof_indices(copy.dof_indices);
-        }
-      if (need_hessian)
-        local.hessian.reinit(n_dofs, n_dofs);
-      copy.term_values.assign(n_terms, 0.0);
-      for (unsigned int t = 0; t < n_terms; ++t)
-        {
-          const double before = local.value;
-          energy_terms[t]->add_cell_contribution(data, level, local);
-          copy.term_values[t] = local.value - before;
-          if (!local.feasible)
-            {
-              infeasible = true;
-              return;
-            }
-        }
-    };
-
-    double           *gradient_values = nullptr;
-    Epetra_CrsMatrix *hessian_storage = nullptr;
+    CellPass<dim> cell_pass{
+      disc, local_indices, ghosted_u, energy_terms, level, projection};
+    RankSums<dim> sums{disc,
+                       local_indices,
+                       need_gradient ? gradient : nullptr,
+                       need_hessian ? hessian : nullptr,
+                       PotentialValue()};
+    sums.result.term_values.assign(energy_terms.size(), 0.0);
     if (need_gradient)
       {
         local_indices.update(disc, need_hessian ? hessian : nullptr, *gradient);
-        gradient_values = gradient->trilinos_vector()[0];
+        sums.gradient_values = gradient->trilinos_vector()[0];
       }
     if (need_hessian)
       // deal.II hands out only a const view; the values are ours to add to.
-      hessian_storage = const_cast<Epetra_CrsMatrix *>(&hessian->trilinos_matrix());
-
-    // Serial, in cell order: a rerun with the same threads gives the same
-    // bits, another thread count the same numbers to round-off.
-    const auto copier = [&](const EvaluationCopy &copy) {
-      if (copy.skipped || !result.feasible)
-        return;
-      min_J = std::min(min_J, copy.min_J);
-      if (!copy.local.feasible)
-        {
-          result.feasible = false;
-          return;
-        }
-      result.value += copy.local.value;
-      result.magnitude += copy.local.magnitude;
-      for (unsigned int t = 0; t < n_terms; ++t)
-        result.term_values[t] += copy.term_values[t];
-      if (need_gradient)
-        if (const int *rows = local_indices.rows(copy.cell_index))
-          {
-            // No constraint and no other rank: straight into the storage.
-            for (unsigned int i = 0; i < n_dofs; ++i)
-              gradient_values[rows[i]] += copy.local.gradient(i);
-            if (need_hessian)
-              {
-                const int *columns = local_indices.columns(copy.cell_index);
-                for (unsigned int i = 0; i < n_dofs; ++i)
-                  {
-                    // Nonzero: an entry outside the sparsity, which Epetra
-                    // would drop; a matrix of another pattern is a bug.
-                    const int error = hessian_storage->SumIntoMyValues(
-                      rows[i], n_dofs, &copy.local.hessian(i, 0), columns);
-                    AssertThrow(error == 0, dealii::ExcInternalError());
-                  }
-              }
-            return;
-          }
-      if (need_hessian)
-        disc.homogeneous_constraints.distribute_local_to_global(
-          copy.local.hessian, copy.local.gradient, copy.dof_indices, *hessian,
-          *gradient);
-      else if (need_gradient)
-        disc.homogeneous_constraints.distribute_local_to_global(
-          copy.local.gradient, copy.dof_indices, *gradient);
-    };
+      sums.hessian_storage =
+        const_cast<Epetra_CrsMatrix *>(&hessian->trilinos_matrix());
 
     const auto flags = dealii::update_values | dealii::update_gradients |
                        dealii::update_JxW_values;
     EvaluationCopy copy_prototype;
-    copy_prototype.dof_indices.resize(n_dofs);
+    copy_prototype.dof_indices.resize(disc.fe.n_dofs_per_cell());
     dealii::WorkStream::run(
-      owned_cells_begin(disc), owned_cells_end(disc),
-      worker, copier, EvaluationScratch<dim>(disc, flags), copy_prototype);
+      owned_cells_begin(disc),
+      owned_cells_end(disc),
+      [&cell_pass](const auto &cell, auto &scratch, auto &copy) {
+        cell_pass(cell, scratch, copy);
+      },
+      [&sums](const EvaluationCopy &copy) { sums(copy); },
+      EvaluationScratch<dim>(disc, flags),
+      copy_prototype);
 
     // Collective calls: every rank takes part, feasible or not.
     if (need_gradient)
       gradient->compress(dealii::VectorOperation::add);
     if (need_hessian)
       hessian->compress(dealii::VectorOperation::add);
-
-    const MPI_Comm comm = disc.communicator();
-    result.feasible =
-      dealii::Utilities::MPI::min(result.feasible ? 1 : 0, comm) == 1;
-    result.min_J = dealii::Utilities::MPI::min(min_J, comm);
-    if (!result.feasible)
-      {
-        result.value = std::numeric_limits<double>::infinity();
-        return result;
-      }
-    result.value     = dealii::Utilities::MPI::sum(result.value, comm);
-    result.magnitude = dealii::Utilities::MPI::sum(result.magnitude, comm);
-    for (double &v : result.term_values)
-      v = dealii::Utilities::MPI::sum(v, comm);
-    return result;
+    return reduce_over_ranks(sums.result, sums.min_J, disc.communicator());
   }
 
   template <int dim>

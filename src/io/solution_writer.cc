@@ -37,23 +37,15 @@ namespace vbe
   {}
 
   template <int dim>
-  void
-  SolutionWriter<dim>::write(const unsigned int step,
-                             const double       time,
-                             const VectorType  &u,
-                             const VectorType  &v)
+  typename SolutionWriter<dim>::CellFields
+  SolutionWriter<dim>::cell_fields(const VectorType &u_ghosted) const
   {
-    VectorType u_ghosted, v_ghosted;
-    disc.reinit_ghosted_vector(u_ghosted);
-    disc.reinit_ghosted_vector(v_ghosted);
-    u_ghosted = u;
-    v_ghosted = v;
-
-    const auto        &tria = disc.triangulation;
-    dealii::Vector<float> jacobian(tria.n_active_cells());
-    dealii::Vector<float> stress(tria.n_active_cells());
-    dealii::Vector<float> material(tria.n_active_cells());
-    dealii::Vector<float> rank(tria.n_active_cells());
+    const auto &tria = disc.triangulation;
+    CellFields  fields;
+    fields.jacobian.reinit(tria.n_active_cells());
+    fields.von_mises.reinit(tria.n_active_cells());
+    fields.material_id.reinit(tria.n_active_cells());
+    fields.mpi_rank.reinit(tria.n_active_cells());
 
     dealii::FEValues<dim> fe_values(disc.mapping, disc.fe, disc.quadrature,
                                     dealii::update_gradients |
@@ -78,13 +70,30 @@ namespace vbe
                 vm_sum +=
                   von_mises(model.first_piola_stress(F), F) * fe_values.JxW(q);
             }
-          const auto index    = cell->active_cell_index();
-          jacobian(index)     = J_sum / volume;
-          stress(index)       = vm_sum / volume;
-          material(index)     = cell->material_id();
-          rank(index)         = tria.locally_owned_subdomain();
+          const auto index          = cell->active_cell_index();
+          fields.jacobian(index)    = J_sum / volume;
+          fields.von_mises(index)   = vm_sum / volume;
+          fields.material_id(index) = cell->material_id();
+          fields.mpi_rank(index)    = tria.locally_owned_subdomain();
         }
+    return fields;
+  }
 
+  template <int dim>
+  void
+  SolutionWriter<dim>::write(const unsigned int step,
+                             const double       time,
+                             const VectorType  &u,
+                             const VectorType  &v)
+  {
+    VectorType u_ghosted, v_ghosted;
+    disc.reinit_ghosted_vector(u_ghosted);
+    disc.reinit_ghosted_vector(v_ghosted);
+    u_ghosted = u;
+    v_ghosted = v;
+    const CellFields fields = cell_fields(u_ghosted);
+
+    // The field list: what ParaView shows.
     dealii::DataOut<dim> data_out;
     data_out.attach_dof_handler(disc.dof_handler);
     const std::vector<dealii::DataComponentInterpretation::DataComponentInterpretation>
@@ -98,10 +107,10 @@ namespace vbe
                              std::vector<std::string>(dim, "velocity"),
                              dealii::DataOut<dim>::type_dof_data,
                              vector_field);
-    data_out.add_data_vector(jacobian, "J");
-    data_out.add_data_vector(stress, "von_mises");
-    data_out.add_data_vector(material, "material_id");
-    data_out.add_data_vector(rank, "mpi_rank");
+    data_out.add_data_vector(fields.jacobian, "J");
+    data_out.add_data_vector(fields.von_mises, "von_mises");
+    data_out.add_data_vector(fields.material_id, "material_id");
+    data_out.add_data_vector(fields.mpi_rank, "mpi_rank");
     data_out.build_patches(disc.mapping, disc.fe.degree);
 
     dealii::DataOutBase::VtkFlags flags;
@@ -112,6 +121,29 @@ namespace vbe
     flags.compression_level = dealii::DataOutBase::VtkFlags::best_speed;
     data_out.set_flags(flags);
 
+    // Every rank's verdict is shared, so that all stop together; the
+    // series names a frame only once every piece of it is whole.
+    const MPI_Comm comm = disc.communicator();
+    std::string    failure;
+    const auto     stop_if_any_failed = [&]() {
+      const std::string why = failure_on_any_rank(
+        failure, comm, "another rank could not write its output");
+      if (!why.empty())
+        throw OutputError(why);
+    };
+    const std::string master = write_pieces(data_out, step, failure);
+    stop_if_any_failed();
+    records.emplace_back(time, master);
+    write_series_record(failure);
+    stop_if_any_failed();
+  }
+
+  template <int dim>
+  std::string
+  SolutionWriter<dim>::write_pieces(const dealii::DataOut<dim> &data_out,
+                                    const unsigned int          step,
+                                    std::string                &failure) const
+  {
     const MPI_Comm     comm    = disc.communicator();
     const unsigned int n_ranks = dealii::Utilities::MPI::n_mpi_processes(comm);
     const unsigned int my_rank = dealii::Utilities::MPI::this_mpi_process(comm);
@@ -122,8 +154,6 @@ namespace vbe
                             base + "." + dealii::Utilities::int_to_string(r, 4) +
                               ".vtu";
     };
-    // Every rank's verdict is shared, so that all stop together.
-    std::string failure;
     try
       {
         write_whole_file(directory + "/" + piece(my_rank),
@@ -133,57 +163,32 @@ namespace vbe
       {
         failure = e.what();
       }
-    std::string master = piece(0);
-    if (n_ranks > 1)
+    if (n_ranks == 1)
+      return piece(0);
+    const std::string master = base + ".pvtu";
+    if (my_rank == 0)
       {
-        master = base + ".pvtu";
-        if (my_rank == 0)
+        std::vector<std::string> pieces;
+        for (unsigned int r = 0; r < n_ranks; ++r)
+          pieces.push_back(piece(r));
+        try
           {
-            std::vector<std::string> pieces;
-            for (unsigned int r = 0; r < n_ranks; ++r)
-              pieces.push_back(piece(r));
-            try
-              {
-                write_whole_file(directory + "/" + master, [&](std::ostream &out) {
-                  data_out.write_pvtu_record(out, pieces);
-                });
-              }
-            catch (const OutputError &e)
-              {
-                failure = e.what();
-              }
+            write_whole_file(directory + "/" + master, [&](std::ostream &out) {
+              data_out.write_pvtu_record(out, pieces);
+            });
+          }
+        catch (const OutputError &e)
+          {
+            failure = e.what();
           }
       }
-    // The series names a frame only once every piece of it is whole.
-    const auto stop_if_any_failed = [&]() {
-      const std::string why = failure_on_any_rank(
-        failure, comm, "another rank could not write its output");
-      if (!why.empty())
-        throw OutputError(why);
-    };
-    stop_if_any_failed();
-    records.emplace_back(time, master);
-    if (my_rank == 0)
-      try
-        {
-          write_whole_file(directory + "/solution.pvd", [&](std::ostream &out) {
-            dealii::DataOutBase::write_pvd_record(out, records);
-          });
-        }
-      catch (const OutputError &e)
-        {
-          failure = e.what();
-        }
-    stop_if_any_failed();
+    return master;
   }
 
   template <int dim>
   void
-  SolutionWriter<dim>::restore_series(
-    std::vector<std::pair<double, std::string>> frames)
+  SolutionWriter<dim>::write_series_record(std::string &failure) const
   {
-    records = std::move(frames);
-    std::string failure;
     if (dealii::Utilities::MPI::this_mpi_process(disc.communicator()) == 0)
       try
         {
@@ -195,6 +200,16 @@ namespace vbe
         {
           failure = e.what();
         }
+  }
+
+  template <int dim>
+  void
+  SolutionWriter<dim>::restore_series(
+    std::vector<std::pair<double, std::string>> frames)
+  {
+    records = std::move(frames);
+    std::string failure;
+    write_series_record(failure);
     failure = failure_on_any_rank(failure, disc.communicator(),
                                   "rank 0 could not write solution.pvd");
     if (!failure.empty())

@@ -67,6 +67,89 @@ namespace vbe
   }
 
   template <int dim>
+  void
+  TimeIntegrator<dim>::begin_attempt(const double t_new,
+                                     const double step,
+                                     VectorType  &predictor)
+  {
+    for (const auto &term : timed_terms)
+      {
+        term->set_time(t_new);
+        term->begin_step(u, step);
+      }
+    predictor = u;
+    if (inertia)
+      {
+        predictor.add(step, v);
+        inertia->set_step(step, predictor);
+      }
+    disc.apply_boundary_values(t_new, predictor);
+  }
+
+  template <int dim>
+  void
+  TimeIntegrator<dim>::choose_initial_guess(const double      t_new,
+                                            const VectorType &predictor,
+                                            VectorType       &x,
+                                            StepReport       &report) const
+  {
+    x = u;
+    disc.apply_boundary_values(t_new, x);
+    for (const auto &term : timed_terms)
+      term->make_admissible(x);
+    report.potential_start     = potential.value(x);
+    report.potential_predictor = inertia ? potential.value(predictor) :
+                                           report.potential_start;
+    report.initial_guess = "previous";
+    const auto reachable = [&]() {
+      for (const auto &term : timed_terms)
+        if (!term->admits_guess(x, predictor))
+          return false;
+      return true;
+    };
+    if (inertia && initial_guess == "predictor" &&
+        std::isfinite(report.potential_predictor) && reachable())
+      {
+        x                    = predictor;
+        report.initial_guess = "predictor";
+      }
+  }
+
+  template <int dim>
+  void
+  TimeIntegrator<dim>::accept(const VectorType &x,
+                              const double      t_new,
+                              const double      step,
+                              StepReport       &report)
+  {
+    if (inertia)
+      {
+        v = x;
+        v -= u;
+        v /= step;
+      }
+    u                = x;
+    current_time     = t_new;
+    report.accepted  = true;
+    report.time      = t_new;
+    report.time_step = step;
+    dt = std::min(parameters.time_step, dt * parameters.growth_factor);
+  }
+
+  template <int dim>
+  bool
+  TimeIntegrator<dim>::retry_is_useful(const StepReport &report) const
+  {
+    // A static problem whose data do not depend on t is the same
+    // minimization at any dt: retrying it would only repeat the failure.
+    // Nor does a smaller dt repair an infeasible x_n when nothing moves
+    // the boundary.
+    return (inertia || time_dependent_data) &&
+           !(report.minimizer.infeasible_start &&
+             report.initial_guess == "previous" && !time_dependent_data);
+  }
+
+  template <int dim>
   StepReport
   TimeIntegrator<dim>::advance()
   {
@@ -80,56 +163,13 @@ namespace vbe
         // Never step past the end time.
         const double step = std::min(dt, parameters.end_time - current_time);
         const double t_new = current_time + step;
-        for (const auto &term : timed_terms)
-          {
-            term->set_time(t_new);
-            term->begin_step(u, step);
-          }
-
-        predictor = u;
-        if (inertia)
-          {
-            predictor.add(step, v);
-            inertia->set_step(step, predictor);
-          }
-        disc.apply_boundary_values(t_new, predictor);
-
-        x = u;
-        disc.apply_boundary_values(t_new, x);
-        for (const auto &term : timed_terms)
-          term->make_admissible(x);
-        report.potential_start     = potential.value(x);
-        report.potential_predictor = inertia ? potential.value(predictor) :
-                                               report.potential_start;
-        report.initial_guess = "previous";
-        const auto reachable = [&]() {
-          for (const auto &term : timed_terms)
-            if (!term->admits_guess(x, predictor))
-              return false;
-          return true;
-        };
-        if (inertia && initial_guess == "predictor" &&
-            std::isfinite(report.potential_predictor) && reachable())
-          {
-            x                    = predictor;
-            report.initial_guess = "predictor";
-          }
+        begin_attempt(t_new, step, predictor);
+        choose_initial_guess(t_new, predictor, x, report);
 
         report.minimizer = minimizer.minimize(potential, x, step);
         if (report.minimizer.converged)
           {
-            if (inertia)
-              {
-                v = x;
-                v -= u;
-                v /= step;
-              }
-            u                = x;
-            current_time     = t_new;
-            report.accepted  = true;
-            report.time      = t_new;
-            report.time_step = step;
-            dt = std::min(parameters.time_step, dt * parameters.growth_factor);
+            accept(x, t_new, step, report);
             return report;
           }
 
@@ -137,15 +177,7 @@ namespace vbe
                                   report.minimizer.reason);
         report.failed_iterations += report.minimizer.iterations;
         report.failed_attempts.push_back(report.minimizer);
-        // A static problem whose data do not depend on t is the same
-        // minimization at any dt: retrying it would only repeat the failure.
-        // Nor does a smaller dt repair an infeasible x_n when nothing moves
-        // the boundary.
-        const bool retry_is_useful =
-          (inertia || time_dependent_data) &&
-          !(report.minimizer.infeasible_start &&
-            report.initial_guess == "previous" && !time_dependent_data);
-        if (!retry_is_useful ||
+        if (!retry_is_useful(report) ||
             step * 0.5 < parameters.minimum_time_step * (1.0 - 1e-12))
           {
             report.time      = t_new;

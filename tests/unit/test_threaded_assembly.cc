@@ -9,13 +9,9 @@
 // F = I at most by |E pieces| / |E| ~ 1e2 here). And 'Solver = auto'
 // resolves as documented.
 
-#include <vbe/energy/elastic_term.h>
-#include <vbe/energy/gravity_term.h>
-#include <vbe/energy/incremental_potential.h>
-#include <vbe/energy/inertia_term.h>
-#include <vbe/fem/discretization.h>
-#include <vbe/material/material_registry.h>
 #include <vbe/solvers/linear/linear_solver.h>
+
+#include "deformed_cantilever.h"
 
 #include <deal.II/base/multithread_info.h>
 
@@ -37,65 +33,26 @@ namespace
   };
 
   /** A Q2 cantilever with every term, at a random deformation. */
-  struct Fixture
+  struct Fixture : vbe_test::DeformedCantilever
   {
     Fixture()
-      : scene(make_scene())
-      , disc(vbe::discretization_settings(scene), MPI_COMM_WORLD)
-      , potential(disc)
-    {
-      const std::map<dealii::types::material_id, double> rho = {{0, 1000.0}};
-      potential.add_term(std::make_shared<ElasticTerm<3>>(
-        std::map<dealii::types::material_id, std::shared_ptr<const Material<3>>>{
-          {0, create_material<3>("neo_hookean", scene.materials[0].constants)}}));
-      auto inertia = std::make_shared<InertiaTerm<3>>(disc, rho, false);
-      VectorType chi;
-      for (VectorType *v : {&u, &d, &chi})
-        disc.reinit_vector(*v);
-      std::mt19937                           rng(3);
-      std::uniform_real_distribution<double> uniform(-0.01, 0.01);
-      for (VectorType *v : {&u, &d, &chi})
-        {
-          for (const auto i : v->locally_owned_elements())
-            (*v)[i] = uniform(rng);
-          v->compress(dealii::VectorOperation::insert);
-        }
-      disc.apply_boundary_values(0.0, u);
-      disc.homogeneous_constraints.set_zero(d);
-      inertia->set_step(0.01, chi);
-      potential.add_term(inertia);
-      potential.add_term(std::make_shared<GravityTerm<3>>(
-        dealii::Tensor<1, 3>({0, 0, -9.81}), rho));
-    }
-
-    static Scene
-    make_scene()
-    {
-      Scene s;
-      s.file                     = "unit-test";
-      s.dimension                = 3;
-      s.mesh.source              = "generator";
-      s.mesh.generator_name      = "subdivided_hyper_rectangle";
-      s.mesh.generator_arguments = "8, 3, 3 : 0, 0, 0 : 1, 0.3, 0.3 : true";
-      s.discretization.fe_degree = 2;
-      s.materials                = {MaterialParameters{0, "neo_hookean", {}}};
-      s.boundary.clamped_ids     = {0};
-      s.loads.gravity            = {0, 0, -9.81};
-      return s;
-    }
+      : DeformedCantilever(vbe_test::CantileverShape{
+          /*degree*/ 2, /*along*/ 8, /*across*/ 3, /*length*/ 1.0,
+          /*width*/ 0.3, /*seed*/ 3, /*amplitude*/ 0.01})
+    {}
 
     Evaluation
     evaluate_with_threads(const unsigned int threads)
     {
       dealii::MultithreadInfo::set_thread_limit(threads);
-      VectorType g, Hd, step(d);
+      VectorType g, Hd, step(direction);
       disc.reinit_vector(g);
       disc.reinit_vector(Hd);
       MatrixType H;
       disc.reinit_matrix(H);
       Evaluation e;
       e.value = potential.evaluate(u, EvaluationLevel::hessian, &g, &H);
-      H.vmult(Hd, d);
+      H.vmult(Hd, direction);
       for (const auto i : g.locally_owned_elements())
         {
           e.gradient.push_back(g[i]);
@@ -107,10 +64,6 @@ namespace
       return e;
     }
 
-    Scene                   scene;
-    Discretization<3>       disc;
-    IncrementalPotential<3> potential;
-    VectorType              u, d;
   };
 
   TEST(ThreadedAssembly, SameNumbersOnOneAndTwoThreads)

@@ -166,6 +166,12 @@ namespace vbe
     barrier(double d, double d_hat);
 
   private:
+    /** Fills cell_nodes with the nodes of the contact faces of the owned
+     * cells; returns the mean face size (sqrt of the area in 3D) over all
+     * ranks, the length that the automatic kappa divides by. */
+    double
+    collect_surface_nodes();
+
     /** The smallest s > 0 at which x + s q touches an obstacle (or inf). */
     double
     time_of_impact(const dealii::Point<dim> &x, const dealii::Tensor<1, dim> &q) const;

@@ -3,6 +3,9 @@
 #include <vbe/energy/elastic_term.h>
 #include <vbe/fem/discretization.h>
 
+#include <deal.II/lac/vector.h>
+#include <deal.II/numerics/data_out.h>
+
 #include <string>
 #include <utility>
 #include <vector>
@@ -42,6 +45,27 @@ namespace vbe
     restore_series(std::vector<std::pair<double, std::string>> frames);
 
   private:
+    /** Per-cell fields: J and von Mises averaged over the cell, the
+     * material id and the rank that owns the cell. */
+    struct CellFields
+    {
+      dealii::Vector<float> jacobian, von_mises, material_id, mpi_rank;
+    };
+
+    CellFields
+    cell_fields(const VectorType &u_ghosted) const;
+
+    /** This rank's piece and, under MPI, rank 0's .pvtu record; returns
+     * the file the series names for this step. */
+    std::string
+    write_pieces(const dealii::DataOut<dim> &data_out,
+                 unsigned int                step,
+                 std::string                &failure) const;
+
+    /** solution.pvd from records (rank 0); a failure goes to @p failure. */
+    void
+    write_series_record(std::string &failure) const;
+
     std::string                              directory;
     const Discretization<dim>               &disc;
     const ElasticTerm<dim>                  &elastic;

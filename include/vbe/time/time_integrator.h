@@ -92,6 +92,27 @@ namespace vbe
     }
 
   private:
+    /** Moves the time-dependent terms to @p t_new and forms the predictor
+     * x_n + dt v_n (with its boundary values) for an attempt of @p step. */
+    void
+    begin_attempt(double t_new, double step, VectorType &predictor);
+
+    /** x_n with the boundary values at @p t_new, or the predictor if it
+     * is wanted, finite and reachable; E at both goes into @p report. */
+    void
+    choose_initial_guess(double            t_new,
+                         const VectorType &predictor,
+                         VectorType       &x,
+                         StepReport       &report) const;
+
+    /** x becomes x_{n+1}: velocity, time and the next dt. */
+    void
+    accept(const VectorType &x, double t_new, double step, StepReport &report);
+
+    /** Whether a smaller dt can change a failed attempt's problem. */
+    bool
+    retry_is_useful(const StepReport &report) const;
+
     TimeParameters                    parameters;
     std::string                       initial_guess;
     const Discretization<dim>        &disc;
