@@ -69,7 +69,7 @@ namespace vbe
 
     for (const unsigned int q : fe_values.quadrature_point_indices())
       {
-        Tensor<1, dim> d, u;
+        dealii::Tensor<1, dim> d, u;
         for (unsigned int i = 0; i < n_dofs; ++i)
           {
             d[component[i]] += fe_values.shape_value(i, q) * local_difference(i);

@@ -90,8 +90,8 @@ def layer_violations(root, layers):
 def strip_comments_and_strings(text):
     """Comments, string and character literals blanked, lines kept."""
     pattern = re.compile(
-        r'//[^\n]*|/\*.*?\*/|R"(?P<d>[^(\s]*)\(.*?\)(?P=d)"'
-        r"|\"(?:\\.|[^\"\\\n])*\"|'(?:\\.|[^'\\\n])*'", re.S)
+        r'^[ \t]*#[^\n]*|//[^\n]*|/\*.*?\*/|R"(?P<d>[^(\s]*)\(.*?\)(?P=d)"'
+        r"|\"(?:\\.|[^\"\\\n])*\"|'(?:\\.|[^'\\\n])*'", re.S | re.M)
     return pattern.sub(lambda m: re.sub(r'[^\n]', ' ', m.group(0)), text)
 
 
@@ -185,6 +185,38 @@ def size_violations(root, max_function, max_file, excused):
     return found
 
 
+def self_test():
+    """The checker must catch a wrong include and a long function in a
+    tree made for it, or its silence on the real tree would mean nothing."""
+    import tempfile
+    with tempfile.TemporaryDirectory() as tmp:
+        root = pathlib.Path(tmp)
+        (root / 'doc').mkdir()
+        (root / 'doc' / 'design.md').write_text(
+            '## Layers\n\n| layer | module |\n|---|---|\n| 0 | base |\n'
+            '| 1 | fem |\n\n## Long functions and files\n\n| name | why |\n'
+            '|---|---|\n| excused | a reason |\n')
+        for d in ('src/base', 'src/fem', 'include/vbe/base'):
+            (root / d).mkdir(parents=True)
+        (root / 'src/base/up.cc').write_text(
+            '#include <vbe/base/ok.h>\n#include <vbe/fem/mesh.h>\n')
+        body = 'int\nlong_one()\n{\n' + '  f();\n' * 80 + '}\n'
+        excused = body.replace('long_one', 'excused')
+        short = 'namespace x {\nstruct S { S() : a{1} {} int a; };\n' \
+                'int\nshort_one(int b)\n{\n  return b;\n}\n}\n'
+        (root / 'src/fem/sizes.cc').write_text(
+            '#include <vbe/base/ok.h>\n' + body + excused + short)
+        design = (root / 'doc' / 'design.md').read_text()
+        layers = layer_violations(root, layer_order(design))
+        sizes = size_violations(root, 80, 800, allowed_long(design))
+    expected_layers = ['src/base/up.cc:2: #include <vbe/fem/mesh.h> goes up '
+                       'from base (layer 0) to fem (layer 1)']
+    expected_sizes = ['src/fem/sizes.cc:2: function long_one has 84 lines, '
+                      'more than 80']
+    if layers != expected_layers or sizes != expected_sizes:
+        sys.exit(f'self-test of the checker failed: {layers} {sizes}')
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument('--root', default=pathlib.Path(__file__).resolve()
@@ -203,6 +235,7 @@ def main():
                 print(f'{last - first + 1:5d} {path.relative_to(root)}:{first} {name}')
         return 0
 
+    self_test()
     problems = layer_violations(root, layer_order(design))
     problems += size_violations(root, args.max_function_lines,
                                 args.max_file_lines, allowed_long(design))
