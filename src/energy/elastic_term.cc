@@ -163,7 +163,7 @@ namespace vbe
         if (level != EvaluationLevel::hessian)
           continue;
 
-        add_tangent_at_point(fe_values, component, A, q, JxW, w, K);
+        add_tangent_at_point<dim>(fe_values, component, A, q, JxW, w, K);
       }
     // Every term's Hessian is symmetric, so what K held before this term
     // is too, and the lower triangle is the mirror of the upper one.
