@@ -12,6 +12,7 @@
 #include <deal.II/base/mpi.h>
 
 #include <cstdlib>
+#include <exception>
 #include <stdexcept>
 #include <iostream>
 #include <string>
@@ -67,6 +68,173 @@ input or usage, 3 internal error. Under MPI: mpirun -np N vbe run FILE.prm
     const unsigned int cores = std::max(1u, std::thread::hardware_concurrency());
     return std::max(1u, cores / local_ranks);
   }
+
+  /** The command line, parsed: the command and what it applies to. */
+  struct CommandLine
+  {
+    std::string              command;
+    std::string              file;      // the scene of run, validate, ...
+    std::vector<std::string> overrides; // --set
+    std::vector<std::string> variants;  // --variant (compare)
+    vbe::RunOptions          options;   // --resume (run)
+    bool                     markdown = false; // parameters --markdown
+  };
+
+  bool
+  is_help(const std::string &command)
+  {
+    return command == "--help" || command == "-h" || command == "help";
+  }
+
+  bool
+  is_scene_command(const std::string &command)
+  {
+    return command == "run" || command == "validate" || command == "compare" ||
+           command == "sweep";
+  }
+
+  // FILE.prm and the options after it of a command that runs a scene.
+  void
+  parse_scene_arguments(const int argc, char **argv, CommandLine &line)
+  {
+    const std::string &command = line.command;
+    if (argc < 3)
+      throw UsageError("usage: vbe " + command +
+                       " FILE.prm [--set Entry=value ...]");
+    line.file               = argv[2];
+    line.options.keep_steps = false; // a plain run's memory stays flat
+    for (int i = 3; i < argc; ++i)
+      {
+        const std::string arg = argv[i];
+        if (arg == "--set" && i + 1 < argc)
+          line.overrides.emplace_back(argv[++i]);
+        else if (arg == "--resume" && i + 1 < argc && command == "run" &&
+                 line.options.resume_from.empty())
+          line.options.resume_from = argv[++i];
+        else if (arg == "--variant" && i + 1 < argc && command == "compare")
+          line.variants.emplace_back(argv[++i]);
+        else if (arg.rfind("--set=", 0) == 0)
+          line.overrides.push_back(arg.substr(6));
+        else
+          throw UsageError("unexpected argument '" + arg + "'");
+      }
+  }
+
+  // UsageError if the command line is not one that vbe knows.
+  CommandLine
+  parse_command_line(const int argc, char **argv)
+  {
+    CommandLine line;
+    line.command = argc > 1 ? argv[1] : "";
+    if (is_help(line.command))
+      return line;
+    if (line.command == "parameters")
+      {
+        line.markdown = argc > 2 && std::string(argv[2]) == "--markdown";
+        if (argc > 3 || (argc == 3 && !line.markdown))
+          throw UsageError("usage: vbe parameters [--markdown]");
+        return line;
+      }
+    if (is_scene_command(line.command))
+      {
+        parse_scene_arguments(argc, argv, line);
+        return line;
+      }
+    throw UsageError(line.command.empty() ?
+                       std::string("no command given") :
+                       "unknown command '" + line.command + "'");
+  }
+
+  // vbe run: 1 if the simulation failed (its reason on stderr).
+  int
+  run_command(const CommandLine &line, const MPI_Comm comm, const bool root)
+  {
+    const vbe::Scene scene = vbe::Scene::from_file(line.file, line.overrides);
+    if (line.command == "validate")
+      {
+        vbe::validate_scene(scene, comm);
+        if (root)
+          std::cout << "vbe: " << line.file << " is valid\n";
+        return 0;
+      }
+    vbe::stop_on_signals();
+    const vbe::RunResult result = vbe::run_scene(scene, comm, line.options);
+    if (!result.success)
+      {
+        if (root)
+          std::cerr << "vbe: error: " << line.file << ": " << result.failure
+                    << '\n';
+        return 1;
+      }
+    return 0;
+  }
+
+  // The exit code of the command (errors are thrown).
+  int
+  dispatch(const CommandLine &line, const MPI_Comm comm, const bool root)
+  {
+    if (is_help(line.command))
+      {
+        if (root)
+          std::cout << usage;
+        return 0;
+      }
+    if (line.command == "parameters")
+      {
+        if (root)
+          std::cout << (line.markdown ? vbe::parameter_reference_markdown() :
+                                        vbe::parameter_reference_text());
+        return 0;
+      }
+    if (line.command == "sweep")
+      {
+        vbe::sweep_scene(line.file, line.overrides, comm);
+        return 0;
+      }
+    if (line.command == "compare")
+      {
+        const auto rows =
+          vbe::compare_scene(line.file, line.overrides, line.variants, comm);
+        (void)rows;
+        return 0;
+      }
+    return run_command(line, comm, root); // run or validate
+  }
+
+  // Every error becomes a one-line message and the exit code of its kind:
+  // 2 bad input or usage, 1 an output that cannot be written, 3 internal.
+  int
+  exit_code_of(const std::exception_ptr &error, const bool root)
+  {
+    try
+      {
+        std::rethrow_exception(error);
+      }
+    catch (const vbe::InputError &e)
+      {
+        if (root)
+          std::cerr << "vbe: error: " << e.what() << '\n';
+        return 2;
+      }
+    catch (const UsageError &e)
+      {
+        if (root)
+          std::cerr << "vbe: " << e.what() << "\n\n" << usage;
+        return 2;
+      }
+    catch (const vbe::OutputError &e)
+      {
+        // What was written before is whole; the run cannot go on.
+        if (root)
+          std::cerr << "vbe: error: " << e.what() << "; the run stopped\n";
+        return 1;
+      }
+    catch (const std::exception &e)
+      {
+        std::cerr << "vbe: internal error: " << e.what() << '\n';
+        return 3;
+      }
+  }
 } // namespace
 
 int
@@ -76,109 +244,12 @@ main(int argc, char **argv)
   dealii::deal_II_exceptions::disable_abort_on_exception();
   const MPI_Comm comm = MPI_COMM_WORLD;
   const bool     root = dealii::Utilities::MPI::this_mpi_process(comm) == 0;
-
-  const std::string command = argc > 1 ? argv[1] : "";
   try
     {
-      if (command == "--help" || command == "-h" || command == "help")
-        {
-          if (root)
-            std::cout << usage;
-          return 0;
-        }
-      if (command == "parameters")
-        {
-          const bool markdown = argc > 2 && std::string(argv[2]) == "--markdown";
-          if (argc > 3 || (argc == 3 && !markdown))
-            throw UsageError("usage: vbe parameters [--markdown]");
-          if (root)
-            std::cout << (markdown ? vbe::parameter_reference_markdown() :
-                                     vbe::parameter_reference_text());
-          return 0;
-        }
-      if (command == "run" || command == "validate" || command == "compare" ||
-          command == "sweep")
-        {
-          if (argc < 3)
-            throw UsageError("usage: vbe " + command +
-                                        " FILE.prm [--set Entry=value ...]");
-          std::vector<std::string> overrides, variants;
-          vbe::RunOptions          options;
-          options.keep_steps = false; // a plain run's memory stays flat
-          for (int i = 3; i < argc; ++i)
-            {
-              const std::string arg = argv[i];
-              if (arg == "--set" && i + 1 < argc)
-                overrides.emplace_back(argv[++i]);
-              else if (arg == "--resume" && i + 1 < argc && command == "run" &&
-                       options.resume_from.empty())
-                options.resume_from = argv[++i];
-              else if (arg == "--variant" && i + 1 < argc &&
-                       command == "compare")
-                variants.emplace_back(argv[++i]);
-              else if (arg.rfind("--set=", 0) == 0)
-                overrides.push_back(arg.substr(6));
-              else
-                throw UsageError("unexpected argument '" + arg +
-                                            "'");
-            }
-          if (command == "sweep")
-            {
-              vbe::sweep_scene(argv[2], overrides, comm);
-              return 0;
-            }
-          if (command == "compare")
-            {
-              const auto rows =
-                vbe::compare_scene(argv[2], overrides, variants, comm);
-              (void)rows;
-              return 0;
-            }
-          const vbe::Scene scene = vbe::Scene::from_file(argv[2], overrides);
-          if (command == "validate")
-            {
-              vbe::validate_scene(scene, comm);
-              if (root)
-                std::cout << "vbe: " << argv[2] << " is valid\n";
-              return 0;
-            }
-          vbe::stop_on_signals();
-          const vbe::RunResult result = vbe::run_scene(scene, comm, options);
-          if (!result.success)
-            {
-              if (root)
-                std::cerr << "vbe: error: " << argv[2] << ": "
-                          << result.failure << '\n';
-              return 1;
-            }
-          return 0;
-        }
-      throw UsageError(command.empty() ?
-                                    std::string("no command given") :
-                                    "unknown command '" + command + "'");
+      return dispatch(parse_command_line(argc, argv), comm, root);
     }
-  catch (const vbe::InputError &e)
+  catch (const std::exception &)
     {
-      if (root)
-        std::cerr << "vbe: error: " << e.what() << '\n';
-      return 2;
-    }
-  catch (const UsageError &e)
-    {
-      if (root)
-        std::cerr << "vbe: " << e.what() << "\n\n" << usage;
-      return 2;
-    }
-  catch (const vbe::OutputError &e)
-    {
-      // What was written before is whole; the run cannot go on.
-      if (root)
-        std::cerr << "vbe: error: " << e.what() << "; the run stopped\n";
-      return 1;
-    }
-  catch (const std::exception &e)
-    {
-      std::cerr << "vbe: internal error: " << e.what() << '\n';
-      return 3;
+      return exit_code_of(std::current_exception(), root);
     }
 }

@@ -1,12 +1,10 @@
+#include <vbe/base/input_error.h>
 #include <vbe/experiment/compare.h>
 #include <vbe/experiment/variant_runs.h>
 #include <vbe/io/csv_writer.h>
-#include <vbe/base/input_error.h>
 
 #include <deal.II/base/mpi.h>
 
-#include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -21,6 +19,8 @@ namespace vbe
 {
   namespace
   {
+    using Variant = ComparisonParameters::Variant;
+
     std::string
     format(const double v)
     {
@@ -30,6 +30,186 @@ namespace vbe
       s << std::setprecision(3) << v;
       return s.str();
     }
+
+    /** What a comparison measured of each run, the reference first. */
+    struct Measured
+    {
+      std::vector<ComparisonRow>       rows;
+      std::vector<std::vector<double>> histories; // |g| of the history step
+
+      void
+      add(const ComparisonRow &row, const VariantRun &run)
+      {
+        rows.push_back(row);
+        histories.push_back(run.result.history);
+      }
+    };
+
+    // The scene's variants, then those of --variant (InputError).
+    std::vector<Variant>
+    read_variants(const Scene                    &base,
+                  const std::string              &file,
+                  const std::vector<std::string> &extra_variants)
+    {
+      auto variants = base.comparison.variants;
+      for (const auto &v : extra_variants)
+        {
+          try
+            {
+              variants.push_back(ComparisonParameters::parse_variant(v));
+            }
+          catch (const std::invalid_argument &e)
+            {
+              throw InputError(file, "--variant", e.what());
+            }
+        }
+      if (variants.empty())
+        throw InputError(file,
+                         "Comparison/Variants",
+                         "no variants to compare (set Variants or pass "
+                         "--variant)");
+      return variants;
+    }
+
+    // Newton at the reference tolerance, dt / divisor, + refinements.
+    std::vector<std::string>
+    comparison_reference_overrides(const Scene &base)
+    {
+      const auto &cmp = base.comparison;
+      return reference_overrides(cmp.reference_tolerance,
+                                 base.time.time_step /
+                                   cmp.reference_time_step_divisor,
+                                 base.time.minimum_time_step /
+                                   cmp.reference_time_step_divisor,
+                                 base.mesh.global_refinements +
+                                   cmp.reference_refinements);
+    }
+
+    // The reference's dt is divisor times smaller: its history is of the
+    // step at the same time as the variants'.
+    VariantRun
+    run_comparison_reference(const Scene  &reference,
+                             const Scene  &base,
+                             ErrorMeasure &errors,
+                             MPI_Comm      comm,
+                             const bool    root)
+    {
+      const auto &cmp = base.comparison;
+      if (root)
+        std::cout << "vbe compare: reference (Newton, tolerance "
+                  << cmp.reference_tolerance << ", dt / "
+                  << cmp.reference_time_step_divisor << ", +"
+                  << cmp.reference_refinements << " refinements)" << std::endl;
+      RunOptions reference_options = errors.options();
+      reference_options.history_step =
+        cmp.history_step * cmp.reference_time_step_divisor;
+      return run_reference(reference, comm, reference_options, errors,
+                           "the reference run");
+    }
+
+    void
+    run_variants(const std::vector<Variant> &variants,
+                 const std::vector<Scene>   &scenes,
+                 const ErrorMeasure         &errors,
+                 MPI_Comm                    comm,
+                 const bool                  root,
+                 Measured                   &measured)
+    {
+      for (std::size_t v = 0; v < variants.size(); ++v)
+        {
+          if (root)
+            std::cout << "vbe compare: " << variants[v].label << std::endl;
+          const VariantRun run = run_quietly(scenes[v], comm, errors.options());
+          measured.add(errors.measure(variants[v].label, run), run);
+          const ComparisonRow &row = measured.rows.back();
+          if (root)
+            std::cout << "    "
+                      << (row.success ? "ok" : "FAILED: " + row.failure)
+                      << ", " << row.wall_seconds << " s" << std::endl;
+        }
+    }
+
+    double
+    iterations_per_step(const ComparisonRow &r)
+    {
+      return r.converged_steps ? double(r.iterations) / r.converged_steps : 0;
+    }
+
+    void
+    write_comparison_csv(const std::string                &dir,
+                         const std::vector<ComparisonRow> &rows)
+    {
+      CsvWriter csv(dir + "/comparison.csv",
+                    {"label", "success", "converged_steps", "planned_steps",
+                     "retries", "wall_seconds", "assembly_seconds",
+                     "linear_solve_seconds", "iterations",
+                     "iterations_per_step", "linear_iterations",
+                     "energy_evaluations", "jacobian_setups", "l2_error",
+                     "max_probe_error", "relative_energy_error", "failure"},
+                    true);
+      for (const auto &r : rows)
+        csv.row({r.label, r.success ? "1" : "0",
+                 std::to_string(r.converged_steps),
+                 std::to_string(r.planned_steps), std::to_string(r.retries),
+                 CsvWriter::number(r.wall_seconds),
+                 CsvWriter::number(r.assembly_seconds),
+                 CsvWriter::number(r.linear_seconds),
+                 std::to_string(r.iterations),
+                 CsvWriter::number(iterations_per_step(r)),
+                 std::to_string(r.linear_iterations),
+                 std::to_string(r.energy_evaluations),
+                 std::to_string(r.jacobian_setups),
+                 CsvWriter::number(r.l2_error),
+                 CsvWriter::number(r.probe_error),
+                 CsvWriter::number(r.energy_error), csv_cell(r.failure)});
+    }
+
+    // The last cell of a row: the dt halvings, or why the run failed
+    // (its pipes escaped, a Markdown cell holds none).
+    std::string
+    markdown_note(const ComparisonRow &r)
+    {
+      std::string md_failure;
+      for (const char c : r.failure)
+        md_failure += c == '|' ? std::string("\\|") : std::string(1, c);
+      return r.success ? (r.retries ? std::to_string(r.retries) +
+                                        " dt halvings" :
+                                      std::string()) :
+                         "failed: " + md_failure;
+    }
+
+    void
+    write_comparison_markdown(const std::string                &dir,
+                              const std::vector<ComparisonRow> &rows)
+    {
+      std::ofstream md(dir + "/comparison.md");
+      md << "| variant | steps ok | wall s | assembly s | linear s | "
+            "iterations (per step) | linear its | E evals | setups | "
+            "L2 error (m) | probe error (m) | energy error | note |\n"
+         << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+      for (const auto &r : rows)
+        md << "| " << r.label << " | " << r.converged_steps << "/"
+           << r.planned_steps << " | " << format(r.wall_seconds) << " | "
+           << format(r.assembly_seconds) << " | "
+           << format(r.linear_seconds) << " | " << r.iterations << " ("
+           << format(iterations_per_step(r)) << ") | " << r.linear_iterations
+           << " | " << r.energy_evaluations << " | " << r.jacobian_setups
+           << " | " << format(r.l2_error) << " | " << format(r.probe_error)
+           << " | " << format(r.energy_error) << " | " << markdown_note(r)
+           << " |\n";
+    }
+
+    // The gradient norm per iteration of the history step of each run.
+    void
+    write_gradient_histories(const std::string &dir, const Measured &measured)
+    {
+      std::ofstream h(dir + "/comparison_history.csv");
+      h << "label,iteration,gradient_norm\n";
+      for (std::size_t v = 0; v < measured.rows.size(); ++v)
+        for (std::size_t k = 0; k < measured.histories[v].size(); ++k)
+          h << measured.rows[v].label << ',' << k << ','
+            << std::setprecision(12) << measured.histories[v][k] << '\n';
+    }
   } // namespace
 
   std::vector<ComparisonRow>
@@ -38,28 +218,11 @@ namespace vbe
                 const std::vector<std::string> &extra_variants,
                 MPI_Comm                        comm)
   {
-    const bool  root = dealii::Utilities::MPI::this_mpi_process(comm) == 0;
-    const Scene base = Scene::from_file(file, overrides);
-    auto        variants = base.comparison.variants;
-    for (const auto &v : extra_variants)
-      {
-        try
-          {
-            variants.push_back(ComparisonParameters::parse_variant(v));
-          }
-        catch (const std::invalid_argument &e)
-          {
-            throw InputError(file, "--variant", e.what());
-          }
-      }
-    if (variants.empty())
-      throw InputError(file,
-                       "Comparison/Variants",
-                       "no variants to compare (set Variants or pass "
-                       "--variant)");
-    const std::string dir = base.comparison.directory.empty() ?
-                              base.output.directory + "/comparison" :
-                              base.comparison.directory;
+    const bool  root     = dealii::Utilities::MPI::this_mpi_process(comm) == 0;
+    const Scene base     = Scene::from_file(file, overrides);
+    const auto  variants = read_variants(base, file, extra_variants);
+    const std::string dir =
+      experiment_directory(base.comparison.directory, base, "comparison");
 
     const auto scene_for = [&](const std::vector<std::string> &extra,
                                const std::string              &label) {
@@ -69,129 +232,32 @@ namespace vbe
     };
 
     // Every scene is parsed and checked before anything runs or is written.
-    const auto &cmp = base.comparison;
-    const Scene reference = scene_for(
-      reference_overrides(cmp.reference_tolerance,
-                          base.time.time_step / cmp.reference_time_step_divisor,
-                          base.time.minimum_time_step /
-                            cmp.reference_time_step_divisor,
-                          base.mesh.global_refinements +
-                            cmp.reference_refinements),
-      "reference");
+    const Scene reference =
+      scene_for(comparison_reference_overrides(base), "reference");
     std::vector<Scene> scenes;
     for (const auto &v : variants)
       scenes.push_back(scene_for(v.overrides, v.label));
 
     ErrorMeasure errors(base, comm);
-    RunOptions  &options = errors.options();
-    options.history_step = cmp.history_step;
-
-    if (root)
-      std::cout << "vbe compare: reference (Newton, tolerance "
-                << cmp.reference_tolerance << ", dt / "
-                << cmp.reference_time_step_divisor << ", +"
-                << cmp.reference_refinements << " refinements)" << std::endl;
-    RunOptions reference_options = options;
-    reference_options.history_step =
-      cmp.history_step * cmp.reference_time_step_divisor;
-    const VariantRun ref = run_quietly(reference, comm, reference_options);
-    if (!ref.completed)
-      throw std::runtime_error("the reference run failed: " +
-                               ref.result.failure);
-    errors.set_reference(ref);
-
-    std::vector<ComparisonRow>       rows;
-    std::vector<std::vector<double>> histories;
-    std::vector<std::string>         labels;
-    const auto measure = [&](const std::string &label, const VariantRun &run) {
-      rows.push_back(errors.measure(label, run));
-      histories.push_back(run.result.history);
-      labels.push_back(label);
-    };
-
-    measure("reference", ref);
-    for (std::size_t v = 0; v < variants.size(); ++v)
-      {
-        if (root)
-          std::cout << "vbe compare: " << variants[v].label << std::endl;
-        measure(variants[v].label, run_quietly(scenes[v], comm, options));
-        if (root)
-          std::cout << "    " << (rows.back().success ? "ok" : "FAILED: " +
-                                                                rows.back().failure)
-                    << ", " << rows.back().wall_seconds << " s" << std::endl;
-      }
+    errors.options().history_step = base.comparison.history_step;
+    Measured         measured;
+    const VariantRun ref =
+      run_comparison_reference(reference, base, errors, comm, root);
+    measured.add(errors.measure("reference", ref), ref);
+    run_variants(variants, scenes, errors, comm, root, measured);
 
     if (root)
       {
         std::filesystem::create_directories(dir);
-        CsvWriter csv(dir + "/comparison.csv",
-                      {"label", "success", "converged_steps", "planned_steps",
-                       "retries", "wall_seconds", "assembly_seconds",
-                       "linear_solve_seconds", "iterations",
-                       "iterations_per_step", "linear_iterations",
-                       "energy_evaluations", "jacobian_setups", "l2_error",
-                       "max_probe_error", "relative_energy_error", "failure"},
-                      true);
-        std::ofstream md(dir + "/comparison.md");
-        md << "| variant | steps ok | wall s | assembly s | linear s | "
-              "iterations (per step) | linear its | E evals | setups | "
-              "L2 error (m) | probe error (m) | energy error | note |\n"
-           << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-        for (const auto &r : rows)
-          {
-            const double per_step =
-              r.converged_steps ? double(r.iterations) / r.converged_steps : 0;
-            // CSV cells hold no commas; Markdown cells escape their pipes.
-            std::string failure = r.failure, md_failure;
-            for (char &c : failure)
-              if (c == ',')
-                c = ';';
-            for (const char c : r.failure)
-              md_failure += c == '|' ? std::string("\\|") : std::string(1, c);
-            csv.row({r.label, r.success ? "1" : "0",
-                     std::to_string(r.converged_steps),
-                     std::to_string(r.planned_steps), std::to_string(r.retries),
-                     CsvWriter::number(r.wall_seconds),
-                     CsvWriter::number(r.assembly_seconds),
-                     CsvWriter::number(r.linear_seconds),
-                     std::to_string(r.iterations), CsvWriter::number(per_step),
-                     std::to_string(r.linear_iterations),
-                     std::to_string(r.energy_evaluations),
-                     std::to_string(r.jacobian_setups),
-                     CsvWriter::number(r.l2_error),
-                     CsvWriter::number(r.probe_error),
-                     CsvWriter::number(r.energy_error), failure});
-            md << "| " << r.label << " | " << r.converged_steps << "/"
-               << r.planned_steps << " | " << format(r.wall_seconds) << " | "
-               << format(r.assembly_seconds) << " | "
-               << format(r.linear_seconds) << " | " << r.iterations << " ("
-               << format(per_step) << ") | " << r.linear_iterations << " | "
-               << r.energy_evaluations << " | " << r.jacobian_setups << " | "
-               << format(r.l2_error) << " | " << format(r.probe_error) << " | "
-               << format(r.energy_error) << " | "
-               << (r.success ? (r.retries ? std::to_string(r.retries) +
-                                              " dt halvings" :
-                                            std::string()) :
-                               "failed: " + md_failure)
-               << " |\n";
-          }
-        {
-          std::ofstream h(dir + "/comparison_history.csv");
-          h << "label,iteration,gradient_norm\n";
-          for (std::size_t v = 0; v < labels.size(); ++v)
-            for (std::size_t k = 0; k < histories[v].size(); ++k)
-              h << labels[v] << ',' << k << ',' << std::setprecision(12)
-                << histories[v][k] << '\n';
-        }
-        // The plot is a convenience: its absence is reported, not fatal.
-        const std::string plot = std::string(VBE_SOURCE_DIR) +
-                                 "/scripts/plot_comparison.py";
-        const std::string command = "/usr/bin/python3 '" + plot + "' '" + dir +
-                                    "' > '" + dir + "/plot.log' 2>&1";
-        if (std::system(command.c_str()) != 0)
+        write_comparison_csv(dir, measured.rows);
+        write_comparison_markdown(dir, measured.rows);
+        write_gradient_histories(dir, measured);
+        if (!run_plot_script(std::string(VBE_SOURCE_DIR) +
+                               "/scripts/plot_comparison.py",
+                             dir))
           std::cout << "vbe compare: no plot (see " << dir << "/plot.log)\n";
         std::cout << "vbe compare: " << dir << "/comparison.md\n";
       }
-    return rows;
+    return measured.rows;
   }
 } // namespace vbe

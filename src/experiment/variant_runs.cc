@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <stdexcept>
 
 namespace vbe
 {
@@ -91,6 +93,44 @@ namespace vbe
         run.result.failure = e.what();
       }
     return run;
+  }
+
+  VariantRun
+  run_reference(const Scene       &reference,
+                MPI_Comm           comm,
+                const RunOptions  &options,
+                ErrorMeasure      &errors,
+                const std::string &what)
+  {
+    const VariantRun run = run_quietly(reference, comm, options);
+    if (!run.completed)
+      throw std::runtime_error(what + " failed: " + run.result.failure);
+    errors.set_reference(run);
+    return run;
+  }
+
+  std::string
+  experiment_directory(const std::string &directory,
+                       const Scene       &base,
+                       const std::string &name)
+  {
+    return directory.empty() ? base.output.directory + "/" + name : directory;
+  }
+
+  std::string
+  csv_cell(std::string text)
+  {
+    std::replace(text.begin(), text.end(), ',', ';');
+    return text;
+  }
+
+  bool
+  run_plot_script(const std::string &script, const std::string &directory)
+  {
+    const std::string command = "/usr/bin/python3 '" + script + "' '" +
+                                directory + "' > '" + directory +
+                                "/plot.log' 2>&1";
+    return std::system(command.c_str()) == 0;
   }
 
   ErrorMeasure::ErrorMeasure(const Scene &base, MPI_Comm comm_)

@@ -104,6 +104,39 @@ namespace vbe
                       double       minimum_time_step,
                       unsigned int refinements);
 
+  /**
+   * Runs the @p reference scene of an experiment with @p options and makes
+   * it the reference of @p errors. Throws std::runtime_error "@p what
+   * failed: <reason>" if it does not reach the end time: without it no
+   * run can be judged.
+   */
+  VariantRun
+  run_reference(const Scene       &reference,
+                MPI_Comm           comm,
+                const RunOptions  &options,
+                ErrorMeasure      &errors,
+                const std::string &what);
+
+  /** The folder of an experiment's tables: @p directory if set, else
+   * <Output/Directory of @p base>/@p name. */
+  std::string
+  experiment_directory(const std::string &directory,
+                       const Scene       &base,
+                       const std::string &name);
+
+  /** @p text as a CSV cell: its commas become semicolons. */
+  std::string
+  csv_cell(std::string text);
+
+  /**
+   * Runs the Python script @p script on the experiment folder
+   * @p directory, its output into plot.log there; false if it failed. The
+   * plots and reports it makes are a convenience: their absence is
+   * reported by the caller, not fatal.
+   */
+  bool
+  run_plot_script(const std::string &script, const std::string &directory);
+
   /** "%.17g": a number that --set reads back to the same double. */
   std::string
   exact_text(double v);

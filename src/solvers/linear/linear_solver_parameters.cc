@@ -4,10 +4,12 @@ namespace vbe
 {
   namespace Patterns = dealii::Patterns;
 
-  void
-  LinearSolverParameters::declare_parameters(dealii::ParameterHandler &prm)
+  namespace
   {
-    in_subsection(prm, "Linear solver", [&]() {
+    // The solver and its preconditioner.
+    void
+    declare_solver_choice(dealii::ParameterHandler &prm)
+    {
       prm.declare_entry("Solver",
                         "auto",
                         Patterns::Selection("auto|klu|mumps|cg|gmres"),
@@ -33,6 +35,12 @@ namespace vbe
                         "on its Galerkin Q1 operator; 'amg' for degree 1), 'ilu' / 'ic' (Ifpack incomplete "
                         "LU / Cholesky, per rank), 'ssor' (omega = 1.2), "
                         "'jacobi'.");
+    }
+
+    // When cg/gmres stop, and the inexact-Newton forcing term.
+    void
+    declare_krylov_entries(dealii::ParameterHandler &prm)
+    {
       prm.declare_entry("Relative tolerance",
                         "1e-8",
                         Patterns::Double(0, 1),
@@ -50,6 +58,12 @@ namespace vbe
         "'eisenstat_walker' ties it to the Newton residual (Eisenstat & "
         "Walker 1996, choice 2: eta_k = 0.9 (|g_k| / |g_k-1|)^2, safeguarded, "
         "in [Relative tolerance, 0.1]).");
+    }
+
+    // The ML AMG hierarchy: when it is rebuilt and how it smooths.
+    void
+    declare_amg_entries(dealii::ParameterHandler &prm)
+    {
       prm.declare_entry("AMG reuse",
                         "adaptive",
                         Patterns::Selection("adaptive|interval"),
@@ -89,6 +103,12 @@ namespace vbe
         "Chebyshev",
         Patterns::Selection("Chebyshev|symmetric Gauss-Seidel|Jacobi"),
         "ML smoother on each level.");
+    }
+
+    // Preconditioner = pmg.
+    void
+    declare_p_multigrid_entries(dealii::ParameterHandler &prm)
+    {
       prm.declare_entry("P-multigrid smoother degree",
                         "3",
                         Patterns::Integer(1, 20),
@@ -109,6 +129,12 @@ namespace vbe
                         "apply as they are). 3 keeps the CG iterations "
                         "within 30% from 10k to 526k Q2 dofs, 2 does not "
                         "(doc/solvers.md).");
+    }
+
+    // MUMPS and where 'auto' switches from it to CG.
+    void
+    declare_direct_solver_entries(dealii::ParameterHandler &prm)
+    {
       prm.declare_entry("MUMPS ordering",
                         "metis",
                         Patterns::Selection("metis|pord|amd"),
@@ -124,6 +150,19 @@ namespace vbe
                         "CG (AMG, or pmg for degree >= 2) from there on. 0: "
                         "the measured default "
                         "(1000 dofs; doc/performance.md).");
+    }
+  } // namespace
+
+  void
+  LinearSolverParameters::declare_parameters(dealii::ParameterHandler &prm)
+  {
+    in_subsection(prm, "Linear solver", [&]() {
+      // In this order: doc/parameters.md lists the entries as declared.
+      declare_solver_choice(prm);
+      declare_krylov_entries(prm);
+      declare_amg_entries(prm);
+      declare_p_multigrid_entries(prm);
+      declare_direct_solver_entries(prm);
     });
   }
 

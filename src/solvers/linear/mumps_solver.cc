@@ -222,63 +222,69 @@ namespace vbe
       }
   }
 
+  bool
+  MumpsSolver::analyse(const MatrixType &matrix, std::string &message)
+  {
+    DMUMPS_STRUC_C &id = mumps->id;
+    if (initialized)
+      run_job(job_finalize, message);
+    analysed = nullptr;
+    const auto &comm = dynamic_cast<const Epetra_MpiComm &>(
+      matrix.trilinos_matrix().Comm());
+    id              = DMUMPS_STRUC_C{};
+    id.comm_fortran = static_cast<int>(MPI_Comm_c2f(comm.Comm()));
+    id.par          = 1; // rank 0 works too
+    id.sym = kind == SymmetricMatrixKind::positive_definite ? 1 : 2;
+    if (!run_job(job_initialize, message))
+      return false;
+    icntl(id, 1)  = -1; // no error, diagnostic or statistics output
+    icntl(id, 2)  = -1;
+    icntl(id, 3)  = -1;
+    icntl(id, 4)  = 0;
+    icntl(id, 5)  = 0;  // assembled matrix
+    icntl(id, 18) = 3;  // distributed: each rank gives its own rows
+    icntl(id, 20) = 0;  // dense right-hand side on rank 0
+    icntl(id, 21) = 0;  // solution on rank 0
+    icntl(id, 24) = 1;  // detect null pivots: a singular H is an error
+    // Sequential analysis. METIS nested dissection is computed here
+    // (see metis_pivot_order()); PORD, MUMPS' own nested multisection,
+    // if METIS fails (doc/solvers.md).
+    icntl(id, 28) = 1;
+    icntl(id, 7)  = ordering == MumpsOrdering::amd ? 0 : 4;
+    extract_pattern(matrix);
+    id.n       = matrix.m();
+    id.nnz_loc = static_cast<MUMPS_INT8>(rows.size());
+    id.irn_loc = rows.data();
+    id.jcn_loc = columns.data();
+    if (ordering == MumpsOrdering::metis &&
+        metis_pivot_order(rows, columns, id.n, comm.Comm(), pivot_order))
+      {
+        icntl(id, 7) = 1;
+        if (comm.MyPID() == 0)
+          id.perm_in = pivot_order.data();
+      }
+    if (!run_job(job_analyse, message))
+      return false;
+
+    const Epetra_Map &row_map = matrix.trilinos_matrix().RowMap();
+    const int n_root = row_map.Comm().MyPID() == 0 ? id.n : 0;
+    root_map    = std::make_unique<Epetra_Map>(id.n, n_root,
+                                            row_map.IndexBase(),
+                                            row_map.Comm());
+    to_root     = std::make_unique<Epetra_Import>(*root_map, row_map);
+    root_vector = std::make_unique<Epetra_Vector>(*root_map);
+    analysed    = &matrix;
+    return true;
+  }
+
   MumpsFactorizationReport
   MumpsSolver::factorize(const MatrixType &matrix)
   {
     MumpsFactorizationReport report;
     DMUMPS_STRUC_C          &id = mumps->id;
-    if (analysed != &matrix)
-      {
-        // A new matrix object may have a new sparsity: a fresh instance.
-        if (initialized)
-          run_job(job_finalize, report.message);
-        analysed = nullptr;
-        const auto &comm = dynamic_cast<const Epetra_MpiComm &>(
-          matrix.trilinos_matrix().Comm());
-        id              = DMUMPS_STRUC_C{};
-        id.comm_fortran = static_cast<int>(MPI_Comm_c2f(comm.Comm()));
-        id.par          = 1; // rank 0 works too
-        id.sym = kind == SymmetricMatrixKind::positive_definite ? 1 : 2;
-        if (!run_job(job_initialize, report.message))
-          return report;
-        icntl(id, 1)  = -1; // no error, diagnostic or statistics output
-        icntl(id, 2)  = -1;
-        icntl(id, 3)  = -1;
-        icntl(id, 4)  = 0;
-        icntl(id, 5)  = 0;  // assembled matrix
-        icntl(id, 18) = 3;  // distributed: each rank gives its own rows
-        icntl(id, 20) = 0;  // dense right-hand side on rank 0
-        icntl(id, 21) = 0;  // solution on rank 0
-        icntl(id, 24) = 1;  // detect null pivots: a singular H is an error
-        // Sequential analysis. METIS nested dissection is computed here
-        // (see metis_pivot_order()); PORD, MUMPS' own nested multisection,
-        // if METIS fails (doc/solvers.md).
-        icntl(id, 28) = 1;
-        icntl(id, 7)  = ordering == MumpsOrdering::amd ? 0 : 4;
-        extract_pattern(matrix);
-        id.n       = matrix.m();
-        id.nnz_loc = static_cast<MUMPS_INT8>(rows.size());
-        id.irn_loc = rows.data();
-        id.jcn_loc = columns.data();
-        if (ordering == MumpsOrdering::metis &&
-            metis_pivot_order(rows, columns, id.n, comm.Comm(), pivot_order))
-          {
-            icntl(id, 7) = 1;
-            if (comm.MyPID() == 0)
-              id.perm_in = pivot_order.data();
-          }
-        if (!run_job(job_analyse, report.message))
-          return report;
-
-        const Epetra_Map &row_map = matrix.trilinos_matrix().RowMap();
-        const int n_root = row_map.Comm().MyPID() == 0 ? id.n : 0;
-        root_map    = std::make_unique<Epetra_Map>(id.n, n_root,
-                                                row_map.IndexBase(),
-                                                row_map.Comm());
-        to_root     = std::make_unique<Epetra_Import>(*root_map, row_map);
-        root_vector = std::make_unique<Epetra_Vector>(*root_map);
-        analysed    = &matrix;
-      }
+    // A new matrix object may have a new sparsity: a fresh instance.
+    if (analysed != &matrix && !analyse(matrix, report.message))
+      return report;
     report.ordering = ordering_name(infog(id, 7));
 
     extract_values(matrix);

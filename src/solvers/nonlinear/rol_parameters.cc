@@ -4,10 +4,12 @@ namespace vbe
 {
   namespace Patterns = dealii::Patterns;
 
-  void
-  RolParameters::declare_parameters(dealii::ParameterHandler &prm)
+  namespace
   {
-    in_subsection(prm, "ROL", [&]() {
+    // The globalization, its subproblem or direction, and the line search.
+    void
+    declare_method_entries(dealii::ParameterHandler &prm)
+    {
       prm.declare_entry(
         "Step",
         "trust_region",
@@ -49,6 +51,12 @@ namespace vbe
         "'cubic_interpolation'. Each rejects the +inf of an infeasible "
         "trial point. Armijo constant, Backtracking factor and Maximum "
         "backtracking steps of this section apply.");
+    }
+
+    // L-BFGS's memory and ROL's own CG.
+    void
+    declare_inner_solver_entries(dealii::ParameterHandler &prm)
+    {
       prm.declare_entry("L-BFGS memory",
                         "10",
                         Patterns::Integer(1, 200),
@@ -62,6 +70,12 @@ namespace vbe
                         "200",
                         Patterns::Integer(1),
                         "CG iterations per ROL iteration.");
+    }
+
+    // The trust-region radius.
+    void
+    declare_radius_entries(dealii::ParameterHandler &prm)
+    {
       prm.declare_entry(
         "Initial radius",
         "1",
@@ -81,6 +95,12 @@ namespace vbe
                         Patterns::Double(0),
                         "Largest trust-region radius, in the same norm. "
                         "0: unbounded.");
+    }
+
+    // What the Linear solver section solves for ROL.
+    void
+    declare_solver_matrix_entry(dealii::ParameterHandler &prm)
+    {
       prm.declare_entry(
         "Solver matrix",
         "hessian",
@@ -94,11 +114,30 @@ namespace vbe
         "tangent made positive semi-definite at each quadrature point from "
         "the start: one more assembly per iteration unless Hessian "
         "projection already projects).");
+    }
+
+    // ROL's own output.
+    void
+    declare_output_entry(dealii::ParameterHandler &prm)
+    {
       prm.declare_entry("Output level",
                         "0",
                         Patterns::Integer(0, 3),
                         "ROL's own iteration table on standard output "
                         "(rank 0): 0 none, 1 a line per iteration, 2-3 more.");
+    }
+  } // namespace
+
+  void
+  RolParameters::declare_parameters(dealii::ParameterHandler &prm)
+  {
+    in_subsection(prm, "ROL", [&]() {
+      // In this order: doc/parameters.md lists the entries as declared.
+      declare_method_entries(prm);
+      declare_inner_solver_entries(prm);
+      declare_radius_entries(prm);
+      declare_solver_matrix_entry(prm);
+      declare_output_entry(prm);
     });
   }
 

@@ -73,6 +73,13 @@ namespace vbe
     /** The values of that pattern from @p matrix, in the same order. */
     void
     extract_values(const MatrixType &matrix);
+    /**
+     * A fresh MUMPS instance for @p matrix: its controls, pattern, pivot
+     * order and symbolic analysis, and the maps to and from rank 0. False
+     * (and @p message) on an error.
+     */
+    bool
+    analyse(const MatrixType &matrix, std::string &message);
     /** Runs MUMPS job @p job; false (and @p message) on an error. */
     bool
     run_job(int job, std::string &message);

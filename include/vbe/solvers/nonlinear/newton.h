@@ -44,6 +44,13 @@ namespace vbe
     }
 
   private:
+    /**
+     * One call of minimize(), in the phases of a Newton iteration: the
+     * convergence decision, the direction down the fallback chain, the
+     * feasible step, the line search, the record of the iteration.
+     */
+    class Solve;
+
     /** Solves @p matrix dx = -g; true if dx is a finite descent direction. */
     bool
     try_direction(const MatrixType &matrix,

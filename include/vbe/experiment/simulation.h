@@ -1,0 +1,80 @@
+#pragma once
+
+#include <vbe/energy/contact_term.h>
+#include <vbe/energy/dead_load_terms.h>
+#include <vbe/energy/elastic_term.h>
+#include <vbe/energy/friction_term.h>
+#include <vbe/energy/gravity_term.h>
+#include <vbe/energy/incremental_potential.h>
+#include <vbe/energy/inertia_term.h>
+#include <vbe/experiment/run.h>
+#include <vbe/experiment/scene.h>
+#include <vbe/fem/discretization.h>
+#include <vbe/io/exact_error.h>
+#include <vbe/io/probes.h>
+#include <vbe/solvers/nonlinear/minimizer.h>
+
+#include <mpi.h>
+
+#include <map>
+#include <memory>
+#include <vector>
+
+namespace vbe
+{
+  /**
+   * @brief Everything a scene needs, built and checked before any output:
+   * the discretization, the incremental potential E_n of the terms the
+   * scene declares (and only those), the stored energies and the kinetic
+   * energy that a run reports, the probes, the mass matrix and the common
+   * convergence measure. Internal to `vbe run` and `vbe validate`
+   * (src/experiment/run.cc); its constructor throws InputError.
+   */
+  template <int dim>
+  struct Simulation
+  {
+    Simulation(const Scene &scene, MPI_Comm comm);
+
+    /** The energies of the state (@p u, @p v) into @p row: elastic,
+     * gravitational, load, barrier, kinetic, their total, min J, the
+     * contact measures and the exact error if the scene gives one. */
+    void
+    measure(const VectorType &u, const VectorType &v, StepStatistics &row);
+
+    const Scene                           &scene;
+    Discretization<dim>                    disc;
+    IncrementalPotential<dim>              potential; // E_n
+    IncrementalPotential<dim>              energies;  // W and gravity
+    IncrementalPotential<dim>              kinetic;   // 1/2 v^T M v
+    Probes<dim>                            probes;
+    std::shared_ptr<ElasticTerm<dim>>      elastic;
+    std::shared_ptr<InertiaTerm<dim>>      inertia;
+    std::shared_ptr<GravityTerm<dim>>      gravity;
+    /** Body force, traction, pressure: those the scene declares. */
+    std::vector<std::shared_ptr<DeadLoadTerm<dim>>> dead_loads;
+    std::shared_ptr<ContactTerm<dim>>      contact; // if obstacles
+    std::shared_ptr<FrictionTerm<dim>>     friction; // if mu > 0
+
+    ConvergenceTest                        convergence;
+    MatrixType                             mass_matrix;
+    std::unique_ptr<ExactSolutionError<dim>> exact_error; // if given
+
+  private:
+    /** A body that starts inside an obstacle: InputError. */
+    void
+    check_initial_contact() const;
+
+    /** The body force, traction and pressure terms the scene declares. */
+    void
+    add_dead_loads();
+
+    /** The barrier of the obstacles and, if mu > 0, the friction. */
+    void
+    add_contact();
+
+    /** 1/2 v^T M v and its Hessian, the mass matrix. */
+    void
+    build_kinetic_energy(
+      const std::map<dealii::types::material_id, double> &densities);
+  };
+} // namespace vbe

@@ -1,0 +1,185 @@
+#include <vbe/base/input_error.h>
+#include <vbe/experiment/simulation.h>
+#include <vbe/material/material_registry.h>
+
+#include <algorithm>
+#include <map>
+#include <string>
+
+namespace vbe
+{
+  template <int dim>
+  Simulation<dim>::Simulation(const Scene &scene, MPI_Comm comm)
+    : scene(scene)
+    , disc(discretization_settings(scene), comm)
+    , potential(disc)
+    , energies(disc)
+    , kinetic(disc)
+    , probes(disc, scene.output.probe_points, scene.file)
+  {
+    std::map<dealii::types::material_id, std::shared_ptr<const Material<dim>>>
+                                                 models;
+    std::map<dealii::types::material_id, double> densities;
+    for (const auto &m : scene.materials)
+      {
+        models[m.id]    = create_material<dim>(m.model, m.constants);
+        densities[m.id] = m.constants.density;
+      }
+    elastic = std::make_shared<ElasticTerm<dim>>(models);
+
+    // Model only what the scene needs: each term only if it is there.
+    potential.add_term(elastic);
+    energies.add_term(elastic);
+    if (!scene.time.quasi_static)
+      {
+        inertia = std::make_shared<InertiaTerm<dim>>(
+          disc, densities, scene.discretization.lumped_mass);
+        potential.add_term(inertia);
+      }
+    if (scene.loads.has_gravity())
+      {
+        dealii::Tensor<1, dim> g;
+        for (unsigned int d = 0; d < dim; ++d)
+          g[d] = scene.loads.gravity[d];
+        gravity = std::make_shared<GravityTerm<dim>>(g, densities);
+        potential.add_term(gravity);
+        energies.add_term(gravity);
+      }
+    add_dead_loads();
+    if (scene.contact.active())
+      add_contact();
+    build_kinetic_energy(densities);
+
+    convergence.test               = scene.nonlinear.convergence_test;
+    convergence.tolerance          = scene.nonlinear.tolerance;
+    convergence.absolute_tolerance = scene.nonlinear.absolute_tolerance;
+    convergence.length_scale       = disc.body_size();
+    if (!scene.output.exact_displacement.empty())
+      exact_error = std::make_unique<ExactSolutionError<dim>>(
+        disc, scene.output.exact_displacement);
+  }
+
+  // A body that starts inside an obstacle has no feasible state to
+  // start from: bad input, found before anything is written.
+  template <int dim>
+  void
+  Simulation<dim>::check_initial_contact() const
+  {
+    VectorType u0;
+    disc.reinit_vector(u0);
+    disc.interpolate(scene.initial.displacement, u0);
+    disc.apply_boundary_values(0.0, u0);
+    const ContactMeasure m = contact->measure(u0);
+    if (m.n_nodes == 0)
+      throw InputError(scene.file, "Contact/Boundary ids",
+                       "no boundary face of the body has these ids");
+    if (!(m.min_distance > 0))
+      throw InputError(scene.file, "Contact/Obstacles",
+                       "the body starts inside an obstacle (a surface node "
+                       "is " + std::to_string(-m.min_distance) +
+                         " m inside or on it at t = 0)");
+  }
+
+  template <int dim>
+  void
+  Simulation<dim>::add_dead_loads()
+  {
+    const auto &loads     = scene.loads;
+    const bool  with_time = loads.time_dependent();
+    if (loads.has_body_force())
+      dead_loads.push_back(std::make_shared<BodyForceTerm<dim>>(
+        disc, loads.body_force, with_time));
+    using Kind = typename SurfaceLoadTerm<dim>::Kind;
+    if (!loads.traction.boundary_ids.empty())
+      dead_loads.push_back(std::make_shared<SurfaceLoadTerm<dim>>(
+        disc, Kind::traction, loads.traction.boundary_ids,
+        loads.traction.expressions, with_time));
+    if (!loads.pressure.boundary_ids.empty())
+      dead_loads.push_back(std::make_shared<SurfaceLoadTerm<dim>>(
+        disc, Kind::pressure, loads.pressure.boundary_ids,
+        loads.pressure.expressions, with_time));
+    for (const auto &load : dead_loads)
+      {
+        potential.add_term(load);
+        energies.add_term(load);
+      }
+  }
+
+  template <int dim>
+  void
+  Simulation<dim>::add_contact()
+  {
+    double stiffest = 0.0;
+    for (const auto &m : scene.materials)
+      stiffest = std::max(stiffest, m.constants.youngs_modulus);
+    contact =
+      std::make_shared<ContactTerm<dim>>(disc, scene.contact, stiffest);
+    check_initial_contact();
+    potential.add_term(contact);
+    energies.add_term(contact);
+    if (scene.contact.friction_coefficient > 0)
+      {
+        // Dissipation: in E_n, not among the stored energies.
+        friction = std::make_shared<FrictionTerm<dim>>(
+          disc, contact, scene.contact.friction_coefficient,
+          scene.contact.friction_velocity);
+        potential.add_term(friction);
+      }
+  }
+
+  template <int dim>
+  void
+  Simulation<dim>::build_kinetic_energy(
+    const std::map<dealii::types::material_id, double> &densities)
+  {
+    // 1/2 v^T M v is the inertia term with dt = 1 and chi = 0.
+    auto kinetic_term = std::make_shared<InertiaTerm<dim>>(
+      disc, densities, scene.discretization.lumped_mass);
+    VectorType zero;
+    disc.reinit_vector(zero);
+    kinetic_term->set_step(1.0, zero);
+    kinetic.add_term(kinetic_term);
+
+    // The condensed mass matrix, for Newton's H + w M fallback: the
+    // Hessian of 1/2 v^T M v.
+    disc.reinit_matrix(mass_matrix);
+    VectorType unused_gradient;
+    disc.reinit_vector(unused_gradient);
+    kinetic.evaluate(zero, EvaluationLevel::hessian, &unused_gradient,
+                     &mass_matrix);
+  }
+
+  template <int dim>
+  void
+  Simulation<dim>::measure(const VectorType &u,
+                           const VectorType &v,
+                           StepStatistics   &row)
+  {
+    const PotentialValue e = energies.evaluate(u, EvaluationLevel::value);
+    // energies holds elastic, [gravity], the dead loads, [barrier].
+    const std::size_t n_terms = e.term_values.size() - (contact ? 1 : 0);
+    row.elastic_energy       = e.term_values[0];
+    row.gravitational_energy = gravity ? e.term_values[1] : 0.0;
+    row.load_energy          = 0.0;
+    for (std::size_t t = gravity ? 2 : 1; t < n_terms; ++t)
+      row.load_energy += e.term_values[t];
+    if (contact)
+      {
+        row.barrier_energy      = e.term_values.back();
+        const ContactMeasure cm = contact->measure(u);
+        row.min_distance        = cm.min_distance;
+        row.contact_force       = cm.force;
+      }
+    row.kinetic_energy =
+      inertia ? kinetic.evaluate(v, EvaluationLevel::value).value : 0.0;
+    row.total_energy = row.elastic_energy + row.gravitational_energy +
+                       row.load_energy + row.barrier_energy +
+                       row.kinetic_energy;
+    row.min_J = e.min_J;
+    if (exact_error)
+      row.exact_l2_error = (*exact_error)(u, row.time);
+  }
+
+  template struct Simulation<2>;
+  template struct Simulation<3>;
+} // namespace vbe
