@@ -3,6 +3,8 @@ library; matplotlib only for the energy plot)."""
 import math
 import os
 
+from vbe_bench import vt
+
 KEEP = ("step", "time", "dt", "newton_iterations", "linear_iterations",
         "retries", "gradient_norm", "elastic_energy", "kinetic_energy",
         "gravitational_energy", "total_energy", "min_J", "converged",
@@ -108,12 +110,10 @@ KLU_TIP = {"stable_neo_hookean": -0.0589163141}
 
 
 def energy_rises(stats, relative=1e-8):
-    scale = max([abs(r.get(k, 0.0)) for r in stats for k in
-                 ("elastic_energy", "kinetic_energy", "gravitational_energy",
-                  "barrier_energy")] + [1e-300])
-    E = [r["total_energy"] for r in stats]
-    return [(int(stats[n]["step"]), E[n] - E[n - 1]) for n in
-            range(1, len(E)) if E[n] > E[n - 1] + relative * scale], scale
+    """The rises of total_energy above relative * the largest energy term,
+    and that term."""
+    scale = vt.energy_scale(stats, vt.ENERGY_TERMS + ("barrier_energy",))
+    return vt.energy_rises(stats, relative * scale), scale
 
 
 REFERENCE_W = {}   # (case, material) -> final W of newton, set by write()

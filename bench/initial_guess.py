@@ -23,13 +23,12 @@ import csv
 import math
 import os
 import shutil
-import subprocess
 import sys
 import tempfile
 import time
 from concurrent.futures import ThreadPoolExecutor
 
-from vbe_bench import ROOT, VBE, machine_note
+from vbe_bench import ROOT, VBE, machine_note, vt
 
 SCENE = os.path.join(ROOT, "parameters", "default.prm")
 GUESSES = (("A", "previous"), ("B", "predictor"))
@@ -62,27 +61,16 @@ DEFAULT_DT_CASES = ("dt0.001", "dt0.01", "dt0.05", "dt0.2")
 
 
 def vbe_cmd(command, overrides, variants=()):
-    cmd = [VBE, command, SCENE]
-    for o in overrides:
-        cmd += ["--set", o]
-    for v in variants:
-        cmd += ["--variant", v]
-    return cmd
-
-
-def read_csv(path):
-    with open(path) as f:
-        return list(csv.DictReader(f))
+    return vt.vbe_command(VBE, command, SCENE, overrides,
+                          [a for v in variants for a in ("--variant", v)])
 
 
 def first_step_gradient(tmp):
     """|g| at the start of step 1 of the default scene (N)."""
     out = os.path.join(tmp, "first-step")
-    subprocess.run(vbe_cmd("run", [
-        "Time/End time=0.01", f"Output/Directory={out}", "Output/Quiet=true",
-        "Output/Interval=0", "Nonlinear solver/Iteration log=iterations.csv"]),
-        check=True, capture_output=True)
-    rows = read_csv(os.path.join(out, "iterations.csv"))
+    vt.run(vbe_cmd("run", ["Time/End time=0.01"] + vt.output_sets(out) + [
+        "Nonlinear solver/Iteration log=iterations.csv"]), check=True)
+    rows = vt.read_rows(os.path.join(out, "iterations.csv"))
     return float(rows[0]["gradient_norm"])
 
 
@@ -112,8 +100,7 @@ def run_case(case, tol, tmp, threads, reuse):
             "Comparison/Reference refinements=0",
             f"Discretization/Assembly threads={threads}",
             f"Output/Directory={out}"]
-        p = subprocess.run(vbe_cmd("compare", overrides, variants(tol)),
-                           capture_output=True, text=True)
+        p = vt.run(vbe_cmd("compare", overrides, variants(tol)))
         if p.returncode != 0 or not os.path.exists(done):
             sys.exit(f"vbe compare failed for {key}:\n{p.stdout}\n{p.stderr}")
     print(f"  {key}: {time.time() - start:.0f} s", file=sys.stderr, flush=True)
@@ -123,7 +110,7 @@ def run_case(case, tol, tmp, threads, reuse):
 def probe_series(path):
     """time -> list of probe displacements (tuples), probe order."""
     series = {}
-    for r in read_csv(path):
+    for r in vt.read_rows(path):
         series.setdefault(float(r["time"]), []).append(
             (float(r["ux"]), float(r["uy"]), float(r["uz"])))
     return series
@@ -131,10 +118,10 @@ def probe_series(path):
 
 def analyse(out):
     """Per label: the comparison row plus what the per-step files tell."""
-    rows = {r["label"]: r for r in read_csv(
+    rows = {r["label"]: r for r in vt.read_rows(
         os.path.join(out, "comparison", "comparison.csv"))}
     runs = os.path.join(out, "comparison-runs")
-    ref_stats = read_csv(os.path.join(runs, "reference", "statistics.csv"))
+    ref_stats = vt.read_rows(os.path.join(runs, "reference", "statistics.csv"))
     ref_probes = probe_series(os.path.join(runs, "reference", "probes.csv"))
     ref_energy = [float(s["total_energy"]) for s in ref_stats]
     # Steps (after the first, where chi_0 = x_0) in which the predictor
@@ -147,7 +134,7 @@ def analyse(out):
                     for s in ref_stats), 1e-300)
     result = {}
     for label, row in rows.items():
-        stats = read_csv(os.path.join(runs, label, "statistics.csv"))
+        stats = vt.read_rows(os.path.join(runs, label, "statistics.csv"))
         steps = stats[1:]
         energy = [float(s["total_energy"]) for s in stats]
         times = [float(s["time"]) for s in stats]
@@ -193,7 +180,7 @@ def analyse(out):
         }
         log = os.path.join(runs, label, "iterations.csv")
         if os.path.exists(log):
-            g0 = [float(i["gradient_norm"]) for i in read_csv(log)
+            g0 = [float(i["gradient_norm"]) for i in vt.read_rows(log)
                   if i["iteration"] == "0" and i["attempt"] == "0"]
             r["g0_mean"] = sum(g0) / len(g0)
             r["g0"] = g0

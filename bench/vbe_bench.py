@@ -1,54 +1,30 @@
-"""Shared helpers of the benchmark scripts: run a scene with overrides and
-read what it measured. Standard library only (Debian's /usr/bin/python3)."""
-import csv
+"""Shared helpers of the benchmark scripts: the vbe binary they measure, a
+run of a scene that must not crash, and how they report the machine and
+keep the faster of repeated runs. Running vbe and reading its files:
+scripts/vbe_tools.py (`vt` here). Standard library only (Debian's
+/usr/bin/python3)."""
 import os
-import subprocess
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "scripts"))
+import vbe_tools as vt  # noqa: E402
+from vbe_tools import read_timings, totals  # noqa: E402,F401  (used from here)
+
 VBE = os.environ.get("VBE", os.path.join(ROOT, "build", "vbe"))
 
 
 def run(scene, overrides, out_dir, ranks=1):
-    """Runs `vbe run scene --set ...` into out_dir; returns (rows, timings)."""
-    cmd = [VBE, "run", scene]
-    for o in list(overrides) + [f"Output/Directory={out_dir}",
-                                "Output/Quiet=true", "Output/Interval=0"]:
-        cmd += ["--set", o]
-    if ranks > 1:
-        cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np",
-               str(ranks)] + cmd
-    done = subprocess.run(cmd, capture_output=True, text=True)
+    """Runs `vbe run scene --set ...` into out_dir (quiet, no frames);
+    returns (statistics rows as written, timings, exit code). A failed
+    simulation (exit 1) is a result; any other exit stops the bench."""
+    cmd = vt.on_ranks(vt.vbe_command(VBE, "run", scene, list(overrides) +
+                                     vt.output_sets(out_dir)), ranks)
+    done = vt.run(cmd)
     if done.returncode not in (0, 1):
         sys.exit(f"benchmark run failed: {' '.join(cmd)}\n{done.stderr}")
-    with open(os.path.join(out_dir, "statistics.csv")) as f:
-        rows = list(csv.DictReader(f))
+    rows = vt.read_rows(os.path.join(out_dir, "statistics.csv"))
     return rows, read_timings(os.path.join(out_dir, "timings.txt")), done.returncode
-
-
-def read_timings(path):
-    """Section -> (calls, seconds) from a TimerOutput summary."""
-    sections = {}
-    with open(path) as f:
-        for line in f:
-            parts = [p.strip() for p in line.strip().strip("|").split("|")]
-            if len(parts) == 4 and parts[1].isdigit():
-                seconds = parts[2].rstrip("s")
-                sections[parts[0]] = (int(parts[1]), float(seconds))
-            elif line.startswith("| Total wallclock"):
-                sections["total"] = (1, float(parts[1].rstrip("s")))
-    return sections
-
-
-def totals(rows):
-    steps = rows[1:]
-    return {
-        "steps": len(steps),
-        "newton": sum(int(r["newton_iterations"]) for r in steps),
-        "linear": sum(int(r["linear_iterations"]) for r in steps),
-        "retries": sum(int(r["retries"]) for r in steps),
-        "wall": float(rows[-1]["wall_seconds"]),
-    }
 
 
 def keep_faster(best, key, result):

@@ -1,11 +1,8 @@
-"""Shared pieces of bench/accuracy: running vbe, reading what it wrote,
-least-squares orders, number formats."""
-import csv
-import importlib.util
+"""Shared pieces of bench/accuracy: running vbe on a scene or a sweep,
+least-squares orders, number formats, the look of the plots. Running vbe
+and reading its files: scripts/vbe_tools.py."""
 import math
 import os
-import re
-import subprocess
 import sys
 import time
 
@@ -13,6 +10,13 @@ sys.dont_write_bytecode = True
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(HERE))
 import vbe_bench as vb  # noqa: E402
+from vbe_bench import vt  # noqa: E402
+from vbe_tools import lame, probe_rows, read_rows  # noqa: E402,F401  (used from here)
+# scripts/ is on sys.path through vbe_bench. scripts/plot_sweep.py, the
+# report of vbe sweep: its orders, error split and Pareto front, so that the
+# doc shows what vbe sweep shows.
+import plot_sweep  # noqa: E402,F401
+from plot_sweep import fit  # noqa: E402,F401
 
 ROOT = vb.ROOT
 DOC = os.path.join(ROOT, "doc")
@@ -23,27 +27,6 @@ try:
     import matplotlib.pyplot as plt
 except ImportError:  # the doc is still written, without the plots
     plt = None
-
-
-def lame(E, nu):
-    return E * nu / ((1 + nu) * (1 - 2 * nu)), E / (2 * (1 + nu))
-
-
-def fit(xs, ys):
-    """Least-squares slope of log y against log x and its standard error
-    (the same estimate as scripts/plot_sweep.py)."""
-    pts = [(math.log(x), math.log(y)) for x, y in zip(xs, ys) if x > 0 and y > 0]
-    n = len(pts)
-    if n < 2:
-        return None, None
-    mx = sum(p[0] for p in pts) / n
-    my = sum(p[1] for p in pts) / n
-    sxx = sum((p[0] - mx) ** 2 for p in pts)
-    slope = sum((p[0] - mx) * (p[1] - my) for p in pts) / sxx
-    if n < 3:
-        return slope, None
-    ssr = sum((p[1] - my - slope * (p[0] - mx)) ** 2 for p in pts)
-    return slope, math.sqrt(ssr / (n - 2) / sxx)
 
 
 def pm(slope, se):
@@ -66,33 +49,24 @@ def sub(a, b):
     return [x - y for x, y in zip(a, b)]
 
 
-def read_csv(path):
-    with open(path) as f:
-        return list(csv.DictReader(f))
-
-
-def shell_quote(arg):
-    return arg if re.fullmatch(r"[\w./=,:-]+", arg) else '"%s"' % arg
-
-
-def command_text(verb, scene, sets):
-    """The documented command (repository-relative, no output folders)."""
-    return " ".join(["build/vbe", verb, os.path.relpath(scene, ROOT)] +
-                    sum((["--set", shell_quote(s)] for s in sets), []))
-
-
 def run_vbe(verb, scene, sets, out_dir, cwd, quiet=True):
-    """Runs vbe (one rank); returns (exit code, stdout)."""
-    cmd = [vb.VBE, verb, scene]
-    for s in list(sets) + ["Output/Directory=" + out_dir,
-                           "Output/Quiet=%s" % ("true" if quiet else "false"),
-                           "Output/Interval=0"]:
-        cmd += ["--set", s]
-    done = subprocess.run(cmd, capture_output=True, text=True, cwd=cwd)
+    """Runs vbe (one rank) into out_dir without VTU frames; the
+    CompletedProcess (.stdout, .seconds). A failed run stops the bench."""
+    cmd = vt.vbe_command(vb.VBE, verb, scene,
+                         list(sets) + vt.output_sets(out_dir, quiet))
+    done = vt.run(cmd, cwd)
     if done.returncode != 0:
         sys.exit("vbe failed (exit %d): %s\n%s%s" % (
             done.returncode, " ".join(cmd), done.stdout[-2000:], done.stderr))
-    return done.stdout
+    return done
+
+
+def run_scene(text, work, label, quiet=True):
+    """Writes the scene text to work/label.prm and runs it into work/label;
+    (the CompletedProcess, the folder)."""
+    scene = vt.write_text(os.path.join(work, label + ".prm"), text)
+    out = os.path.join(work, label)
+    return run_vbe("run", scene, [], out, work, quiet), out
 
 
 def sweep(scene, sets, work, name):
@@ -102,20 +76,31 @@ def sweep(scene, sets, work, name):
     started = time.time()
     run_vbe("sweep", scene, list(sets) + ["Sweep/Directory=" + directory],
             out, work)
-    rows = read_csv(os.path.join(directory, "sweep.csv"))
+    rows = read_rows(os.path.join(directory, "sweep.csv"))
     print("  %s: %d runs and the reference in %.0f s" % (
         name, len(rows) - 1, time.time() - started), flush=True)
-    return command_text("sweep", scene, sets), directory, rows
+    # The documented command: repository-relative, no output folders.
+    return (vt.shown_command("sweep", os.path.relpath(scene, ROOT), sets),
+            directory, rows)
 
 
-def plot_sweep_module():
-    """scripts/plot_sweep.py (the report of vbe sweep), for its error split
-    and Pareto front, so that the doc shows what vbe sweep shows."""
-    spec = importlib.util.spec_from_file_location(
-        "plot_sweep", os.path.join(ROOT, "scripts", "plot_sweep.py"))
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+def label_axes(ax, xlabel, ylabel=None, title=None, fontsize=7, **legend):
+    """The look of the accuracy plots: axis labels, a small title, a fine
+    log-log grid and the legend."""
+    ax.set_xlabel(xlabel)
+    if ylabel:
+        ax.set_ylabel(ylabel)
+    if title:
+        ax.set_title(title, fontsize=9)
+    ax.grid(True, which="both", lw=0.3)
+    ax.legend(fontsize=fontsize, **legend)
+
+
+def save(fig, name):
+    """Writes the figure to doc/name and closes it."""
+    fig.tight_layout()
+    fig.savefig(os.path.join(DOC, name), dpi=110)
+    plt.close(fig)
 
 
 def probe(row, k, dim=3):

@@ -4,7 +4,7 @@ import math
 import os
 import sys
 
-from common import DOC, lame, plt, read_csv, run_vbe
+from common import label_axes, lame, plt, read_rows, run_scene, save
 
 DISS_E, DISS_NU, DISS_RHO, DISS_V = 1e6, 0.3, 1000.0, 1.0
 OMEGA_DT = [0.1, 0.3, 1.0, 3.0, 10.0]
@@ -119,13 +119,10 @@ def run(work):
                 steps = max(2, min(8, int(6 / math.log10(1 + wdt ** 2))))
                 label = "diss_%s_%s_%g" % ("lumped" if lumped else "consistent",
                                            "sym" if mode[1] > 0 else "anti", wdt)
-                path = os.path.join(work, label + ".prm")
-                with open(path, "w") as f:
-                    f.write(dissipation_scene(lumped, mode, dt, steps))
-                out = os.path.join(work, label)
-                run_vbe("run", path, [], out, work)
-                rows = read_csv(os.path.join(out, "statistics.csv"))
-                probes = read_csv(os.path.join(out, "probes.csv"))
+                _, out = run_scene(dissipation_scene(lumped, mode, dt, steps),
+                                   work, label)
+                rows = read_rows(os.path.join(out, "statistics.csv"))
+                probes = read_rows(os.path.join(out, "probes.csv"))
                 energies = [float(r["total_energy"]) for r in rows]
                 e0 = 0.5 * 2 * m * DISS_V ** 2
                 deviations, measured = [], []
@@ -155,7 +152,6 @@ def run(work):
 
 
 def plot(res):
-    path = os.path.join(DOC, "accuracy_dissipation.png")
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.4))
     xs = [10 ** (-1.2 + 2.4 * i / 200) for i in range(201)]
     a1.loglog(xs, [1 / (1 + x * x) for x in xs], "k-", lw=1,
@@ -173,19 +169,11 @@ def plot(res):
                   [max(c["max_deviation"], 1e-17) for c in cs], markers[name] + "-",
                   mfc="none", label=name)
     a2.axhline(1e-8, color="k", ls=":", lw=1, label="1e-8")
-    a1.set_xlabel("omega dt")
-    a1.set_ylabel("energy ratio per step")
-    a1.set_title("backward Euler on one discrete mode", fontsize=9)
-    a1.grid(True, which="both", lw=0.3)
-    a1.legend(fontsize=7)
-    a2.set_xlabel("omega dt")
-    a2.set_ylabel("max over steps |measured / exact - 1|")
-    a2.set_title("agreement with 1 / (1 + omega^2 dt^2)", fontsize=9)
-    a2.grid(True, which="both", lw=0.3)
-    a2.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    label_axes(a1, "omega dt", "energy ratio per step",
+               "backward Euler on one discrete mode")
+    label_axes(a2, "omega dt", "max over steps |measured / exact - 1|",
+               "agreement with 1 / (1 + omega^2 dt^2)")
+    save(fig, "accuracy_dissipation.png")
 
 
 def doc(res):

@@ -4,9 +4,8 @@ import math
 import os
 import re
 import sys
-import time
 
-from common import DOC, fit, lame, plt, pm, read_csv, run_vbe
+from common import fit, label_axes, lame, plt, pm, read_rows, run_scene, save
 
 MMS_E, MMS_NU, MMS_A = 1e6, 0.3, 1e-3
 MMS_MESHES = {  # element: (cell type, degree, repetitions per direction)
@@ -140,15 +139,11 @@ def run(work):
         rows = []
         for cells in sizes:
             label = "%s_%d" % (element, cells)
-            path = os.path.join(work, label + ".prm")
-            with open(path, "w") as f:
-                f.write(mms_scene(cells, cell_type, degree))
-            started = time.time()
-            stdout = run_vbe("run", path, [], os.path.join(work, label), work,
-                             quiet=False)
-            wall = time.time() - started
-            stats = read_csv(os.path.join(work, label, "statistics.csv"))[-1]
-            dofs = int(re.search(r"(\d+) dofs", stdout).group(1))
+            done, out = run_scene(mms_scene(cells, cell_type, degree), work,
+                                  label, quiet=False)
+            wall = done.seconds
+            stats = read_rows(os.path.join(out, "statistics.csv"))[-1]
+            dofs = int(re.search(r"(\d+) dofs", done.stdout).group(1))
             if stats["converged"] != "1":
                 sys.exit("%s did not converge" % label)
             rows.append({"cells": cells, "h": 1.0 / cells, "dofs": dofs,
@@ -167,7 +162,6 @@ def run(work):
 
 
 def plot(res):
-    path = os.path.join(DOC, "accuracy_space.png")
     fig, ax = plt.subplots(figsize=(6.4, 4.8))
     for element, data in res["elements"].items():
         hs = [r["h"] for r in data["rows"]]
@@ -176,15 +170,11 @@ def plot(res):
                   label="%s: p = %s" % (element, pm(*data["fit"])))
         p = data["degree"] + 1
         ax.loglog(hs, [es[-1] * (h / hs[-1]) ** p for h in hs], "k:", lw=0.8)
-    ax.set_xlabel("h (hexahedron edge; a tetrahedron of the 24-split is smaller)")
-    ax.set_ylabel("||u_h - u||_L2 [m^2.5]")
-    ax.set_title("manufactured solution, linear elasticity (dotted: h^(p+1))",
-                 fontsize=9)
-    ax.grid(True, which="both", lw=0.3)
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    label_axes(ax, "h (hexahedron edge; a tetrahedron of the 24-split is smaller)",
+               "||u_h - u||_L2 [m^2.5]",
+               "manufactured solution, linear elasticity (dotted: h^(p+1))",
+               fontsize=8)
+    save(fig, "accuracy_space.png")
 
 
 def doc(res):

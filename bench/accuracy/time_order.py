@@ -1,12 +1,12 @@
 """Section 1: backward Euler's order in dt on the peer cantilever, with
 the scene's step load (gravity from t = 0) and with the same weight ramped
 in smoothly."""
-import csv
 import math
 import os
 import sys
 
-from common import DOC, ROOT, fit, norm, plt, pm, sub, sweep
+from common import (ROOT, fit, label_axes, norm, plt, pm, probe_rows,
+                    read_rows, save, sub, sweep)
 
 TIME_STEPS = ["0.02", "0.01", "0.005", "0.0025"]
 DIVISOR = 8
@@ -22,12 +22,9 @@ VARIANTS = [
 
 def tip_history(folder):
     """time -> tip displacement (probe 0) from a run's probes.csv."""
-    out = {}
-    with open(os.path.join(folder, "probes.csv")) as f:
-        for r in csv.DictReader(f):
-            if r["probe"] == "0":
-                out[round(float(r["time"]), 9)] = [float(r[k]) for k in ("ux", "uy", "uz")]
-    return out
+    rows = probe_rows(read_rows(os.path.join(folder, "probes.csv")), 0)
+    return {round(float(r["time"]), 9): [float(r[k]) for k in ("ux", "uy", "uz")]
+            for r in rows}
 
 
 def run_folder(sweep_dir, label):
@@ -121,18 +118,14 @@ def plot(res):
                   label="mass-weighted L2 error at the end time")
         c = runs[-1]["tip_max"] / dts[-1]
         ax.loglog(dts, [c * d for d in dts], "k:", lw=1, label="slope 1")
-        ax.set_xlabel("time step dt [s]")
-        ax.set_title("%s\nfitted p: L2 %s, largest tip error %s" % (
-            title, pm(*v["fit"]["l2"]), pm(*v["fit"]["tip_max"])), fontsize=9)
-        ax.grid(True, which="both", lw=0.3)
-        ax.legend(fontsize=7)
+        label_axes(ax, "time step dt [s]", title="%s\nfitted p: L2 %s, largest "
+                   "tip error %s" % (title, pm(*v["fit"]["l2"]),
+                                     pm(*v["fit"]["tip_max"])))
     axes[0].set_ylabel("error against the reference [m]")
     fig.suptitle("backward Euler, peer cantilever (Q1 20 x 4 x 4, Neo-Hookean), "
                  "%g s, reference dt / %d on the same mesh" % (END, DIVISOR),
                  fontsize=10)
-    fig.tight_layout()
-    fig.savefig(os.path.join(DOC, "accuracy_time.png"), dpi=110)
-    plt.close(fig)
+    save(fig, "accuracy_time.png")
 
 
 def listing(xs):

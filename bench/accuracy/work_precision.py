@@ -4,8 +4,8 @@ tolerance advice drawn from them."""
 import os
 import shutil
 
-from common import (DOC, ROOT, g, norm, plot_sweep_module, plt, pm, probe,
-                    sub, sweep)
+from common import (DOC, ROOT, g, label_axes, norm, plot_sweep, plt, pm, probe,
+                    save, sub, sweep)
 
 END = 0.2
 DTS = "0.02, 0.01, 0.005"
@@ -19,15 +19,14 @@ MESH = {0: "16 x 2 x 2", 1: "32 x 4 x 4"}
 def summarize(directory, rows, command):
     """The runs of one sweep with vbe sweep's own error split and Pareto
     front (scripts/plot_sweep.py) and the tip vectors for ours."""
-    module = plot_sweep_module()
     reference, runs = rows[0], rows[1:]
-    _, _, axes, probe_cols = module.read(directory)
-    order_lines = module.orders(runs, axes)
+    _, _, axes, probe_cols = plot_sweep.read(directory)
+    order_lines = plot_sweep.orders(runs, axes)
     fitted = {}
-    for axis, _, _, _, p, _ in order_lines:
+    for axis, _, _, _, p, _, _ in order_lines:  # (.., slope, se, key)
         fitted.setdefault(axis, p)
-    parts = module.split(runs, axes, probe_cols, fitted)
-    front = {r["label"] for r in module.pareto(runs)}
+    parts = plot_sweep.split(runs, axes, probe_cols, fitted)
+    front = {r["label"] for r in plot_sweep.pareto(runs)}
     tip_ref = probe(reference, 0)
     out = []
     for r in runs:
@@ -142,15 +141,11 @@ def plot(res):
             lw=1, label="Pareto front")
     for t in TARGETS:
         ax.axhline(t, color="grey", lw=0.6, ls=":")
-    ax.set_xlabel("wall time [s] (one run each; noisy machine)")
-    ax.set_ylabel("largest probe error over the run [m]")
-    ax.set_title("default cantilever, %g s, both sweeps against one reference "
-                 "(labels: the front's dt)" % END, fontsize=9)
-    ax.grid(True, which="both", lw=0.3)
-    ax.legend(fontsize=7, loc="lower left")
-    fig.tight_layout()
-    fig.savefig(os.path.join(DOC, "accuracy_advice.png"), dpi=110)
-    plt.close(fig)
+    label_axes(ax, "wall time [s] (one run each; noisy machine)",
+               "largest probe error over the run [m]",
+               "default cantilever, %g s, both sweeps against one reference "
+               "(labels: the front's dt)" % END, loc="lower left")
+    save(fig, "accuracy_advice.png")
 
 
 def describe(r):

@@ -28,12 +28,10 @@ markers. The vbe binary is $VBE or --vbe (default build/vbe); runs and the
 generated block scenes go into a temporary folder (--work DIR keeps them).
 """
 import argparse
-import csv
 import json
 import math
 import os
 import shutil
-import subprocess
 import sys
 import tempfile
 import time
@@ -42,6 +40,7 @@ sys.dont_write_bytecode = True
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(HERE))
 import vbe_bench as vb  # noqa: E402
+from vbe_bench import vt  # noqa: E402
 
 ROOT = vb.ROOT
 DOC = os.path.join(ROOT, "doc", "contact.md")
@@ -69,45 +68,24 @@ def shown(text, work):
         ROOT + os.sep, "")
 
 
-def quote(arg):
-    return arg if all(c.isalnum() or c in "/._=,:-" for c in arg) else '"%s"' % arg
-
-
 def run(vbe, scene, sets, out, work, all_probes=False):
     """vbe run scene --set ... into out; a dict with the exit code, the last
     error line, the kept statistics rows, the last probe rows and the
     documented command (repository-relative, without the output folder)."""
-    cmd = [vbe, "run", scene]
-    for s in list(sets) + ["Output/Directory=" + out, "Output/Quiet=true"]:
-        cmd += ["--set", s]
-    start = time.time()
-    done = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
-    elapsed = time.time() - start
+    done = vt.run(vt.vbe_command(vbe, "run", scene, list(sets) +
+                                 vt.output_sets(out, interval=None)), ROOT)
     text = done.stdout + done.stderr
-    errors = [l for l in text.splitlines() if l.startswith("vbe: error")]
-    rows, probes, history = [], [], []
-    path = os.path.join(out, "statistics.csv")
-    if os.path.exists(path):
-        with open(path, newline="") as f:
-            for r in csv.DictReader(f):
-                rows.append({k: float(r[k]) for k in KEEP if k in r})
-    path = os.path.join(out, "probes.csv")
-    if os.path.exists(path):
-        with open(path, newline="") as f:
-            every = list(csv.DictReader(f))
-        if every:
-            last = every[-1]["step"]
-            probes = [{k: float(v) for k, v in p.items()} for p in every
-                      if p["step"] == last]
-            if all_probes:
-                history = [{k: float(v) for k, v in p.items()} for p in every]
+    errors = vt.vbe_errors(text)
+    rows = [{k: r[k] for k in KEEP if k in r}
+            for r in vt.statistics(out, missing_ok=True)]
+    every = vt.probes(out, missing_ok=True)
+    probes = [p for p in every if p["step"] == every[-1]["step"]]
     scene_shown = os.path.relpath(scene, ROOT) if scene.startswith(ROOT) else \
         "<work>/" + os.path.basename(scene)
-    command = " ".join(["build/vbe", "run", scene_shown] +
-                       [x for s in sets for x in ("--set", quote(s))])
     return {"rc": done.returncode, "error": shown(errors[-1], work) if errors else "",
-            "elapsed": elapsed, "rows": rows, "probes": probes, "history": history,
-            "command": command,
+            "elapsed": done.seconds, "rows": rows, "probes": probes,
+            "history": every if all_probes else [],
+            "command": vt.shown_command("run", scene_shown, sets),
             "kinsol_messages": text.count("KINSOL ERROR")}
 
 
@@ -127,9 +105,7 @@ def summary(r):
 def energy_rises(rows):
     """Rises of total_energy from one step to the next: (count above
     1e-8 of the largest energy term, largest rise in J, its step, the scale)."""
-    scale = max([abs(r[k]) for r in rows for k in
-                 ("elastic_energy", "kinetic_energy", "gravitational_energy",
-                  "barrier_energy")] + [1e-300])
+    scale = vt.energy_scale(rows, vt.ENERGY_TERMS + ("barrier_energy",))
     rises = [(rows[n]["total_energy"] - rows[n - 1]["total_energy"], int(rows[n]["step"]))
              for n in range(1, len(rows))]
     big = [x for x in rises if x[0] > 1e-8 * scale]
@@ -143,10 +119,6 @@ def barrier(d, d_hat):
         return 0.0, 0.0
     g, l = d - d_hat, math.log(d / d_hat)
     return -g * g * l, -2 * g * l - g * g / d
-
-
-def lame(e, nu):
-    return e * nu / ((1 + nu) * (1 - 2 * nu)), e / (2 * (1 + nu))
 
 
 # ------------------------------------------------------------ the parts
@@ -213,10 +185,10 @@ def block_scene(dim, degree, d_hat, path):
         gravity, normal = "0, 0, %g" % -G, "0, 0, 1"
         # a vertex, an edge middle, a face centre of the bottom
         probes = "0, 0, %g; %g, 0, %g; %g, %g, %g" % (LIFT, h / 2, LIFT, h / 2, h / 2, LIFT)
-    with open(path, "w") as f:
-        f.write(BLOCK.format(dim=dim, reps=reps, p1=p1, p2=p2, degree=degree, E=E, NU=NU,
-                             RHO=RHO, gravity=gravity, normal=normal, d_hat=d_hat,
-                             dt=REST_DT, end=REST_END, probes=probes))
+    vt.write_text(path, BLOCK.format(dim=dim, reps=reps, p1=p1, p2=p2, degree=degree,
+                                     E=E, NU=NU, RHO=RHO, gravity=gravity,
+                                     normal=normal, d_hat=d_hat, dt=REST_DT,
+                                     end=REST_END, probes=probes))
 
 
 def part_rest(vbe, work):
@@ -289,7 +261,7 @@ def squeeze_closed_form(l2, l1_measured):
     """Plane-strain neo_hookean bar at lambda_2 between frictionless plates,
     free sideways (P_11 = 0), quasi-static: lambda_1 and twice the plate
     force per unit thickness (what contact_force sums), 2 |P_22| x 0.4 m."""
-    lam, mu = lame(E, NU)
+    lam, mu = vt.lame(E, NU)
     lo, hi = 1.0, 3.0  # mu (l1^2 - 1) + lam ln(l1 l2) = 0 for l1
     for _ in range(200):
         l1 = (lo + hi) / 2

@@ -21,7 +21,6 @@ re-runs itself under xvfb-run (Mesa's software GL). It installs python3-vtk9,
 xvfb and xauth with apt-get when they are missing.
 """
 import argparse
-import csv
 import glob
 import math
 import os
@@ -43,7 +42,7 @@ except ImportError:  # installed by ensure_renderer(), which then re-runs us
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 # vbe_bench.run() does not fit: it forces Output/Interval=0 and exits on a
 # crash; the gallery wants the shipped frames and a picture of any failure.
-from vbe_bench import ROOT, VBE  # noqa: E402
+from vbe_bench import ROOT, VBE, vt  # noqa: E402
 
 DOC = os.path.join(ROOT, "doc", "gallery.md")
 PNG_DIR = os.path.join(ROOT, "doc", "gallery")
@@ -119,14 +118,12 @@ def length_unit(scene):
 
 def run_scene(vbe, scene, out_dir):
     """`vbe run` as shipped; returns (exit code, seconds, last error line)."""
-    cmd = [vbe, "run", os.path.relpath(scene, ROOT),
-           "--set", f"Output/Directory={out_dir}", "--set", "Output/Quiet=true"]
-    start = time.time()
-    done = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
+    done = vt.run(vt.vbe_command(vbe, "run", os.path.relpath(scene, ROOT),
+                                 vt.output_sets(out_dir, interval=None)), ROOT)
     errors = [l for l in (done.stderr + done.stdout).splitlines() if l.strip()]
     message = errors[-1].replace(out_dir, "<output>") if errors else ""
     message = message.replace(os.path.relpath(scene, ROOT), shown_path(scene))
-    return done.returncode, time.time() - start, message
+    return done.returncode, done.seconds, message
 
 
 def last_frame(out_dir):
@@ -265,9 +262,7 @@ def last_contact(out_dir):
     """(min_distance, contact_force) of the last row of statistics.csv, or
     None when the run has no contact term."""
     try:
-        with open(os.path.join(out_dir, "statistics.csv"), newline="") as f:
-            rows = list(csv.DictReader(f))
-        row = rows[-1]
+        row = vt.read_rows(os.path.join(out_dir, "statistics.csv"))[-1]
         d = float(row["min_distance"])
         return None if d < 0 else (d, float(row["contact_force"]))
     except (OSError, KeyError, IndexError, ValueError):

@@ -5,14 +5,12 @@ Writes doc/amg_settings.md.
 
     /usr/bin/python3 bench/performance/amg_settings.py     (after scripts/build)
 """
-import csv
 import os
-import subprocess
 import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-from vbe_bench import ROOT, VBE, machine_note, read_timings  # noqa: E402
+from vbe_bench import ROOT, VBE, machine_note, read_timings, vt  # noqa: E402
 
 SCENE = os.path.join(ROOT, "bench", "performance", "cantilever.prm")
 K = 16
@@ -52,21 +50,19 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         for label, change in VARIANTS:
             out = os.path.join(tmp, "run")
-            cmd = [VBE, "run", SCENE, "--set",
-                   f"Mesh/Generator arguments={5 * K}, {K}, {K} : 0, 0, 0 : 1, 0.2, 0.2 : true",
-                   "--set", "Linear solver/Solver=cg", "--set", f"Output/Directory={out}"]
-            for k, v in change.items():
-                cmd += ["--set", f"Linear solver/{k}={v}"]
-            done = subprocess.run(cmd, capture_output=True, text=True)
+            cmd = vt.vbe_command(VBE, "run", SCENE, [
+                f"Mesh/Generator arguments={5 * K}, {K}, {K} : 0, 0, 0 : 1, 0.2, 0.2 : true",
+                "Linear solver/Solver=cg", f"Output/Directory={out}"] +
+                [f"Linear solver/{k}={v}" for k, v in change.items()])
+            done = vt.run(cmd)
             if done.returncode != 0:
                 lines.append(f"| {label} | failed (exit {done.returncode}) | | | | | |")
                 continue
-            with open(os.path.join(out, "statistics.csv")) as f:
-                rows = list(csv.DictReader(f))
+            rows = vt.read_rows(os.path.join(out, "statistics.csv"))
             t = read_timings(os.path.join(out, "timings.txt"))
             w = [float(r["wall_seconds"]) for r in rows]
-            newton = sum(int(r["newton_iterations"]) for r in rows[1:])
-            cg = sum(int(r["linear_iterations"]) for r in rows[1:])
+            newton = vt.total(rows[1:], "newton_iterations")
+            cg = vt.total(rows[1:], "linear_iterations")
             lines.append(f"| {label} | {newton} | {cg} | {t.get('linear setup', (0, 0))[1]:.2f} | "
                          f"{t.get('linear solve', (0, 0))[1]:.2f} | {(w[3] - w[1]) / 2:.3f} | "
                          f"{(w[3] - w[0]) / 3:.3f} |")

@@ -13,7 +13,6 @@ breakdown per Newton iteration, the peak memory and the tip displacement of
 both codes.
 """
 import argparse
-import csv
 import json
 import os
 import subprocess
@@ -21,12 +20,11 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-from vbe_bench import ROOT, VBE, keep_faster, machine_note, read_timings  # noqa: E402
+from vbe_bench import ROOT, VBE, keep_faster, machine_note, read_timings, vt  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 SCENE = os.path.join(HERE, "cantilever.prm")
 PEER = os.path.join(HERE, "fenicsx_cantilever.py")
-MPI = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np"]
 STEPS = 3
 # vbe variants: label -> overrides (the default is what a new user gets).
 # (At these sizes 'auto' is cg + amg, so that variant is the default row.)
@@ -60,8 +58,7 @@ def ensure_fenicsx():
 def timed(cmd):
     """Runs cmd under GNU time; returns (stdout, peak RSS in MB, return code)."""
     with tempfile.NamedTemporaryFile(mode="r") as rss:
-        done = subprocess.run(["/usr/bin/time", "-f", "%M", "-o", rss.name] + cmd,
-                              capture_output=True, text=True)
+        done = vt.run(["/usr/bin/time", "-f", "%M", "-o", rss.name] + cmd)
         try:
             peak = float(rss.read().strip().splitlines()[-1]) / 1024.0
         except (ValueError, IndexError):
@@ -71,22 +68,17 @@ def timed(cmd):
 
 def run_vbe(k, degree, overrides, ranks, out_dir):
     cells = f"{5 * k}, {k}, {k} : 0, 0, 0 : 1, 0.2, 0.2 : true"
-    cmd = [VBE, "run", SCENE, "--set", f"Mesh/Generator arguments={cells}",
-           "--set", f"Discretization/Finite element degree={degree}",
-           "--set", f"Output/Directory={out_dir}"]
-    for o in overrides:
-        cmd += ["--set", o]
-    if ranks > 1:
-        cmd = MPI + [str(ranks)] + cmd
+    cmd = vt.on_ranks(vt.vbe_command(VBE, "run", SCENE, [
+        f"Mesh/Generator arguments={cells}",
+        f"Discretization/Finite element degree={degree}",
+        f"Output/Directory={out_dir}"] + list(overrides)), ranks)
     done, peak = timed(cmd)
     result = {"rc": done.returncode, "peak_rss_mb": peak}
     if done.returncode != 0:
         result["error"] = (done.stderr or done.stdout).strip().splitlines()[-1:] 
         return result
-    with open(os.path.join(out_dir, "statistics.csv")) as f:
-        rows = list(csv.DictReader(f))
-    with open(os.path.join(out_dir, "probes.csv")) as f:
-        probes = list(csv.DictReader(f))
+    rows = vt.read_rows(os.path.join(out_dir, "statistics.csv"))
+    probes = vt.read_rows(os.path.join(out_dir, "probes.csv"))
     timings = read_timings(os.path.join(out_dir, "timings.txt"))
     steps = rows[1:]
     newton = sum(int(r["newton_iterations"]) for r in steps)
@@ -109,10 +101,9 @@ def run_vbe(k, degree, overrides, ranks, out_dir):
 
 
 def run_peer(k, degree, solver, ranks):
-    cmd = ["/usr/bin/python3", PEER, "--k", str(k), "--degree", str(degree),
-           "--solver", solver, "--steps", str(STEPS)]
-    if ranks > 1:
-        cmd = MPI + [str(ranks)] + cmd
+    cmd = vt.on_ranks(["/usr/bin/python3", PEER, "--k", str(k), "--degree",
+                       str(degree), "--solver", solver, "--steps", str(STEPS)],
+                      ranks)
     done, peak = timed(cmd)
     lines = [l for l in done.stdout.splitlines() if l.startswith("{")]
     if done.returncode != 0 or not lines:

@@ -17,12 +17,11 @@ against the slower one.
 import argparse
 import os
 import statistics
-import subprocess
 import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-from vbe_bench import ROOT, VBE, machine_note  # noqa: E402
+from vbe_bench import ROOT, VBE, machine_note, vt  # noqa: E402
 
 SCENE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "cantilever.prm")
 CASES = [(1, 16), (2, 8)]  # (degree, k): 70,227 dofs each
@@ -33,17 +32,14 @@ RUNS = [("np 1, core 0", ["taskset", "-c", "0"], 1),
 
 def seconds_per_step(degree, k, prefix, ranks, out_dir):
     """Mean wall seconds of steps 2 and 3 (as bench/performance/run.py)."""
-    cmd = prefix + [VBE, "run", SCENE,
-                    "--set", f"Mesh/Generator arguments={5 * k}, {k}, {k} : 0, 0, 0 : 1, 0.2, 0.2 : true",
-                    "--set", f"Discretization/Finite element degree={degree}",
-                    "--set", "Discretization/Assembly threads=1",
-                    "--set", f"Output/Directory={out_dir}"]
-    if ranks > 1:
-        cmd = ["mpirun", "--allow-run-as-root", "-np", str(ranks)] + cmd
-    subprocess.run(cmd, check=True, capture_output=True)
-    with open(os.path.join(out_dir, "statistics.csv")) as f:
-        rows = [line.strip().split(",") for line in f][1:]
-    wall = [float(r[-1]) for r in rows]
+    cmd = prefix + vt.vbe_command(VBE, "run", SCENE, [
+        f"Mesh/Generator arguments={5 * k}, {k}, {k} : 0, 0, 0 : 1, 0.2, 0.2 : true",
+        f"Discretization/Finite element degree={degree}",
+        "Discretization/Assembly threads=1", f"Output/Directory={out_dir}"])
+    # Without --oversubscribe, as the runs measured so far: 2 ranks, 2 cores.
+    vt.run(vt.on_ranks(cmd, ranks, oversubscribe=False), check=True)
+    rows = vt.read_rows(os.path.join(out_dir, "statistics.csv"))
+    wall = [float(r["wall_seconds"]) for r in rows]
     return (wall[-1] - wall[1]) / (len(wall) - 2)
 
 

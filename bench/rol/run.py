@@ -58,6 +58,7 @@ sys.dont_write_bytecode = True
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(HERE))
 import vbe_bench as vb  # noqa: E402
+from vbe_bench import vt  # noqa: E402
 
 ROOT = vb.ROOT
 OUT = os.path.join(ROOT, "doc", "results", "rol")
@@ -157,17 +158,6 @@ def overrides(scene, projection, method):
     return sets + METHODS[method]
 
 
-def quote(arg):
-    return arg if all(c.isalnum() or c in "/._=,:-" for c in arg) else '"%s"' % arg
-
-
-def read_csv(path):
-    if not os.path.exists(path):
-        return []
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
-
-
 def run(vbe, scene, projection, method, work, timeout):
     """One `vbe run` with the iteration log; a dict for runs.csv, the step rows
     and the iteration-log rows."""
@@ -175,22 +165,19 @@ def run(vbe, scene, projection, method, work, timeout):
     out = os.path.join(work, name)
     shutil.rmtree(out, ignore_errors=True)
     sets = overrides(scene, projection, method)
-    cmd = [vbe, "run", SCENES[scene][0]]
-    for s in sets + ["Output/Directory=" + out, "Output/Quiet=true", "Output/Interval=0",
-                     NL + "Iteration log=it.csv"]:
-        cmd += ["--set", s]
+    cmd = vt.vbe_command(vbe, "run", SCENES[scene][0], sets + vt.output_sets(out) +
+                         [NL + "Iteration log=it.csv"])
     start = time.time()
     try:
-        done = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True,
-                              timeout=timeout)
+        done = vt.run(cmd, ROOT, timeout)
         rc, text = done.returncode, done.stdout + done.stderr
     except subprocess.TimeoutExpired:
         rc, text = "timeout", ""
     elapsed = time.time() - start
-    errors = [l for l in text.splitlines() if l.startswith("vbe: error")]
+    errors = vt.vbe_errors(text)
     steps = [{k: r[k] for k in STEP_KEYS} for r in
-             read_csv(os.path.join(out, "statistics.csv"))[1:]]
-    log = read_csv(os.path.join(out, "it.csv"))
+             vt.read_rows(os.path.join(out, "statistics.csv"), missing_ok=True)[1:]]
+    log = vt.read_rows(os.path.join(out, "it.csv"), missing_ok=True)
     total = lambda k: sum(int(float(r[k])) for r in steps)
     result = {
         "scene": scene, "projection": projection or "scene", "method": method,
@@ -211,8 +198,7 @@ def run(vbe, scene, projection, method, work, timeout):
         "max_gradient_norm": max(float(r["gradient_norm"]) for r in steps)
         if steps else float("nan"),
         "max_energy_difference": float("nan"),
-        "command": " ".join(["build/vbe", "run", SCENES[scene][0]] +
-                            [x for s in sets for x in ("--set", quote(s))]),
+        "command": vt.shown_command("run", SCENES[scene][0], sets),
         "error": errors[-1].replace(out, "<out>").replace(
             "vbe: error: %s: " % SCENES[scene][0], "")[:300] if errors else
         ("stopped after %d s" % timeout if rc == "timeout" else ""),
@@ -223,16 +209,8 @@ def run(vbe, scene, projection, method, work, timeout):
 def worst_relative_gradient(log):
     """max over the steps of |g_end| / |g_0| in the last attempt of each step
     (the iteration log): a step that stopped early shows here."""
-    last = {}
-    for r in log:
-        key = int(r["step"])
-        a = int(r["attempt"])
-        if key not in last or a > last[key][0]:
-            last[key] = (a, [])
-        if a == last[key][0]:
-            last[key][1].append(r)
     worst = float("nan")
-    for _, rows in last.values():
+    for rows in vt.last_attempts(log).values():
         g0 = [float(r["gradient_norm"]) for r in rows if int(r["iteration"]) == 0]
         if not g0 or g0[0] <= 0:
             continue
@@ -469,8 +447,8 @@ def main():
     os.makedirs(OUT, exist_ok=True)
     meta_path = os.path.join(OUT, "meta.json")
     if args.doc_only:
-        runs = read_csv(os.path.join(OUT, "runs.csv"))
-        history = read_csv(os.path.join(OUT, "history.csv"))
+        runs = vt.read_rows(os.path.join(OUT, "runs.csv"), missing_ok=True)
+        history = vt.read_rows(os.path.join(OUT, "history.csv"), missing_ok=True)
         with open(meta_path) as f:
             meta = json.load(f)
     else:

@@ -31,7 +31,6 @@ The reference values and where they come from:
 bench/validation/cooks_references.md.
 """
 import argparse
-import csv
 import math
 import os
 import resource
@@ -41,7 +40,7 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 import vbe_bench  # noqa: E402
-from vbe_bench import ROOT, machine_note, run, totals  # noqa: E402
+from vbe_bench import ROOT, machine_note, run, totals, vt  # noqa: E402
 
 SIZES = (2, 4, 8, 16, 32)
 
@@ -213,13 +212,10 @@ def dofs(study, element, n):
 def final_probe(path, probe):
     """(time, ux, uy, uz) of the last row of probes.csv for the probe index
     (uz = 0 in 2D)."""
-    last = None
-    with open(path) as f:
-        for row in csv.DictReader(f):
-            if int(row["probe"]) == probe:
-                last = row
-    if last is None:
+    rows = vt.probe_rows(vt.read_rows(path), probe)
+    if not rows:
         raise ValueError(f"{path}: no rows for probe {probe}")
+    last = rows[-1]
     return (float(last["time"]), float(last["ux"]), float(last["uy"]),
             float(last.get("uz") or 0.0))
 

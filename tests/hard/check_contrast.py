@@ -21,8 +21,7 @@ VARIANTS = (("klu", "amg"), ("cg", "amg"), ("gmres", "ilu"))
 
 def main():
     args = hc.arguments(__doc__.split("\n")[0])
-    c = hc.Checker("hard_stiffness_contrast")
-    work = hc.sc.fresh_directory(args.work_dir)
+    c, work = hc.sc.begin("hard_stiffness_contrast", args)
     tips = {}
     for solver, preconditioner in VARIANTS:
         label = "%s_%s" % (solver, preconditioner)

@@ -24,8 +24,7 @@ def extra(parser):
 
 def main():
     args = hc.arguments(__doc__.split("\n")[0], extra)
-    c = hc.Checker("hard_huge_dt dt=%g" % args.dt)
-    work = hc.sc.fresh_directory(args.work_dir)
+    c, work = hc.sc.begin("hard_huge_dt dt=%g" % args.dt, args)
     run = hc.Run(args.vbe, args.scene, work, "run",
                  ["Time/Time step=%r" % args.dt,
                   "Time/End time=%r" % args.end_time] + args.set)

@@ -20,8 +20,7 @@ NUS = (0.45, 0.49, 0.499)
 
 def main():
     args = hc.arguments(__doc__.split("\n")[0])
-    c = hc.Checker("hard_near_incompressible")
-    work = hc.sc.fresh_directory(args.work_dir)
+    c, work = hc.sc.begin("hard_near_incompressible", args)
     tip = {}
     for degree in (1, 2):
         for nu in NUS:

@@ -19,8 +19,7 @@ import hard_common as hc  # noqa: E402
 def main():
     args = hc.arguments(__doc__.split("\n")[0])
     name = "hard_" + os.path.basename(args.scene)[:-4]
-    c = hc.Checker(name)
-    work = hc.sc.fresh_directory(args.work_dir)
+    c, work = hc.sc.begin(name, args)
     run = hc.Run(args.vbe, args.scene, work, "run", args.set)
     print(run.summary())
     hc.require_converged(c, run, 1.0)

@@ -21,28 +21,23 @@ import sys
 sys.dont_write_bytecode = True
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import hard_common as hc  # noqa: E402
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)),
-                                "..", "scenes"))
-import scene_common as sc  # noqa: E402
+from hard_common import sc  # noqa: E402
 
 
 def main():
     args = hc.arguments(__doc__.split("\n")[0],
                         lambda p: p.add_argument("--mpiexec", required=True))
-    c = sc.Checker("hard_ranks " + os.path.basename(args.scene))
-    work = sc.fresh_directory(args.work_dir)
+    c, work = sc.begin("hard_ranks " + os.path.basename(args.scene), args)
     finals = {}
     for ranks in (1, 2, 3):
         out = os.path.join(work, "np%d" % ranks)
-        command = [args.mpiexec, "-np", str(ranks), "--oversubscribe", args.vbe,
-                   "run", args.scene, "--set", "Output/Directory=" + out,
-                   "--set", "Output/Quiet=true", "--set", "Output/Interval=0"]
-        for o in args.set:
-            command += ["--set", o]
+        # Under mpiexec on 1 rank too, started as the others are.
+        command = sc.mpi_prefix(ranks, args.mpiexec) + sc.vbe_command(
+            args.vbe, "run", args.scene, sc.output_sets(out) + args.set)
         result = sc.run(command, cwd=work, timeout=300)
         sc.require_success(c, result, "vbe run on %d ranks" % ranks)
-        stats = sc.read_csv(os.path.join(out, "statistics.csv"))
-        probes = sc.read_csv(os.path.join(out, "probes.csv"))
+        stats = sc.statistics(out)
+        probes = sc.probes(out)
         c.check(all(r["converged"] == 1 for r in stats[1:]),
                 "%d ranks: a step did not converge" % ranks)
         last = [r for r in probes if r["step"] == stats[-1]["step"]]

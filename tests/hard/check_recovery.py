@@ -28,8 +28,7 @@ def extra(parser):
 def main():
     args = hc.arguments(__doc__.split("\n")[0], extra)
     name = "hard_" + os.path.basename(args.scene)[:-4]
-    c = hc.Checker(name)
-    work = hc.sc.fresh_directory(args.work_dir)
+    c, work = hc.sc.begin(name, args)
     run = hc.Run(args.vbe, args.scene, work, "run", args.set)
     print(run.summary())
     if args.expect == "refuse":

@@ -7,7 +7,6 @@ min J over the run, total energy per step with every rise above the
 tolerance, iterations and wall time.
 """
 
-import argparse
 import os
 import sys
 
@@ -20,19 +19,14 @@ Checker = sc.Checker
 
 
 def arguments(description, extra=None):
-    parser = argparse.ArgumentParser(description=description)
-    parser.add_argument("--vbe", required=True)
-    parser.add_argument("--scene", required=True)
-    parser.add_argument("--work-dir", required=True)
+    """--vbe, --scene, --work-dir (absolute) and --set, and what
+    extra(parser) adds."""
+    parser = sc.parser(description, scene=True)
     parser.add_argument("--set", action="append", default=[],
                         help="extra 'Subsection/Entry=value' overrides")
     if extra:
         extra(parser)
-    args = parser.parse_args()
-    args.vbe = os.path.abspath(args.vbe)
-    args.scene = os.path.abspath(args.scene)
-    args.work_dir = os.path.abspath(args.work_dir)
-    return args
+    return sc.parse(parser)
 
 
 class Run:
@@ -41,17 +35,13 @@ class Run:
     def __init__(self, vbe, scene, work, label, overrides=(), timeout=300):
         self.label = label
         self.out = os.path.join(work, label)
-        command = [vbe, "run", scene, "--set", "Output/Directory=" + self.out,
-                   "--set", "Output/Quiet=true", "--set", "Output/Interval=0"]
-        for o in overrides:
-            command += ["--set", o]
+        command = sc.vbe_command(vbe, "run", scene,
+                                 sc.output_sets(self.out) + list(overrides))
         result = sc.run(command, cwd=work, timeout=timeout)
         self.returncode = result.returncode
         self.stdout, self.stderr = result.stdout, result.stderr
-        path = os.path.join(self.out, "statistics.csv")
-        self.stats = sc.read_csv(path) if os.path.isfile(path) else []
-        path = os.path.join(self.out, "probes.csv")
-        self.probes = sc.read_csv(path) if os.path.isfile(path) else []
+        self.stats = sc.statistics(self.out, missing_ok=True)
+        self.probes = sc.probes(self.out, missing_ok=True)
 
     def error(self):
         lines = [l for l in (self.stderr + self.stdout).splitlines()
@@ -65,31 +55,26 @@ class Run:
         return min(r["min_J"] for r in self.stats) if self.stats else None
 
     def newton(self):
-        return sum(int(r["newton_iterations"]) for r in self.steps())
+        return sc.total(self.steps(), "newton_iterations")
 
     def linear(self):
-        return sum(int(r["linear_iterations"]) for r in self.steps())
+        return sc.total(self.steps(), "linear_iterations")
 
     def retries(self):
-        return sum(int(r["retries"]) for r in self.steps())
+        return sc.total(self.steps(), "retries")
 
     def wall(self):
         return self.stats[-1]["wall_seconds"] if self.stats else 0.0
 
     def energy_scale(self):
-        return max([abs(r[k]) for r in self.stats for k in
-                    ("elastic_energy", "kinetic_energy",
-                     "gravitational_energy")] + [1e-300])
+        return sc.energy_scale(self.stats)
 
     def energy_rises(self, relative=1e-8):
         """(step, rise) for every step whose total energy exceeds the
         previous one by more than relative * the largest energy term of the
         run (the solver tolerance in energy terms: |g| dx is ~1e-6 |g_0| dx,
         below 1e-8 of the energies moved for the scenes here)."""
-        tol = relative * self.energy_scale()
-        E = [r["total_energy"] for r in self.stats]
-        return [(int(self.stats[n]["step"]), E[n] - E[n - 1])
-                for n in range(1, len(E)) if E[n] > E[n - 1] + tol]
+        return sc.energy_rises(self.stats, relative * self.energy_scale())
 
     def summary(self):
         s = ("%s: exit %d, %d steps, newton %d, linear %d, retries %d, "

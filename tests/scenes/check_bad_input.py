@@ -198,18 +198,15 @@ def main():
     parser.add_argument("--case", choices=sorted(CASES))
     parser.add_argument("--mpiexec",
                         help="run vbe under '<mpiexec> -np 2 --oversubscribe'")
-    args = parser.parse_args()
-    if args.vbe:
-        args.vbe = os.path.abspath(args.vbe)
+    args = sc.parse(parser)
     if args.list:
         print(";".join(sorted(CASES)))
         return
     if not (args.vbe and args.scene and args.work_dir and args.case):
         parser.error("--vbe, --scene, --work-dir and --case are required")
 
-    c = sc.Checker("bad_input_" + args.case)
+    c, work = sc.begin("bad_input_" + args.case, args)
     command, edit, overrides, words = CASES[args.case]
-    work = sc.fresh_directory(os.path.abspath(args.work_dir))
     out = os.path.join(work, "out")
     with open(args.scene) as f:
         text = f.read()
@@ -220,13 +217,9 @@ def main():
             c.fatal("the edit of case %s did not change the scene" % args.case)
         text = edited
     name = "bad.prm" if words else "good.prm"
-    with open(os.path.join(work, name), "w") as f:
-        f.write(text)
-    cmd = [args.vbe, command, name]
-    if args.mpiexec:
-        cmd = [args.mpiexec, "-np", "2", "--oversubscribe"] + cmd
-    for o in overrides:
-        cmd += ["--set", o]
+    sc.write_text(os.path.join(work, name), text)
+    cmd = sc.on_ranks(sc.vbe_command(args.vbe, command, name, overrides),
+                      2 if args.mpiexec else 1, args.mpiexec)
     result = sc.run(cmd, cwd=work, timeout=120)
     print("exit code %d\n--- stdout:\n%s--- stderr:\n%s"
           % (result.returncode, result.stdout, result.stderr), flush=True)
@@ -248,12 +241,7 @@ def main():
                 % (command, name, code, " (%s)" % crash if crash else ""))
         lines = result.stderr.splitlines()
         if args.mpiexec:
-            # mpirun appends a banner framed by dashes about the nonzero
-            # exit; what precedes it is vbe's.
-            for i, l in enumerate(lines):
-                if l.startswith("-----"):
-                    lines = lines[:i]
-                    break
+            lines = sc.before_banner(lines)
         c.check(len(lines) == 1 and lines[0].strip() != "",
                 "stderr must be exactly one non-empty line, got %d lines: %r"
                 % (len(lines), result.stderr))

@@ -42,7 +42,6 @@
     adapted barrier stiffness is part of the checkpoint).
 """
 
-import argparse
 import math
 import os
 import shutil
@@ -97,12 +96,12 @@ end
 """
 
 
-def run_scene(c, args, scene, out, extra=()):
-    command = [os.path.abspath(args.vbe), "run", scene,
-               "--set", "Output/Directory=" + out,
-               "--set", "Output/Quiet=true"] + list(extra)
+def run_scene(c, args, scene, out, sets=(), resume=None):
+    command = sc.vbe_command(args.vbe, "run", scene,
+                             sc.output_sets(out, interval=None) + list(sets),
+                             ["--resume", resume] if resume else [])
     sc.require_success(c, sc.run(command, os.path.dirname(out)), scene)
-    return sc.read_csv(os.path.join(out, "statistics.csv"))
+    return sc.statistics(out)
 
 
 def check_never_penetrates(c, stats, iteration_log, what):
@@ -122,9 +121,8 @@ def resting_block(c, args, work):
     gaps = {}
     for d_hat in ("2e-4", "2e-5"):
         out = os.path.join(work, "block_" + d_hat)
-        scene = os.path.join(work, "block_%s.prm" % d_hat)
-        with open(scene, "w") as f:
-            f.write(BLOCK % {"d_hat": d_hat, "out": out})
+        scene = sc.write_text(os.path.join(work, "block_%s.prm" % d_hat),
+                              BLOCK % {"d_hat": d_hat, "out": out})
         stats = run_scene(c, args, scene, out)
         weight = 1000 * 9.81 * 0.1 * 0.1
         force = stats[-1]["contact_force"]
@@ -144,10 +142,10 @@ def impact(c, args, work, backend="newton"):
     for speed in ("10", "30"):
         out = os.path.join(work, "impact_%s_%s" % (backend, speed))
         stats = run_scene(c, args, os.path.join(args.parameters, "contact_impact.prm"),
-                          out, ["--set", "Initial conditions/Initial velocity=0; -" + speed,
-                                "--set", "Time/End time=3",
-                                "--set", "Nonlinear solver/Backend=" + backend,
-                                "--set", "Nonlinear solver/Iteration log=iterations.csv"])
+                          out, ["Initial conditions/Initial velocity=0; -" + speed,
+                                "Time/End time=3",
+                                "Nonlinear solver/Backend=" + backend,
+                                "Nonlinear solver/Iteration log=iterations.csv"])
         check_never_penetrates(c, stats, os.path.join(out, "iterations.csv"),
                                "%s at %s m/s" % (backend, speed))
         rest[speed] = stats[-1]["contact_force"]
@@ -182,8 +180,8 @@ def plate_force(stretch, E=1e5, nu=0.3, L0=0.4):
 def squeeze(c, args, work):
     out = os.path.join(work, "squeeze")
     stats = run_scene(c, args, os.path.join(args.parameters, "contact_squeeze.prm"),
-                      out, ["--set", "Time/End time=1",
-                            "--set", "Nonlinear solver/Iteration log=iterations.csv"])
+                      out, ["Time/End time=1",
+                            "Nonlinear solver/Iteration log=iterations.csv"])
     check_never_penetrates(c, stats, os.path.join(out, "iterations.csv"), "squeeze")
     d_hat = 1e-3 * math.hypot(0.4, 0.1)
     for row in stats[10::10]:
@@ -195,8 +193,7 @@ def squeeze(c, args, work):
               % (row["time"], measured, high, low))
         c.check(0.99 * high <= measured <= 1.01 * low, "t = %.2f: plate force "
                 "%.6g outside [%.6g, %.6g]" % (row["time"], measured, high, low))
-    probes = [r for r in sc.read_csv(os.path.join(out, "probes.csv"))
-              if r["probe"] == 0]
+    probes = sc.probe_rows(sc.probes(out), 0)
     drift = max(abs(r["ux"]) for r in probes)
     c.check(drift < 1e-8, "the centre moves sideways by %.3g m" % drift)
 
@@ -204,7 +201,7 @@ def squeeze(c, args, work):
 def ball_drop(c, args, work):
     out = os.path.join(work, "ball")
     stats = run_scene(c, args, os.path.join(args.parameters, "contact_ball_drop.prm"),
-                      out, ["--set", "Time/End time=0.4"])
+                      out, ["Time/End time=0.4"])
     check_never_penetrates(c, stats, None, "ball drop")
     d_hat = 1e-3 * 2 * math.sqrt(3) * 0.1
     touched = [i for i, r in enumerate(stats) if r["contact_force"] > 0]
@@ -223,16 +220,14 @@ def ball_drop(c, args, work):
 
 def resume(c, args, work):
     out = os.path.join(work, "squeeze_ck")
-    extra = ["--set", "Time/End time=0.6", "--set", "Output/Checkpoint interval=10"]
+    sets = ["Time/End time=0.6", "Output/Checkpoint interval=10"]
     scene = os.path.join(args.parameters, "contact_squeeze.prm")
-    run_scene(c, args, scene, out, extra)
+    a = run_scene(c, args, scene, out, sets)
     copy = os.path.join(work, "squeeze_resumed")
     shutil.copytree(out, copy)
     older = sorted(os.listdir(os.path.join(copy, "checkpoints")))[0]
-    run_scene(c, args, scene, copy, extra + ["--resume", os.path.join(
-        copy, "checkpoints", older)])
-    a = sc.read_csv(os.path.join(out, "statistics.csv"))
-    b = sc.read_csv(os.path.join(copy, "statistics.csv"))
+    b = run_scene(c, args, scene, copy, sets,
+                  resume=os.path.join(copy, "checkpoints", older))
     worst = max(abs(x[k] - y[k]) / max(abs(x[k]), abs(y[k]), 1e-300)
                 for x, y in zip(a, b) for k in x if k != "wall_seconds")
     c.check(len(a) == len(b) and worst <= 1e-12, "resumed squeeze differs: %d/%d "
@@ -253,11 +248,9 @@ def friction(c, args, work):
         text = sc.set_entry(text, "Time", "Time step", "0.01")
         text = sc.set_entry(text, "Time", "End time", "0.5")
         text = sc.set_entry(text, "Output", "Probe points", "0.05, 0.0501")
-        with open(scene, "w") as f:
-            f.write(text)
-        stats = run_scene(c, args, scene, out)
+        stats = run_scene(c, args, sc.write_text(scene, text), out)
         check_never_penetrates(c, stats, None, "incline, mu = " + mu)
-        probes = sc.read_csv(os.path.join(out, "probes.csv"))
+        probes = sc.probes(out)
         moved[mu] = probes[-1]["ux"]
         velocity = (probes[-1]["ux"] - probes[-2]["ux"]) / 0.01
         if mu == "0.3":
@@ -277,17 +270,14 @@ def friction(c, args, work):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--vbe", required=True)
-    parser.add_argument("--work-dir", required=True)
+    parser = sc.parser(__doc__)
     parser.add_argument("--parameters", required=True, help="parameters/ folder")
     parser.add_argument("--case", required=True, choices=[
         "resting_block", "impact", "squeeze", "ball_drop", "kinsol", "resume",
         "friction"])
-    args = parser.parse_args()
+    args = sc.parse(parser)
     args.parameters = os.path.abspath(args.parameters)
-    c = sc.Checker("contact_" + args.case)
-    work = sc.fresh_directory(os.path.abspath(args.work_dir))
+    c, work = sc.begin("contact_" + args.case, args)
     if args.case == "kinsol":
         newton = impact(c, args, work)
         kinsol = impact(c, args, work, "kinsol")

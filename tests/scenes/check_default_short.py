@@ -46,7 +46,6 @@ total_energy[n-1] is exact in exact arithmetic; it holds to the round-off
 of the sums, 1e-10 * S_n.
 """
 
-import argparse
 import os
 import sys
 
@@ -75,23 +74,12 @@ LAST_RATIO = 1e-2
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--vbe", required=True)
-    parser.add_argument("--scene", required=True, help="parameters/default.prm")
-    parser.add_argument("--work-dir", required=True)
-    args = parser.parse_args()
-    if args.vbe:
-        args.vbe = os.path.abspath(args.vbe)
-
-    c = sc.Checker("scene_default_short")
-    work = sc.fresh_directory(os.path.abspath(args.work_dir))
+    args = sc.parse(sc.parser(__doc__, scene=True))  # parameters/default.prm
+    c, work = sc.begin("scene_default_short", args)
     out = os.path.join(work, "output")
-    result = sc.run([args.vbe, "run", os.path.abspath(args.scene),
-                     "--set", "Time/End time=%g" % END_TIME,
-                     "--set", "Output/Quiet=true",
-                     "--set", "Output/Directory=" + out,
-                     "--set", "Nonlinear solver/Iteration log=iterations.csv"],
-                    cwd=work)
+    result = sc.run(sc.vbe_command(args.vbe, "run", args.scene, [
+        "Time/End time=%g" % END_TIME] + sc.output_sets(out, interval=None) + [
+        "Nonlinear solver/Iteration log=iterations.csv"]), cwd=work)
     sc.require_success(c, result, "vbe run (default scene, 0.3 s)")
     c.check(result.stdout.strip() == "",
             "Quiet = true, but vbe wrote to stdout:\n" + result.stdout[-2000:])
@@ -102,7 +90,7 @@ def main():
         if not os.path.isfile(path):
             c.fatal("output file %s does not exist" % path)
 
-    stats = sc.read_csv(os.path.join(out, "statistics.csv"))
+    stats = sc.statistics(out)
     n_steps = int(round(END_TIME / TIME_STEP))
     steps = [int(r["step"]) for r in stats]
     if steps != list(range(n_steps + 1)):
@@ -242,9 +230,8 @@ def main():
           % (worst_q, worst_q_where, worst_last, worst_last_where))
 
     # --- probes ----------------------------------------------------------
-    probes = sc.read_csv(os.path.join(out, "probes.csv"))
-    tip = [p for p in probes if p["probe"] == 0]
-    mid = [p for p in probes if p["probe"] == 1]
+    probes = sc.probes(out)
+    tip, mid = sc.probe_rows(probes, 0), sc.probe_rows(probes, 1)
     c.check([int(p["step"]) for p in tip] == list(range(n_steps + 1)) and
             [int(p["step"]) for p in mid] == list(range(n_steps + 1)),
             "probes.csv does not have one row per step and probe")

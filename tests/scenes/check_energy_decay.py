@@ -51,7 +51,6 @@ Tolerances.
     while an energy-conserving or energy-gaining integrator fails it.
 """
 
-import argparse
 import os
 import sys
 
@@ -72,22 +71,14 @@ END_TIME = 0.8
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--vbe", required=True)
-    parser.add_argument("--scene", required=True, help="energy_decay.prm")
-    parser.add_argument("--work-dir", required=True)
-    args = parser.parse_args()
-    if args.vbe:
-        args.vbe = os.path.abspath(args.vbe)
-
-    c = sc.Checker("scene_energy_decay")
-    work = sc.fresh_directory(os.path.abspath(args.work_dir))
+    args = sc.parse(sc.parser(__doc__, scene=True))  # energy_decay.prm
+    c, work = sc.begin("scene_energy_decay", args)
     out = os.path.join(work, "output")
-    result = sc.run([args.vbe, "run", os.path.abspath(args.scene),
-                     "--set", "Output/Directory=" + out], cwd=work)
+    result = sc.run(sc.vbe_command(args.vbe, "run", args.scene,
+                                   ["Output/Directory=" + out]), cwd=work)
     sc.require_success(c, result, "vbe run energy_decay.prm")
 
-    stats = sc.read_csv(os.path.join(out, "statistics.csv"))
+    stats = sc.statistics(out)
     steps = [int(r["step"]) for r in stats]
     if steps != list(range(len(stats))) or len(stats) < 2:
         c.fatal("statistics.csv has steps %s, expected 0, 1, 2, ..." % steps)

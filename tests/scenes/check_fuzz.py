@@ -19,7 +19,6 @@ folder. --count sets the number of cases (ctest runs a few hundred; the
 longer run in bench/fuzz.py runs thousands).
 """
 
-import argparse
 import os
 import random
 import subprocess
@@ -116,21 +115,14 @@ def verdict(result, command):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--vbe", required=True)
-    parser.add_argument("--scene", required=True)
-    parser.add_argument("--work-dir", required=True)
+    parser = sc.parser(__doc__, scene=True)
     parser.add_argument("--count", type=int, default=300)
     parser.add_argument("--seed", type=int, default=2026)
-    args = parser.parse_args()
-    vbe = os.path.abspath(args.vbe)
-    c = sc.Checker("fuzz_scene_files")
-    work = sc.fresh_directory(os.path.abspath(args.work_dir))
+    args = sc.parse(parser)
+    c, work = sc.begin("fuzz_scene_files", args)
     text = open(args.scene, encoding="latin-1").read()
     mesh_text = open(MESH, encoding="latin-1").read()
     rng = random.Random(args.seed)
-    environment = dict(os.environ)
-    environment.update(sc.MPI_ENVIRONMENT)
     tally = {}
     for case in range(args.count):
         name = "case%05d" % case
@@ -140,9 +132,8 @@ def main():
                                   os.path.join(work, name + "_out"))
         scene_text = sc.set_entry(scene_text, "Time", "End time", "0.02")
         if on_mesh:
-            mesh = os.path.join(work, name + ".msh")
-            with open(mesh, "w", encoding="latin-1") as f:
-                f.write(mutate_mesh(mesh_text, rng))
+            mesh = sc.write_text(os.path.join(work, name + ".msh"),
+                                 mutate_mesh(mesh_text, rng), "latin-1")
             scene_text = sc.set_entry(scene_text, "Mesh", "Source", "file")
             scene_text = sc.set_entry(scene_text, "Mesh", "File", mesh)
             scene_text = sc.set_entry(scene_text, "Boundary conditions",
@@ -151,14 +142,14 @@ def main():
                                       "Finite element degree", "1")
         else:
             scene_text = mutate_scene(scene_text, rng)
-        path = os.path.join(work, name + ".prm")
-        with open(path, "w", encoding="latin-1") as f:
-            f.write(scene_text)
+        path = sc.write_text(os.path.join(work, name + ".prm"), scene_text,
+                             "latin-1")
         command = "run" if case % 10 == 0 else "validate"
         try:
-            result = subprocess.run([vbe, command, path], cwd=work,
-                                    env=environment, capture_output=True,
-                                    text=True, errors="replace", timeout=60)
+            # Not echoed (hundreds of cases); a damaged file may quote bytes
+            # that are not UTF-8.
+            result = sc.run([args.vbe, command, path], work, timeout=60,
+                            echo=False, errors="replace")
         except subprocess.TimeoutExpired:
             c.check(False, "%s (seed %d): vbe %s hung (> 60 s)"
                     % (name, args.seed, command))

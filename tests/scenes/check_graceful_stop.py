@@ -16,7 +16,6 @@ forwards it to every rank, a SIGINT as SIGTERM) and expects within 60 s:
     rows of steps 0..40 and every frame in solution.pvd.
 """
 
-import argparse
 import os
 import re
 import signal
@@ -29,27 +28,18 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import scene_common as sc  # noqa: E402
 
 
-def rows(path):
-    if not os.path.isfile(path):
-        return 0
-    with open(path) as f:
-        return max(0, sum(1 for _ in f) - 1)
-
-
-def check_resume(c, name, command, out, n, line, environment, work, mpiexec):
+def check_resume(c, name, command, out, n, line, work, mpiexec):
     """The stop left checkpoint-n and a command that continues the run."""
     c.check(os.path.isfile(os.path.join(out, "checkpoints",
                                         "checkpoint-%06d" % n, "state.txt")),
             "%s: no checkpoint of step %d" % (name, n))
     c.check(("--resume " + out) in line and "continue with:" in line,
             "%s: the line does not say how to continue: %r" % (name, line))
-    result = subprocess.run(command + ["--resume", out], cwd=work,
-                            env=environment, capture_output=True, text=True,
-                            timeout=300)
+    result = sc.run(command + ["--resume", out], work, timeout=300)
     if not c.check(result.returncode == 0, "%s: the resume exited %d: %s"
                    % (name, result.returncode, result.stderr[-2000:])):
         return
-    stats = sc.read_csv(os.path.join(out, "statistics.csv"))
+    stats = sc.statistics(out)
     c.check([int(r["step"]) for r in stats] == list(range(41)),
             "%s: after the resume, statistics.csv has steps %r..%r"
             % (name, stats[0]["step"], stats[-1]["step"]))
@@ -58,30 +48,21 @@ def check_resume(c, name, command, out, n, line, environment, work, mpiexec):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--vbe", required=True)
-    parser.add_argument("--scene", required=True)
-    parser.add_argument("--work-dir", required=True)
+    parser = sc.parser(__doc__, scene=True)
     parser.add_argument("--mpiexec")
-    args = parser.parse_args()
-    vbe = os.path.abspath(args.vbe)
-    c = sc.Checker("graceful_stop")
-    work = sc.fresh_directory(os.path.abspath(args.work_dir))
-    environment = dict(os.environ)
-    environment.update(sc.MPI_ENVIRONMENT)
+    args = sc.parse(parser)
+    c, work = sc.begin("graceful_stop", args)
     for number, name in ((signal.SIGTERM, "SIGTERM"), (signal.SIGINT, "SIGINT")):
         out = os.path.join(work, name)
-        command = [vbe, "run", os.path.abspath(args.scene), "--set",
-                   "Output/Directory=" + out, "--set", "Output/Quiet=true",
-                   "--set", "Time/End time=0.4"]
-        if args.mpiexec:
-            command = [args.mpiexec, "-np", "2", "--oversubscribe"] + command
-        process = subprocess.Popen(command, cwd=work, env=environment,
-                                   stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                                   text=True)
+        command = sc.on_ranks(sc.vbe_command(
+            args.vbe, "run", args.scene,
+            sc.output_sets(out, interval=None) + ["Time/End time=0.4"]),
+            2 if args.mpiexec else 1, args.mpiexec)
+        process = sc.spawn(command, work, stdout=subprocess.PIPE,
+                           stderr=subprocess.PIPE, text=True)
         statistics = os.path.join(out, "statistics.csv")
         start = time.time()
-        while rows(statistics) < 4 and process.poll() is None and \
+        while sc.count_rows(statistics) < 4 and process.poll() is None and \
                 time.time() - start < 120:
             time.sleep(0.2)
         process.send_signal(number)
@@ -109,7 +90,7 @@ def main():
                 % (name, [r["step"] for r in stats][-3:], n))
         c.check(all(None not in r.values() and "" not in r.values() for r in stats),
                 "%s: a statistics.csv row is not whole" % name)
-        probes = sc.read_csv(os.path.join(out, "probes.csv"))
+        probes = sc.probes(out)
         c.check(probes and int(probes[-1]["step"]) == n,
                 "%s: probes.csv ends at step %r, expected %d"
                 % (name, probes[-1]["step"] if probes else None, n))
@@ -120,8 +101,7 @@ def main():
                 "%s: the last frame is %r, expected step %d" % (name, frames[-1:], n))
         stray = [f for f in os.listdir(out) if f.endswith(".tmp")]
         c.check(not stray, "%s: temporary files left: %r" % (name, stray))
-        check_resume(c, name, command, out, n, lines[0], environment, work,
-                     args.mpiexec)
+        check_resume(c, name, command, out, n, lines[0], work, args.mpiexec)
     c.finish()
 
 

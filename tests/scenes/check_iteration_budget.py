@@ -15,7 +15,6 @@
   * KINSOL with a budget is bad input (one line naming the entry, exit 2).
 """
 
-import argparse
 import os
 import sys
 
@@ -23,36 +22,26 @@ sys.dont_write_bytecode = True
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import scene_common as sc  # noqa: E402
 
-COMMON = ["--set", "Mesh/Generator arguments=8, 1, 1 : 0, 0, 0 : 1, 0.1, 0.1 : true",
-          "--set", "Time/End time=0.05", "--set", "Output/Quiet=true",
-          "--set", "Output/Interval=0", "--set", "Linear solver/Solver=klu"]
+COMMON = ["Mesh/Generator arguments=8, 1, 1 : 0, 0, 0 : 1, 0.1, 0.1 : true",
+          "Time/End time=0.05", "Output/Quiet=true", "Output/Interval=0",
+          "Linear solver/Solver=klu"]
 
 
 def run(c, vbe, scene, work, label, extra):
-    out = os.path.join(work, label)
-    result = sc.run([vbe, "run", scene, "--set", "Output/Directory=" + out]
-                    + COMMON + extra, cwd=work)
-    sc.require_success(c, result, "vbe run " + label)
-    return (sc.read_csv(os.path.join(out, "statistics.csv")),
-            sc.read_csv(os.path.join(out, "probes.csv")))
+    out, _ = sc.run_scene(c, vbe, scene, work, label, COMMON + extra)
+    return sc.statistics(out), sc.probes(out)
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--vbe", required=True)
-    parser.add_argument("--scene", required=True, help="parameters/default.prm")
-    parser.add_argument("--work-dir", required=True)
-    args = parser.parse_args()
-    vbe = os.path.abspath(args.vbe)
-    scene = os.path.abspath(args.scene)
-    c = sc.Checker("scene_iteration_budget")
-    work = sc.fresh_directory(os.path.abspath(args.work_dir))
+    args = sc.parse(sc.parser(__doc__, scene=True))  # parameters/default.prm
+    vbe, scene = args.vbe, args.scene
+    c, work = sc.begin("scene_iteration_budget", args)
 
-    linear = ["--set", "Materials/Material 0/Model=linear",
-              "--set", "Nonlinear solver/Tolerance=1e-12"]
+    linear = ["Materials/Material 0/Model=linear",
+              "Nonlinear solver/Tolerance=1e-12"]
     s_conv, p_conv = run(c, vbe, scene, work, "linear_converged", linear)
     s_one, p_one = run(c, vbe, scene, work, "linear_budget1",
-                       linear + ["--set", "Nonlinear solver/Iteration budget=1"])
+                       linear + ["Nonlinear solver/Iteration budget=1"])
     largest = max(abs(r[k]) for r in p_conv for k in ("ux", "uy", "uz"))
     for a, b in zip(p_conv, p_one):
         for k in ("ux", "uy", "uz"):
@@ -65,10 +54,10 @@ def main():
                 "step solves a quadratic)" % (r["step"], r["newton_iterations"],
                                               r["converged"]))
 
-    tight = ["--set", "Nonlinear solver/Tolerance=1e-12"]
+    tight = ["Nonlinear solver/Tolerance=1e-12"]
     s_full, p_full = run(c, vbe, scene, work, "neo_hookean_converged", tight)
     s_cut, p_cut = run(c, vbe, scene, work, "neo_hookean_budget1",
-                       tight + ["--set", "Nonlinear solver/Iteration budget=1"])
+                       tight + ["Nonlinear solver/Iteration budget=1"])
     c.check(all(r["newton_iterations"] >= 2 for r in s_full[1:]),
             "the converged run should need >= 2 iterations per step: %r"
             % [r["newton_iterations"] for r in s_full])
@@ -80,16 +69,15 @@ def main():
                 "budget 1, step %d: iterations %d, converged %d, retries %d; "
                 "expected 1, 0 (flagged), 0" % (r["step"], r["newton_iterations"],
                                                 r["converged"], r["retries"]))
-    tip_full = [r["uz"] for r in p_full if r["probe"] == 0]
-    tip_cut = [r["uz"] for r in p_cut if r["probe"] == 0]
+    tip_full = [r["uz"] for r in sc.probe_rows(p_full, 0)]
+    tip_cut = [r["uz"] for r in sc.probe_rows(p_cut, 0)]
     c.check(abs(tip_full[-1] - tip_cut[-1]) > 1e-12 * abs(tip_full[-1]),
             "the budget of 1 changed nothing (tip %r vs %r)"
             % (tip_cut[-1], tip_full[-1]))
 
-    bad = sc.run([vbe, "run", scene, "--set", "Nonlinear solver/Backend=kinsol",
-                  "--set", "Nonlinear solver/Iteration budget=2",
-                  "--set", "Output/Directory=" + os.path.join(work, "bad")],
-                 cwd=work)
+    bad = sc.run(sc.vbe_command(vbe, "run", scene, [
+        "Nonlinear solver/Backend=kinsol", "Nonlinear solver/Iteration budget=2",
+        "Output/Directory=" + os.path.join(work, "bad")]), cwd=work)
     lines = bad.stderr.strip().splitlines()
     c.check(bad.returncode == 2 and len(lines) == 1 and
             "Nonlinear solver/Iteration budget" in lines[0],

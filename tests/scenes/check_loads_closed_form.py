@@ -21,7 +21,6 @@ Newton step solves the quadratic potential), at every step of the
 traction ramp (t = 0.5, 1), and the lateral displacements must vanish.
 """
 
-import argparse
 import os
 import sys
 
@@ -97,29 +96,20 @@ CASES = {
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--vbe", required=True)
-    parser.add_argument("--work-dir", required=True)
-    args = parser.parse_args()
-    vbe = os.path.abspath(args.vbe)
-    c = sc.Checker("scene_loads_closed_form")
-    work = sc.fresh_directory(os.path.abspath(args.work_dir))
+    args = sc.parse(sc.parser(__doc__))
+    c, work = sc.begin("scene_loads_closed_form", args)
     for name, (loads, degree, exact) in CASES.items():
         for dim in (2, 3):
             for cell_type in ("hypercube", "simplex"):
                 label = "%s_%dd_%s" % (name, dim, cell_type)
-                path = os.path.join(work, label + ".prm")
-                with open(path, "w") as f:
-                    f.write(scene(dim, cell_type, degree, loads(dim)))
-                out = os.path.join(work, label)
-                result = sc.run([vbe, "run", path, "--set",
-                                 "Output/Directory=" + out], cwd=work)
-                sc.require_success(c, result, "vbe run " + label)
-                stats = sc.read_csv(os.path.join(out, "statistics.csv"))
+                path = sc.write_text(os.path.join(work, label + ".prm"),
+                                     scene(dim, cell_type, degree, loads(dim)))
+                out, _ = sc.run_scene(c, args.vbe, path, work, label)
+                stats = sc.statistics(out)
                 c.check(len(stats) == 3 and all(r["converged"] == 1
                                                 for r in stats[1:]),
                         "%s: expected 2 converged steps" % label)
-                rows = sc.read_csv(os.path.join(out, "probes.csv"))
+                rows = sc.probes(out)
                 for r in rows:
                     if r["step"] == 0:
                         continue

@@ -68,10 +68,8 @@ catches memory that grows with the step count but is freed before the
 next sample (e.g. a temporary copy of all previous rows).
 """
 
-import argparse
 import math
 import os
-import subprocess
 import sys
 import time
 
@@ -186,31 +184,23 @@ def slope(samples, pid, index):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--vbe", required=True)
-    parser.add_argument("--work-dir", required=True)
+    parser = sc.parser(__doc__)
     parser.add_argument("--scene", default=os.path.join(
         os.path.dirname(os.path.abspath(__file__)), "long_run.prm"))
     parser.add_argument("--steps", type=int, default=10000)
     parser.add_argument("--mpiexec", help="run on 2 ranks with this mpiexec")
-    args = parser.parse_args()
-    vbe = os.path.realpath(args.vbe)
+    args = sc.parse(parser)
+    vbe = os.path.realpath(args.vbe)  # as /proc/<pid>/exe names it
     n_steps = args.steps
     if n_steps < 100:
         parser.error("--steps must be at least 100")
 
-    c = sc.Checker("long_run_stability")
-    work = sc.fresh_directory(os.path.abspath(args.work_dir))
+    c, work = sc.begin("long_run_stability", args)
     out = os.path.join(work, "output")
     end_time = n_steps * TIME_STEP
-    command = [vbe, "run", os.path.abspath(args.scene),
-               "--set", "Output/Directory=" + out,
-               "--set", "Output/Quiet=true",
-               "--set", "Time/End time=%r" % end_time]
-    if args.mpiexec:
-        command = [args.mpiexec, "-np", "2", "--oversubscribe"] + command
-    environment = dict(os.environ)
-    environment.update(sc.MPI_ENVIRONMENT)
+    command = sc.on_ranks(sc.vbe_command(
+        vbe, "run", args.scene, sc.output_sets(out, interval=None) +
+        ["Time/End time=%r" % end_time]), 2 if args.mpiexec else 1, args.mpiexec)
     print("running: " + " ".join(command) + "   (in %s)" % work, flush=True)
 
     # --- run, sampling memory against step ---------------------------------
@@ -220,8 +210,7 @@ def main():
     start = time.time()
     with open(os.path.join(work, "stdout.txt"), "w") as stdout, \
             open(os.path.join(work, "stderr.txt"), "w") as stderr:
-        process = subprocess.Popen(command, cwd=work, env=environment,
-                                   stdout=stdout, stderr=stderr)
+        process = sc.spawn(command, work, stdout=stdout, stderr=stderr)
         while process.poll() is None:
             if time.time() - start > TIMEOUT_SECONDS:
                 process.kill()
@@ -252,7 +241,7 @@ def main():
         c.check(error_text == "", "vbe wrote to stderr: %r" % error_text[-2000:])
 
     # --- statistics.csv: every row, finite, converged ----------------------
-    stats = sc.read_csv(os.path.join(out, "statistics.csv"))
+    stats = sc.statistics(out)
     steps = [r["step"] for r in stats]
     if steps != [float(n) for n in range(n_steps + 1)]:
         c.fatal("statistics.csv has %d rows (steps %s ... %s), expected "
@@ -318,7 +307,7 @@ def main():
             "no motion left: the kinetic energy of the last %d steps stays "
             "below %.3g = %.4f E_0" % (len(tail), late_kinetic,
                                        late_kinetic / E0))
-    probes = sc.read_csv(os.path.join(out, "probes.csv"))
+    probes = sc.probes(out)
     tip = [p["uy"] for p in probes if p["step"] >= tail[0]["step"]]
     swing = max(tip) - min(tip) if tip else 0.0
     c.check(swing > 0.01,

@@ -16,7 +16,6 @@ Checks
   * the error column is -1 when the scene gives no exact solution.
 """
 
-import argparse
 import os
 import sys
 
@@ -65,25 +64,18 @@ end
 
 
 def run(c, vbe, work, label, cells, cell_type, degree, exact="%g*y^2; 0; 0" % A):
-    path = os.path.join(work, label + ".prm")
-    with open(path, "w") as f:
-        f.write(SCENE % (cells, cell_type, degree, E, NU, A, -2 * MU * A, exact))
-    out = os.path.join(work, label)
-    result = sc.run([vbe, "run", path, "--set", "Output/Directory=" + out], cwd=work)
-    sc.require_success(c, result, "vbe run " + label)
-    rows = sc.read_csv(os.path.join(out, "statistics.csv"))
+    path = sc.write_text(os.path.join(work, label + ".prm"), SCENE % (
+        cells, cell_type, degree, E, NU, A, -2 * MU * A, exact))
+    out, _ = sc.run_scene(c, vbe, path, work, label)
+    rows = sc.statistics(out)
     c.check(rows[-1]["converged"] == 1, label + ": did not converge")
     return rows[-1]["exact_l2_error"]
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--vbe", required=True)
-    parser.add_argument("--work-dir", required=True)
-    args = parser.parse_args()
-    vbe = os.path.abspath(args.vbe)
-    c = sc.Checker("scene_manufactured_solution")
-    work = sc.fresh_directory(os.path.abspath(args.work_dir))
+    args = sc.parse(sc.parser(__doc__))
+    vbe = args.vbe
+    c, work = sc.begin("scene_manufactured_solution", args)
     norm = A * (0.5 ** 5 / 5 * 0.4) ** 0.5  # ||a y^2||_L2 over the box
     for label, cell_type in (("q2", "hypercube"), ("p2", "simplex")):
         e = run(c, vbe, work, label, "2, 1, 1", cell_type, 2)

@@ -17,7 +17,6 @@ form. Checks
   * the parameters.prm copy validates (its defaults are 2D too).
 """
 
-import argparse
 import os
 import sys
 
@@ -45,28 +44,15 @@ EXPLICIT = [
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--vbe", required=True)
-    parser.add_argument("--work-dir", required=True)
-    args = parser.parse_args()
-    vbe = os.path.abspath(args.vbe)
-    c = sc.Checker("scene_minimal_2d")
-    work = sc.fresh_directory(os.path.abspath(args.work_dir))
-    scene = os.path.join(work, "minimal_2d.prm")
-    with open(scene, "w") as f:
-        f.write(SCENE)
+    args = sc.parse(sc.parser(__doc__))
+    c, work = sc.begin("scene_minimal_2d", args)
+    scene = sc.write_text(os.path.join(work, "minimal_2d.prm"), SCENE)
 
     outputs = {}
     for label, sets in (("defaults", []), ("explicit", EXPLICIT)):
-        out = os.path.join(work, label)
-        command = [vbe, "run", scene, "--set", "Output/Directory=" + out]
-        for s in sets:
-            command += ["--set", s]
-        result = sc.run(command, cwd=work)
-        sc.require_success(c, result, "vbe run (minimal 2D scene, %s)" % label)
-        outputs[label] = out
+        outputs[label], _ = sc.run_scene(c, args.vbe, scene, work, label, sets)
 
-    stats = sc.read_csv(os.path.join(outputs["defaults"], "statistics.csv"))
+    stats = sc.statistics(outputs["defaults"])
     c.check(len(stats) == 6, "expected steps 0..5, got %d rows" % len(stats))
     for r in stats[1:]:
         c.check(r["converged"] == 1, "step %s did not converge" % r["step"])
@@ -85,7 +71,7 @@ def main():
         c.check(len(rows["defaults"]) == len(rows["explicit"]),
                 "%s: different row counts" % name)
 
-    tip = sc.read_csv(os.path.join(outputs["defaults"], "probes.csv"))
+    tip = sc.probes(outputs["defaults"])
     for a, b in zip(tip, tip[1:]):
         c.check(b["uy"] < 0 and b["uy"] < a["uy"],
                 "step %s: tip u_y = %.6g after %.6g: expected negative and "
@@ -93,7 +79,7 @@ def main():
         c.check(abs(b["ux"]) <= abs(b["uy"]),
                 "step %s: tip |u_x| = %.3g > |u_y| = %.3g"
                 % (b["step"], abs(b["ux"]), abs(b["uy"])))
-    validate = sc.run([vbe, "validate",
+    validate = sc.run([args.vbe, "validate",
                        os.path.join(outputs["defaults"], "parameters.prm")], cwd=work)
     c.check(validate.returncode == 0, "vbe validate on the parameters.prm copy: "
             + validate.stderr.strip())

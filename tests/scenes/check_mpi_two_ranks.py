@@ -19,7 +19,6 @@ wall_seconds. Probe displacements: absolute 1e-9 + 1e-8 * (largest probe
 displacement), i.e. 1e-8 relative to the probe magnitude.
 """
 
-import argparse
 import os
 import sys
 
@@ -38,33 +37,20 @@ IGNORED = ("gradient_norm", "max_step_over_dt", "wall_seconds")
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--vbe", required=True)
+    parser = sc.parser(__doc__, scene=True)  # parameters/default.prm
     parser.add_argument("--mpiexec", required=True)
-    parser.add_argument("--scene", required=True, help="parameters/default.prm")
-    parser.add_argument("--work-dir", required=True)
     parser.add_argument("--ranks", type=int, default=2)
-    args = parser.parse_args()
-    if args.vbe:
-        args.vbe = os.path.abspath(args.vbe)
+    args = sc.parse(parser)
 
-    c = sc.Checker("mpi_default_%d_ranks" % args.ranks)
+    c, work = sc.begin("mpi_default_%d_ranks" % args.ranks, args)
     ranks = args.ranks
-    work = sc.fresh_directory(os.path.abspath(args.work_dir))
-    common = ["run", os.path.abspath(args.scene),
-              "--set", "Time/End time=%g" % END_TIME,
-              "--set", "Output/Quiet=true"]
-    serial = os.path.join(work, "np1")
-    parallel = os.path.join(work, "np2")
-    r1 = sc.run([args.vbe] + common + ["--set", "Output/Directory=" + serial],
-                cwd=work)
-    sc.require_success(c, r1, "vbe run on 1 rank")
-    r2 = sc.run([args.mpiexec, "-np", str(ranks), "--oversubscribe", args.vbe] + common
-                + ["--set", "Output/Directory=" + parallel], cwd=work)
-    sc.require_success(c, r2, "mpirun -np %d vbe run" % ranks)
+    sets = ["Time/End time=%g" % END_TIME, "Output/Quiet=true"]
+    serial, _ = sc.run_scene(c, args.vbe, args.scene, work, "np1", sets)
+    parallel, _ = sc.run_scene(c, args.vbe, args.scene, work, "np2", sets,
+                               ranks=ranks, mpiexec=args.mpiexec)
 
-    s1 = sc.read_csv(os.path.join(serial, "statistics.csv"))
-    s2 = sc.read_csv(os.path.join(parallel, "statistics.csv"))
+    s1 = sc.statistics(serial)
+    s2 = sc.statistics(parallel)
     n_steps = int(round(END_TIME / 0.01))
     c.check(len(s1) == n_steps + 1,
             "1 rank: statistics.csv has %d rows, expected %d"
@@ -100,8 +86,8 @@ def main():
     print("measured max relative differences: " +
           ", ".join("%s %.2g" % (k, v) for k, v in sorted(worst.items())))
 
-    p1 = sc.read_csv(os.path.join(serial, "probes.csv"))
-    p2 = sc.read_csv(os.path.join(parallel, "probes.csv"))
+    p1 = sc.probes(serial)
+    p2 = sc.probes(parallel)
     c.check(len(p1) == 2 * (n_steps + 1),
             "1 rank: probes.csv has %d rows, expected %d"
             % (len(p1), 2 * (n_steps + 1)))

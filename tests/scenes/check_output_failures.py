@@ -10,7 +10,6 @@ rank is shared), and leave no temporary file behind. With --mpiexec the
 same runs on 2 ranks.
 """
 
-import argparse
 import os
 import sys
 
@@ -31,24 +30,17 @@ end
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--vbe", required=True)
-    parser.add_argument("--work-dir", required=True)
+    parser = sc.parser(__doc__)
     parser.add_argument("--mpiexec")
-    args = parser.parse_args()
-    vbe = os.path.abspath(args.vbe)
-    c = sc.Checker("output_disk_full")
-    work = sc.fresh_directory(os.path.abspath(args.work_dir))
-    scene = os.path.join(work, "scene.prm")
-    with open(scene, "w") as f:
-        f.write(SCENE)
+    args = sc.parse(parser)
+    c, work = sc.begin("output_disk_full", args)
+    scene = sc.write_text(os.path.join(work, "scene.prm"), SCENE)
     for name in ("statistics.csv", "probes.csv"):
         out = os.path.join(work, name.split(".")[0])
         os.makedirs(out)
         os.symlink("/dev/full", os.path.join(out, name))
-        command = [vbe, "run", scene, "--set", "Output/Directory=" + out]
-        if args.mpiexec:
-            command = [args.mpiexec, "-np", "2", "--oversubscribe"] + command
+        command = sc.on_ranks(sc.vbe_command(args.vbe, "run", scene, [
+            "Output/Directory=" + out]), 2 if args.mpiexec else 1, args.mpiexec)
         try:
             result = sc.run(command, cwd=work, timeout=60)
         except Exception as e:  # a hang: subprocess.TimeoutExpired
@@ -56,10 +48,7 @@ def main():
             continue
         lines = result.stderr.splitlines()
         if args.mpiexec:
-            for i, l in enumerate(lines):
-                if l.startswith("-----"):
-                    lines = lines[:i]
-                    break
+            lines = sc.before_banner(lines)
         c.check(result.returncode == 1, "%s on /dev/full: exit %d, expected 1"
                 % (name, result.returncode))
         c.check(len(lines) == 1 and lines[0].startswith("vbe: error: cannot write")

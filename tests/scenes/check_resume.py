@@ -22,7 +22,6 @@ scene, a damaged checkpoint, no checkpoint; and that a finished run can be
 continued to a later end time.
 """
 
-import argparse
 import os
 import random
 import shutil
@@ -37,13 +36,6 @@ import scene_common as sc  # noqa: E402
 
 INTERVAL = 4       # steps between checkpoints
 END_TIME = "0.4"   # 40 steps of the default scene
-
-
-def rows(path):
-    if not os.path.isfile(path):
-        return 0
-    with open(path) as f:
-        return max(0, sum(1 for _ in f) - 1)
 
 
 def processes_writing(folder):
@@ -70,20 +62,15 @@ class Runner:
         self.ranks = args.ranks
         self.solver = args.solver
         self.work = work
-        self.environment = dict(os.environ)
-        self.environment.update(sc.MPI_ENVIRONMENT)
 
     def command(self, folder, extra=(), ranks=None):
-        ranks = ranks or self.ranks
-        command = [self.vbe, "run", self.scene,
-                   "--set", "Output/Directory=" + folder,
-                   "--set", "Output/Quiet=true",
-                   "--set", "Time/End time=" + END_TIME,
-                   "--set", "Output/Checkpoint interval=%d" % INTERVAL,
-                   "--set", "Linear solver/Solver=" + self.solver] + list(extra)
-        if ranks > 1:
-            command = [self.mpiexec, "-np", str(ranks), "--oversubscribe"] + command
-        return command
+        """extra: more arguments (--resume DIR, --set ...)."""
+        sets = sc.output_sets(folder, interval=None) + [
+            "Time/End time=" + END_TIME,
+            "Output/Checkpoint interval=%d" % INTERVAL,
+            "Linear solver/Solver=" + self.solver]
+        return sc.on_ranks(sc.vbe_command(self.vbe, "run", self.scene, sets, extra),
+                           ranks or self.ranks, self.mpiexec)
 
     def run(self, folder, extra=(), ranks=None):
         return sc.run(self.command(folder, extra, ranks), self.work, timeout=300)
@@ -94,14 +81,12 @@ class Runner:
         command = self.command(folder, extra)
         print("running, to kill after step %d: %s" % (kill_step, " ".join(command)),
               flush=True)
-        process = subprocess.Popen(command, cwd=self.work, env=self.environment,
-                                   stdout=subprocess.DEVNULL,
-                                   stderr=subprocess.DEVNULL,
-                                   start_new_session=True)
+        process = sc.spawn(command, self.work, stdout=subprocess.DEVNULL,
+                           stderr=subprocess.DEVNULL, start_new_session=True)
         statistics = os.path.join(folder, "statistics.csv")
         start = time.time()
         while process.poll() is None and time.time() - start < 300:
-            if rows(statistics) > kill_step:
+            if sc.count_rows(statistics) > kill_step:
                 for pid in processes_writing(folder) + [process.pid]:
                     try:
                         os.kill(pid, signal.SIGKILL)
@@ -110,7 +95,7 @@ class Runner:
                 process.wait()
                 while processes_writing(folder):
                     time.sleep(0.05)
-                return rows(statistics) - 1
+                return sc.count_rows(statistics) - 1
             time.sleep(0.02)
         process.wait()
         return None
@@ -161,7 +146,7 @@ def check_leftovers(c, folder):
 
 def check_kills(c, runner, reference, args):
     killed = os.path.join(runner.work, "killed")
-    planned = rows(os.path.join(reference, "statistics.csv")) - 1
+    planned = sc.count_rows(os.path.join(reference, "statistics.csv")) - 1
     generator = random.Random(args.seed)
     kill_steps = sorted(generator.sample(range(INTERVAL + 1, planned - 1), args.kills))
     print("kills after steps %s of %d" % (kill_steps, planned), flush=True)
@@ -243,7 +228,7 @@ def check_errors(c, runner, reference):
     # A finished run continues to a later end time.
     result = runner.run(copy, ["--resume", copy, "--set", "Time/End time=0.5"])
     sc.require_success(c, result, "continuing to t = 0.5")
-    stats = sc.read_csv(os.path.join(copy, "statistics.csv"))
+    stats = sc.statistics(copy)
     c.check([int(r["step"]) for r in stats] == list(range(51)) and
             abs(stats[-1]["time"] - 0.5) < 1e-12,
             "continued run: steps %r..%r, end time %r"
@@ -251,19 +236,15 @@ def check_errors(c, runner, reference):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--vbe", required=True)
-    parser.add_argument("--scene", required=True)
-    parser.add_argument("--work-dir", required=True)
+    parser = sc.parser(__doc__, scene=True)
     parser.add_argument("--mpiexec")
     parser.add_argument("--ranks", type=int, default=1)
     parser.add_argument("--solver", default="klu")
     parser.add_argument("--kills", type=int, default=3)
     parser.add_argument("--seed", type=int, default=12)
     parser.add_argument("--errors", action="store_true")
-    args = parser.parse_args()
-    c = sc.Checker("resume_after_kill")
-    work = sc.fresh_directory(os.path.abspath(args.work_dir))
+    args = sc.parse(parser)
+    c, work = sc.begin("resume_after_kill", args)
     runner = Runner(args, work)
     reference = os.path.join(work, "uninterrupted")
     sc.require_success(c, runner.run(reference), "the uninterrupted run")

@@ -31,7 +31,6 @@ largest displacement. The checks allow 10 N tau (a factor 10 for the
 conditioning of H), far below any difference of method.
 """
 
-import argparse
 import os
 import sys
 
@@ -47,20 +46,14 @@ LINE_SEARCH = ["Nonlinear solver/ROL/Step=line_search"]
 
 def vbe_run(c, args, scene, label, sets, ranks=1, expect_success=True):
     """Runs scene with sets; returns (result, statistics rows, probe rows)."""
-    out = os.path.join(args.work, label)
-    sc.fresh_directory(out)
-    cmd = [args.vbe, "run", scene, "--set", "Output/Directory=" + out,
-           "--set", "Output/Quiet=true", "--set", "Output/Interval=0"]
-    for s in sets:
-        cmd += ["--set", s]
-    if ranks > 1:
-        cmd = [args.mpiexec, "-np", str(ranks), "--oversubscribe"] + cmd
+    out = sc.fresh_directory(os.path.join(args.work, label))
+    cmd = sc.on_ranks(sc.vbe_command(args.vbe, "run", scene,
+                                     sc.output_sets(out) + list(sets)),
+                      ranks, args.mpiexec)
     result = sc.run(cmd, cwd=args.work)
     if expect_success:
         sc.require_success(c, result, label)
-    stats = sc.read_csv(os.path.join(out, "statistics.csv"))
-    probes = sc.read_csv(os.path.join(out, "probes.csv"))
-    return result, stats, probes
+    return result, sc.statistics(out), sc.probes(out)
 
 
 def scene_tolerance(scene):
@@ -201,14 +194,13 @@ def indefinite(c, args):
     c.check(sum(r["projected_fallbacks"] for r in stats) > 0,
             "the exact Hessian's inverse was not positive somewhere and the "
             "projected Hessian took over (the case exercises the fallback)")
-    log = sc.read_csv(os.path.join(args.work, "rol-tr", "it.csv"))
+    attempts = sc.last_attempts(sc.read_csv(os.path.join(args.work, "rol-tr",
+                                                         "it.csv")))
     for row in stats:
         step = int(row["step"])
         if step == 0:
             continue
-        mine = [r for r in log if int(r["step"]) == step]
-        last = max(int(r["attempt"]) for r in mine)
-        mine = [r for r in mine if int(r["attempt"]) == last]
+        mine = attempts[step]
         g0, g = mine[0]["gradient_norm"], mine[-1]["gradient_norm"]
         c.check(g <= max(1e-10, tau * g0) and
                 sc.close(g, row["gradient_norm"], 1e-10, 0),
@@ -222,21 +214,17 @@ CASES = {"default_match": default_match, "indefinite": indefinite, "two_ranks": 
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--vbe", required=True)
+    parser = sc.parser(__doc__)
     parser.add_argument("--scene", help="parameters/default.prm")
     parser.add_argument("--parameters", help="the parameters/ folder")
-    parser.add_argument("--work-dir", required=True)
     parser.add_argument("--mpiexec")
     parser.add_argument("--case", choices=sorted(CASES), required=True)
-    args = parser.parse_args()
-    args.vbe = os.path.abspath(args.vbe)
-    args.work = sc.fresh_directory(os.path.abspath(args.work_dir))
+    args = sc.parse(parser)
+    c, args.work = sc.begin("rol_" + args.case, args)
     if args.parameters is None and args.scene:
-        args.parameters = os.path.dirname(os.path.abspath(args.scene))
+        args.parameters = os.path.dirname(args.scene)
     if args.scene is None:
         args.scene = os.path.join(args.parameters, "default.prm")
-    c = sc.Checker("rol_" + args.case)
     CASES[args.case](c, args)
     c.finish()
 

@@ -29,7 +29,6 @@ error only. Measured: Q2 -0.07264, P2 -0.07279 (0.2% apart), P1 -0.04572
 but within 45%, and one refinement closing at least a third of P1's gap.
 """
 
-import argparse
 import os
 import sys
 
@@ -112,25 +111,11 @@ CLOSE = ("time", "dt", "elastic_energy", "kinetic_energy",
          "gravitational_energy", "load_energy", "total_energy",
          "potential_start", "potential_predictor", "potential_final", "min_J")
 IGNORED = ("gradient_norm", "max_step_over_dt", "wall_seconds")
+TIMEOUT = 600  # seconds per run
 
 
 def write(work, name, text):
-    path = os.path.join(work, name)
-    with open(path, "w") as f:
-        f.write(text)
-    return path
-
-
-def run_scene(c, vbe, work, scene, label, extra=(), mpiexec=None, ranks=2):
-    out = os.path.join(work, label)
-    command = [vbe, "run", scene, "--set", "Output/Directory=" + out]
-    for s in extra:
-        command += ["--set", s]
-    if mpiexec:
-        command = [mpiexec, "-np", str(ranks), "--oversubscribe"] + command
-    result = sc.run(command, cwd=work, timeout=600)
-    sc.require_success(c, result, "vbe run " + label)
-    return out, result.stdout
+    return sc.write_text(os.path.join(work, name), text)
 
 
 def check_converged(c, label, stats, steps):
@@ -146,20 +131,20 @@ def check_converged(c, label, stats, steps):
 def part_gmsh(c, vbe, work):
     for degree in (1, 2):
         scene = write(work, "box_p%d.prm" % degree, GMSH_SCENE % (TET_BOX, degree))
-        out, _ = run_scene(c, vbe, work, scene, "p%d" % degree)
-        stats = sc.read_csv(os.path.join(out, "statistics.csv"))
+        out, _ = sc.run_scene(c, vbe, scene, work, "p%d" % degree,
+                              timeout=TIMEOUT)
+        stats = sc.statistics(out)
         check_converged(c, "P%d" % degree, stats, 5)
-        tip = [r for r in sc.read_csv(os.path.join(out, "probes.csv"))
-               if r["probe"] == 0]
+        tip = sc.probe_rows(sc.probes(out), 0)
         c.check(all(b["uz"] < a["uz"] for a, b in zip(tip, tip[1:])),
                 "P%d: the tip does not move down every step: %r"
                 % (degree, [r["uz"] for r in tip]))
         sc.check_pvd(c, out, [0, 5])
         if degree == 1:
-            probes_v22 = sc.read_csv(os.path.join(out, "probes.csv"))
+            probes_v22 = sc.probes(out)
     scene = write(work, "box_v41.prm", GMSH_SCENE % (TET_BOX_V41, 1))
-    out, _ = run_scene(c, vbe, work, scene, "p1_v41")
-    probes_v41 = sc.read_csv(os.path.join(out, "probes.csv"))
+    out, _ = sc.run_scene(c, vbe, scene, work, "p1_v41", timeout=TIMEOUT)
+    probes_v41 = sc.probes(out)
     c.check(len(probes_v41) == len(probes_v22), "format 4.1: probe rows differ")
     for a, b in zip(probes_v22, probes_v41):
         for k in ("ux", "uy", "uz"):
@@ -168,30 +153,31 @@ def part_gmsh(c, vbe, work):
                     % (a["step"], a["probe"], k, b[k], a[k]))
     # One refinement: 8 tetrahedra per tetrahedron.
     scene = os.path.join(work, "box_p1.prm")
-    _, coarse = run_scene(c, vbe, work, scene, "p1_log",
-                          ["Output/Quiet=false", "Time/End time=0.01"])
-    out, fine = run_scene(c, vbe, work, scene, "p1_refined",
-                          ["Mesh/Global refinements=1", "Output/Quiet=false",
-                           "Time/End time=0.01"])
+    _, coarse = sc.run_scene(c, vbe, scene, work, "p1_log",
+                             ["Output/Quiet=false", "Time/End time=0.01"],
+                             timeout=TIMEOUT)
+    out, fine = sc.run_scene(c, vbe, scene, work, "p1_refined",
+                             ["Mesh/Global refinements=1", "Output/Quiet=false",
+                              "Time/End time=0.01"], timeout=TIMEOUT)
 
     def cells(log):
         for word in log.split(","):
             if word.strip().endswith(" cells"):
                 return int(word.split()[0])
         return -1
-    c.check(cells(fine) == 8 * cells(coarse),
+    c.check(cells(fine.stdout) == 8 * cells(coarse.stdout),
             "one refinement: %d cells, expected 8 x %d"
-            % (cells(fine), cells(coarse)))
-    check_converged(c, "P1 refined", sc.read_csv(os.path.join(out, "statistics.csv")), 1)
+            % (cells(fine.stdout), cells(coarse.stdout)))
+    check_converged(c, "P1 refined", sc.statistics(out), 1)
 
 
 def part_mpi(c, vbe, work, mpiexec, ranks):
     scene = write(work, "box_p2.prm", GMSH_SCENE % (TET_BOX, 2))
-    serial, _ = run_scene(c, vbe, work, scene, "np1")
-    parallel, _ = run_scene(c, vbe, work, scene, "np%d" % ranks,
-                            mpiexec=mpiexec, ranks=ranks)
-    s1 = sc.read_csv(os.path.join(serial, "statistics.csv"))
-    s2 = sc.read_csv(os.path.join(parallel, "statistics.csv"))
+    serial, _ = sc.run_scene(c, vbe, scene, work, "np1", timeout=TIMEOUT)
+    parallel, _ = sc.run_scene(c, vbe, scene, work, "np%d" % ranks,
+                               ranks=ranks, mpiexec=mpiexec, timeout=TIMEOUT)
+    s1 = sc.statistics(serial)
+    s2 = sc.statistics(parallel)
     c.check(len(s1) == len(s2) == 6, "rows: %d on 1 rank, %d on 2" % (len(s1), len(s2)))
     for a, b in zip(s1, s2):
         for key in a:
@@ -204,8 +190,8 @@ def part_mpi(c, vbe, work, mpiexec, ranks):
             else:
                 c.check(a[key] == b[key], "step %d %s: %r (np 1) vs %r (np 2)"
                         % (a["step"], key, a[key], b[key]))
-    p1 = sc.read_csv(os.path.join(serial, "probes.csv"))
-    p2 = sc.read_csv(os.path.join(parallel, "probes.csv"))
+    p1 = sc.probes(serial)
+    p2 = sc.probes(parallel)
     largest = max(abs(r[k]) for r in p1 for k in ("ux", "uy", "uz"))
     c.check(len(p1) == len(p2), "probe rows differ")
     for a, b in zip(p1, p2):
@@ -223,9 +209,10 @@ def part_cantilever(c, vbe, work):
             ("P1", "simplex", 0, 1), ("P1 refined", "simplex", 1, 1)):
         scene = write(work, label.replace(" ", "_") + ".prm",
                       CANTILEVER_SCENE % (cell_type, refinements, degree))
-        out, _ = run_scene(c, vbe, work, scene, label.replace(" ", "_"))
-        check_converged(c, label, sc.read_csv(os.path.join(out, "statistics.csv")), 2)
-        tips[label] = sc.read_csv(os.path.join(out, "probes.csv"))[-1]["uz"]
+        out, _ = sc.run_scene(c, vbe, scene, work, label.replace(" ", "_"),
+                              timeout=TIMEOUT)
+        check_converged(c, label, sc.statistics(out), 2)
+        tips[label] = sc.probes(out)[-1]["uz"]
         print("%-10s tip u_z = %.6g" % (label, tips[label]), flush=True)
     q2 = tips["Q2"]
     c.check(q2 < -0.03, "Q2 tip deflection %g: expected ~ -0.07" % q2)
@@ -239,17 +226,14 @@ def part_cantilever(c, vbe, work):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--vbe", required=True)
-    parser.add_argument("--work-dir", required=True)
+    parser = sc.parser(__doc__)
     parser.add_argument("--part", choices=("gmsh", "mpi", "cantilever"),
                         required=True)
     parser.add_argument("--mpiexec")
     parser.add_argument("--ranks", type=int, default=2)
-    args = parser.parse_args()
-    vbe = os.path.abspath(args.vbe)
-    c = sc.Checker("simplex_" + args.part)
-    work = sc.fresh_directory(os.path.abspath(args.work_dir))
+    args = sc.parse(parser)
+    vbe = args.vbe
+    c, work = sc.begin("simplex_" + args.part, args)
     if args.part == "gmsh":
         part_gmsh(c, vbe, work)
     elif args.part == "mpi":

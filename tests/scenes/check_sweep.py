@@ -22,10 +22,8 @@ reference's own dt alone). Checks
   * a malformed Sweep/Axes entry is a one-line error, exit 2.
 """
 
-import argparse
 import math
 import os
-import subprocess
 import sys
 
 sys.dont_write_bytecode = True
@@ -80,25 +78,16 @@ def slope(xs, ys):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--vbe", required=True)
-    parser.add_argument("--work-dir", required=True)
-    args = parser.parse_args()
-    vbe = os.path.abspath(args.vbe)
-    c = sc.Checker("scene_sweep_tiny")
-    work = sc.fresh_directory(os.path.abspath(args.work_dir))
-    scene = os.path.join(work, "sweep.prm")
-    with open(scene, "w") as f:
-        f.write(SCENE)
+    args = sc.parse(sc.parser(__doc__))
+    vbe = args.vbe
+    c, work = sc.begin("scene_sweep_tiny", args)
+    scene = sc.write_text(os.path.join(work, "sweep.prm"), SCENE)
     out = os.path.join(work, "out")
-    result = sc.run([vbe, "sweep", scene, "--set", "Output/Directory=" + out],
-                    cwd=work)
+    result = sc.run(sc.vbe_command(vbe, "sweep", scene,
+                                   ["Output/Directory=" + out]), cwd=work)
     sc.require_success(c, result, "vbe sweep")
     directory = os.path.join(out, "sweep")
-    path = os.path.join(directory, "sweep.csv")
-    if not os.path.isfile(path):
-        c.fatal("%s does not exist" % path)
-    rows = sc.read_csv(path)
+    rows = sc.read_csv(sc.require_file(c, os.path.join(directory, "sweep.csv")))
     c.check([r["label"] for r in rows][0] == "reference" and len(rows) == 4,
             "sweep.csv rows: %r" % [r["label"] for r in rows])
     c.check("Time/Time step" in rows[0], "no axis column 'Time/Time step'")
@@ -124,12 +113,10 @@ def main():
             value = float(reported[0].split("|")[5])
             c.check(abs(value - p) < 0.01, "sweep.md order %.4f, here %.4f"
                     % (value, p))
-    has_matplotlib = subprocess.run(["/usr/bin/python3", "-c",
-                                     "import matplotlib"]).returncode == 0
-    if has_matplotlib:
+    if sc.has_module("matplotlib"):
         c.check(os.path.isfile(os.path.join(directory, "sweep.png")),
                 "sweep.png missing although matplotlib is there")
-    bad = sc.run([vbe, "sweep", scene, "--set", "Sweep/Axes=Time step 0.1"],
+    bad = sc.run(sc.vbe_command(vbe, "sweep", scene, ["Sweep/Axes=Time step 0.1"]),
                  cwd=work)
     lines = bad.stderr.strip().splitlines()
     c.check(bad.returncode == 2 and len(lines) == 1 and "Sweep/Axes" in lines[0],

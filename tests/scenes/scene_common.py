@@ -2,25 +2,27 @@
 
 Every checker runs `vbe` in its own work folder, reads the CSV output and
 records each comparison through a Checker, which prints what was compared
-and the numbers when a check fails and exits nonzero at the end.
+and the numbers when a check fails and exits nonzero at the end. Running
+vbe and reading its files: scripts/vbe_tools.py, re-exported here with the
+checkers' defaults (every command echoed, 5 minutes at the most).
 """
 
-import csv
+import argparse
 import math
 import os
 import re
-import shutil
-import subprocess
 import sys
 import xml.etree.ElementTree as ElementTree
 
 sys.dont_write_bytecode = True
-
-# OpenMPI refuses to run as root (CI containers) unless told.
-MPI_ENVIRONMENT = {
-    "OMPI_ALLOW_RUN_AS_ROOT": "1",
-    "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1",
-}
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(
+    os.path.dirname(os.path.abspath(__file__)))), "scripts"))
+import vbe_tools as vt  # noqa: E402
+from vbe_tools import (  # noqa: E402,F401  (re-exported for the checkers)
+    before_banner, by_attempt, count_rows, energy_rises, energy_scale,
+    fresh_directory, has_module, last_attempts, mpi_prefix, on_ranks,
+    output_sets, probe_rows, probes, read_csv, spawn, statistics, total,
+    vbe_command, write_text)
 
 
 class Checker:
@@ -54,21 +56,35 @@ class Checker:
         sys.exit(0)
 
 
-def fresh_directory(path):
-    """An empty folder at path (a previous run's files would mask errors)."""
-    if os.path.exists(path):
-        shutil.rmtree(path)
-    os.makedirs(path)
-    return path
+def parser(doc, scene=False):
+    """The arguments ctest gives every checker: --vbe, --work-dir (and
+    --scene); the description is the first line of doc."""
+    p = argparse.ArgumentParser(description=doc.split("\n")[0])
+    p.add_argument("--vbe", required=True)
+    if scene:
+        p.add_argument("--scene", required=True)
+    p.add_argument("--work-dir", required=True)
+    return p
 
 
-def run(command, cwd, timeout=300):
-    """Runs command; returns the CompletedProcess (text mode)."""
-    environment = dict(os.environ)
-    environment.update(MPI_ENVIRONMENT)
-    print("running: " + " ".join(command) + "   (in %s)" % cwd, flush=True)
-    return subprocess.run(command, cwd=cwd, env=environment,
-                          capture_output=True, text=True, timeout=timeout)
+def parse(p):
+    """The parsed arguments, their paths absolute (the checkers run vbe in
+    their work folders)."""
+    args = p.parse_args()
+    for name in ("vbe", "scene", "work_dir"):
+        if getattr(args, name, None):
+            setattr(args, name, os.path.abspath(getattr(args, name)))
+    return args
+
+
+def begin(name, args):
+    """The Checker of a checker run and its emptied work folder."""
+    return Checker(name), fresh_directory(args.work_dir)
+
+
+def run(command, cwd, timeout=300, echo=True, errors=None):
+    """Runs command (echoed) in cwd; the CompletedProcess (text mode)."""
+    return vt.run(command, cwd, timeout, echo, errors=errors)
 
 
 def require_success(checker, result, what):
@@ -80,19 +96,23 @@ def require_success(checker, result, what):
                                           result.stderr[-4000:]))
 
 
-def read_csv(path):
-    """Rows of a CSV as dicts; numbers become float, other cells stay str."""
-    rows = []
-    with open(path, newline="") as f:
-        for row in csv.DictReader(f):
-            converted = {}
-            for key, value in row.items():
-                try:
-                    converted[key] = float(value)
-                except (TypeError, ValueError):
-                    converted[key] = value
-            rows.append(converted)
-    return rows
+def require_file(checker, path):
+    """path, or a fatal failure if it is not a file (vbe did not write it)."""
+    if not os.path.isfile(path):
+        checker.fatal("%s does not exist" % path)
+    return path
+
+
+def run_scene(checker, vbe, scene, work, label, sets=(), ranks=1,
+              mpiexec=None, timeout=300):
+    """`vbe run scene --set ...` into work/label (on ranks ranks), a fatal
+    failure unless it exits 0; (the output folder, the CompletedProcess)."""
+    out = os.path.join(work, label)
+    command = vt.on_ranks(vbe_command(vbe, "run", scene, [
+        "Output/Directory=" + out] + list(sets)), ranks, mpiexec)
+    result = run(command, work, timeout)
+    require_success(checker, result, "vbe run " + label)
+    return out, result
 
 
 def close(a, b, relative, absolute):

@@ -66,9 +66,8 @@ VARIANTS = (
 
 def check_bad_input(c, vbe, scene, work, label, extra):
     out = os.path.join(work, label)
-    command = [vbe, "compare", os.path.abspath(scene),
-               "--set", common.COARSE_MESH,
-               "--set", "Output/Directory=" + out] + extra
+    command = sc.vbe_command(vbe, "compare", scene, [
+        common.COARSE_MESH, "Output/Directory=" + out], extra)
     result = sc.run(command, cwd=work)
     lines = [l for l in result.stderr.splitlines() if l.strip()]
     c.check(result.returncode == 2,
@@ -85,28 +84,21 @@ def check_bad_input(c, vbe, scene, work, label, extra):
 
 
 def main():
-    parser = common.common_arguments(__doc__.split("\n")[0])
-    parser.add_argument("--set", action="append", default=[],
-                        help="an override for every run (e.g. the cell type)")
-    args = parser.parse_args()
-    vbe = os.path.abspath(args.vbe)
-    c = sc.Checker("compare_tiny_scene")
-    work = sc.fresh_directory(os.path.abspath(args.work_dir))
+    args = common.arguments(__doc__, lambda p: p.add_argument(
+        "--set", action="append", default=[],
+        help="an override for every run (e.g. the cell type)"))
+    c, work = sc.begin("compare_tiny_scene", args)
     out = os.path.join(work, "output")
-    command = [vbe, "compare", os.path.abspath(args.scene),
-               "--set", common.COARSE_MESH,
-               "--set", "Time/End time=%g" % (N_STEPS * 0.01),
-               "--set", "Output/Directory=" + out]
-    for o in args.set:
-        command += ["--set", o]
-    for label, _, overrides in VARIANTS:
-        command += ["--variant", "%s: %s" % (label, overrides)]
+    command = sc.vbe_command(
+        args.vbe, "compare", args.scene,
+        [common.COARSE_MESH, "Time/End time=%g" % (N_STEPS * 0.01),
+         "Output/Directory=" + out] + args.set,
+        [a for label, _, overrides in VARIANTS
+         for a in ("--variant", "%s: %s" % (label, overrides))])
     result = sc.run(command, cwd=work)
     sc.require_success(c, result, "vbe compare")
     directory = os.path.join(out, "comparison")
-    path = os.path.join(directory, "comparison.csv")
-    if not os.path.isfile(path):
-        c.fatal("%s does not exist" % path)
+    path = sc.require_file(c, os.path.join(directory, "comparison.csv"))
     with open(path) as f:
         header = f.readline().strip().split(",")
     c.check(header == COLUMNS, "comparison.csv columns %s, expected %s"
@@ -142,7 +134,7 @@ def main():
         for key, scale in (("l2_error", U), ("max_probe_error", U),
                            ("relative_energy_error", 1.0)):
             value = r[key]
-            c.check(common.finite(value) and 0 <= value <= bound * scale,
+            c.check(sc.is_number(value) and 0 <= value <= bound * scale,
                     "%s: %s = %r, expected in [0, %.3g] (tolerance %g)"
                     % (label, key, value, bound * scale, tau))
         if label == "reference":
@@ -183,15 +175,13 @@ def main():
                     "comparison.md has no row for %s" % label)
     c.check(os.path.isfile(os.path.join(directory, "comparison_history.csv")),
             "comparison_history.csv does not exist")
-    plot_possible = sc.run(["/usr/bin/python3", "-c", "import matplotlib"],
-                           cwd=work).returncode == 0
-    if plot_possible:
+    if sc.has_module("matplotlib"):
         c.check(os.path.isfile(os.path.join(directory, "comparison.png")),
                 "matplotlib is there, but comparison.png was not written")
 
-    check_bad_input(c, vbe, args.scene, work, "bad-variant",
+    check_bad_input(c, args.vbe, args.scene, work, "bad-variant",
                     ["--variant", "Nonlinear solver/Backend=kinsol"])
-    check_bad_input(c, vbe, args.scene, work, "bad-variants-entry",
+    check_bad_input(c, args.vbe, args.scene, work, "bad-variants-entry",
                     ["--set", "Comparison/Variants=Nonlinear solver/"
                      "Backend=kinsol"])
     c.finish()

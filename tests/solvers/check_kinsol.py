@@ -40,13 +40,11 @@ VARIANTS = (
 
 
 def main():
-    args = common.common_arguments(__doc__.split("\n")[0]).parse_args()
-    vbe = os.path.abspath(args.vbe)
-    c = sc.Checker("kinsol_matches_newton")
-    work = sc.fresh_directory(os.path.abspath(args.work_dir))
+    args = common.arguments(__doc__)
+    c, work = sc.begin("kinsol_matches_newton", args)
     runs = {}
     for label, extra in VARIANTS:
-        run = common.run_vbe(c, vbe, args.scene, work, label,
+        run = common.run_vbe(c, args.vbe, args.scene, work, label,
                              [common.COARSE_MESH,
                               "Time/End time=%g" % common.END_TIME,
                               "Nonlinear solver/Tolerance=%g" % TOLERANCE,
@@ -66,7 +64,7 @@ def main():
             continue
         run = runs[label]
         # |g_0| of each step: row 0 of the accepted attempt in the log.
-        groups = common.iterations_by_attempt(run.log)
+        groups = sc.by_attempt(run.log)
         for r in run.stats[1:]:
             n = int(r["step"])
             rows = groups.get((n, int(r["retries"])), [])

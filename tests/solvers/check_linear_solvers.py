@@ -51,10 +51,8 @@ LINEAR_TOLERANCE = 1e-8
 
 
 def main():
-    args = common.common_arguments(__doc__.split("\n")[0]).parse_args()
-    vbe = os.path.abspath(args.vbe)
-    c = sc.Checker("linear_solvers_same_state")
-    work = sc.fresh_directory(os.path.abspath(args.work_dir))
+    args = common.arguments(__doc__)
+    c, work = sc.begin("linear_solvers_same_state", args)
     runs = []
     for label, solver, preconditioner, extra in SOLVERS:
         overrides = ["Time/End time=%g" % common.END_TIME,
@@ -63,7 +61,7 @@ def main():
         overrides += extra
         if preconditioner:
             overrides.append("Linear solver/Preconditioner=" + preconditioner)
-        run = common.run_vbe(c, vbe, args.scene, work, label, overrides)
+        run = common.run_vbe(c, args.vbe, args.scene, work, label, overrides)
         if not common.check_every_step_converged(c, run, common.N_STEPS):
             continue
         for r in run.stats[1:]:

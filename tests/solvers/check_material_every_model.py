@@ -34,12 +34,10 @@ TIME_STEP = 0.01  # of default.prm
 
 
 def main():
-    args = common.common_arguments(__doc__.split("\n")[0]).parse_args()
-    vbe = os.path.abspath(args.vbe)
-    c = sc.Checker("material_every_model_runs")
-    work = sc.fresh_directory(os.path.abspath(args.work_dir))
+    args = common.arguments(__doc__)
+    c, work = sc.begin("material_every_model_runs", args)
     for model in MODELS:
-        run = common.run_vbe(c, vbe, args.scene, work, model,
+        run = common.run_vbe(c, args.vbe, args.scene, work, model,
                              [common.COARSE_MESH,
                               "Time/End time=%g" % (N_STEPS * TIME_STEP),
                               "Materials/Material 0/Model=" + model])

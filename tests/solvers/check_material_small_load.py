@@ -62,13 +62,11 @@ SHORTENING = 0.2
 
 
 def main():
-    args = common.common_arguments(__doc__.split("\n")[0]).parse_args()
-    vbe = os.path.abspath(args.vbe)
-    c = sc.Checker("material_small_load_agreement")
-    work = sc.fresh_directory(os.path.abspath(args.work_dir))
+    args = common.arguments(__doc__)
+    c, work = sc.begin("material_small_load_agreement", args)
     tips = {}
     for model in MODELS:
-        run = common.run_vbe(c, vbe, args.scene, work, model,
+        run = common.run_vbe(c, args.vbe, args.scene, work, model,
                              [common.COARSE_MESH,
                               "Time/Quasi-static=true",
                               "Time/Time step=1", "Time/End time=1",

@@ -32,13 +32,11 @@ SOLVERS = (("cg", "amg"), ("gmres", "ilu"), ("mumps", None))
 
 
 def main():
-    args = common.common_arguments(__doc__.split("\n")[0]).parse_args()
+    args = common.arguments(__doc__)
     if not args.mpiexec:
         print("--mpiexec is required")
         sys.exit(2)
-    vbe = os.path.abspath(args.vbe)
-    c = sc.Checker("mpi_iterative_two_ranks")
-    work = sc.fresh_directory(os.path.abspath(args.work_dir))
+    c, work = sc.begin("mpi_iterative_two_ranks", args)
     for solver, preconditioner in SOLVERS:
         overrides = ["Time/End time=%g" % common.END_TIME,
                      "Linear solver/Solver=" + solver]
@@ -47,7 +45,7 @@ def main():
         pair = []
         for ranks in (1, 2):
             label = "%s-%s-np%d" % (solver, preconditioner or "direct", ranks)
-            run = common.run_vbe(c, vbe, args.scene, work, label, overrides,
+            run = common.run_vbe(c, args.vbe, args.scene, work, label, overrides,
                                  mpiexec=args.mpiexec, ranks=ranks)
             if common.check_every_step_converged(c, run, common.N_STEPS):
                 pair.append(run)

@@ -30,21 +30,17 @@ VALGRIND_ERROR = 42
 
 
 def main():
-    args = common.common_arguments(__doc__.split("\n")[0]).parse_args()
-    vbe = os.path.abspath(args.vbe)
-    c = sc.Checker("mumps_clean_exit")
-    work = sc.fresh_directory(os.path.abspath(args.work_dir))
-    common.run_vbe(c, vbe, args.scene, work, "native",
+    args = common.arguments(__doc__)
+    c, work = sc.begin("mumps_clean_exit", args)
+    common.run_vbe(c, args.vbe, args.scene, work, "native",
                    COARSE + ["Time/End time=0.03"])
     valgrind = shutil.which("valgrind")
     if valgrind is None:
         c.fatal("valgrind is not installed (scripts/setup installs it)")
     command = [valgrind, "--error-exitcode=%d" % VALGRIND_ERROR,
-               "--errors-for-leak-kinds=none", vbe, "run",
-               os.path.abspath(args.scene)]
-    for o in COARSE + ["Time/End time=0.02", "Output/Quiet=true",
-                       "Output/Directory=" + os.path.join(work, "valgrind")]:
-        command += ["--set", o]
+               "--errors-for-leak-kinds=none"] + sc.vbe_command(
+        args.vbe, "run", args.scene, COARSE + ["Time/End time=0.02"] +
+        sc.output_sets(os.path.join(work, "valgrind"), interval=None))
     result = sc.run(command, cwd=work, timeout=600)
     invalid = [line for line in result.stderr.splitlines()
                if "Invalid read" in line or "Invalid write" in line]

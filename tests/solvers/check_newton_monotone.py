@@ -42,12 +42,9 @@ ROUND_OFF = 1e-10
 
 
 def main():
-    parser = common.common_arguments(__doc__.split("\n")[0])
-    parser.add_argument("--bar", required=True, help="compressed_bar.prm")
-    args = parser.parse_args()
-    vbe = os.path.abspath(args.vbe)
-    c = sc.Checker("newton_monotone_energy")
-    work = sc.fresh_directory(os.path.abspath(args.work_dir))
+    args = common.arguments(__doc__, lambda p: p.add_argument(
+        "--bar", required=True, help="compressed_bar.prm"))
+    c, work = sc.begin("newton_monotone_energy", args)
     cases = [
         ("cantilever", args.scene, [common.COARSE_MESH, "Time/End time=0.1"],
          10),
@@ -59,12 +56,12 @@ def main():
           "Nonlinear solver/Hessian projection=element"], 1),
     ]
     for label, scene, overrides, n_steps in cases:
-        run = common.run_vbe(c, vbe, scene, work, label,
+        run = common.run_vbe(c, args.vbe, scene, work, label,
                              overrides + ["Nonlinear solver/Backend=newton"],
                              iteration_log=LOG)
         if not common.check_every_step_converged(c, run, n_steps):
             continue
-        groups = common.iterations_by_attempt(run.log)
+        groups = sc.by_attempt(run.log)
         c.check(sorted({s for s, _ in groups}) == list(range(1, n_steps + 1)),
                 "%s: the iteration log has steps %s, expected 1..%d"
                 % (label, sorted({s for s, _ in groups}), n_steps))

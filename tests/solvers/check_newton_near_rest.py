@@ -54,27 +54,21 @@ CASES = (
 
 
 def main():
-    args = common.common_arguments(__doc__.split("\n")[0]).parse_args()
-    vbe = os.path.abspath(args.vbe)
-    c = sc.Checker("newton_converges_near_rest")
-    work = sc.fresh_directory(os.path.abspath(args.work_dir))
+    args = common.arguments(__doc__)
+    c, work = sc.begin("newton_converges_near_rest", args)
     for label, overrides, n_steps in CASES:
         out = os.path.join(work, label)
-        command = [vbe, "run", os.path.abspath(args.scene)]
-        for o in overrides + common.QUIET + [
-                "Output/Directory=" + out,
-                "Nonlinear solver/Iteration log=" + LOG]:
-            command += ["--set", o]
-        result = sc.run(command, cwd=work)
+        # Not run_vbe: a failed run is reported with its last attempt.
+        result = sc.run(common.run_command(args.vbe, args.scene, out,
+                                           overrides, LOG), cwd=work)
         run = common.Run(label, out, result)
         if os.path.isfile(os.path.join(out, "statistics.csv")):
             run.load(LOG if os.path.isfile(os.path.join(out, LOG)) else None)
         summary = ""
         if run.log:
             last = run.log[-1]
-            gs = [r["gradient_norm"] for r in run.log
-                  if int(r["step"]) == int(last["step"])
-                  and int(r["attempt"]) == int(last["attempt"])]
+            gs = [r["gradient_norm"] for r in sc.by_attempt(run.log)[
+                int(last["step"]), int(last["attempt"])]]
             summary = ("; last attempt (step %d): %d iterations, |g| %.3g -> "
                        "%.3g N, energy %.3g J"
                        % (int(last["step"]), len(gs) - 1, gs[0], min(gs),

@@ -73,16 +73,13 @@ def initial_energy(model):
 
 
 def main():
-    parser = common.common_arguments(__doc__.split("\n")[0])
-    args = parser.parse_args()
-    vbe = os.path.abspath(args.vbe)
-    c = sc.Checker("projection_compressed_bar")
-    work = sc.fresh_directory(os.path.abspath(args.work_dir))
+    args = common.arguments(__doc__)
+    c, work = sc.begin("projection_compressed_bar", args)
     for model in ("stable_neo_hookean", "fixed_corotated"):
         for projection in ("none", "quadrature_point", "element"):
             label = "%s-%s" % (model, projection)
             run = common.run_vbe(
-                c, vbe, args.scene, work, label,
+                c, args.vbe, args.scene, work, label,
                 ["Materials/Material 0/Model=" + model,
                  "Nonlinear solver/Hessian projection=" + projection],
                 iteration_log=LOG)

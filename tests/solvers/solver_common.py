@@ -5,7 +5,6 @@ Builds on tests/scenes/scene_common.py (Checker, run, read_csv, ...): runs
 statistics.csv / probes.csv back, and compares two runs step by step.
 """
 
-import math
 import os
 import sys
 
@@ -17,7 +16,6 @@ import scene_common as sc  # noqa: E402,F401  (re-exported)
 # The default cantilever (1 x 0.1 x 0.1 m) on a coarse Q2 mesh: 8 x 1 x 1
 # cells, 459 dofs. Every solver test uses it, so a run takes ~1-2 s.
 COARSE_MESH = "Mesh/Generator arguments=8, 1, 1 : 0, 0, 0 : 1, 0.1, 0.1 : true"
-QUIET = ["Output/Quiet=true", "Output/Interval=0"]
 ENERGY_KEYS = ("elastic_energy", "kinetic_energy", "gravitational_energy",
                "total_energy")
 FALLBACK_KEYS = ("projected_fallbacks", "regularized_fallbacks",
@@ -57,14 +55,14 @@ N_STEPS = 5           # dt = 0.01 of default.prm: End time 0.05
 END_TIME = 0.05
 
 
-def common_arguments(description):
-    import argparse
-    parser = argparse.ArgumentParser(description=description)
-    parser.add_argument("--vbe", required=True)
-    parser.add_argument("--scene", required=True)
-    parser.add_argument("--work-dir", required=True)
+def arguments(doc, extra=None):
+    """--vbe, --scene, --work-dir (absolute) and --mpiexec, and what
+    extra(parser) adds."""
+    parser = sc.parser(doc, scene=True)
     parser.add_argument("--mpiexec", default="")
-    return parser
+    if extra:
+        extra(parser)
+    return sc.parse(parser)
 
 
 class Run:
@@ -79,12 +77,9 @@ class Run:
         self.log = []
 
     def load(self, iteration_log=None):
-        self.stats = sc.read_csv(os.path.join(self.directory,
-                                              "statistics.csv"))
-        path = os.path.join(self.directory, "probes.csv")
-        if os.path.isfile(path):
-            for row in sc.read_csv(path):
-                self.probes.setdefault(int(row["probe"]), []).append(row)
+        self.stats = sc.statistics(self.directory)
+        for row in sc.probes(self.directory, missing_ok=True):
+            self.probes.setdefault(int(row["probe"]), []).append(row)
         if iteration_log:
             self.log = sc.read_csv(os.path.join(self.directory,
                                                 iteration_log))
@@ -103,18 +98,22 @@ class Run:
                     for k in self.components()] + [0.0])
 
 
+def run_command(vbe, scene, out, overrides, iteration_log=None):
+    """The command of `vbe run scene --set ...` into out, quiet and without
+    VTU frames (with the iteration log if named)."""
+    sets = list(overrides) + sc.output_sets(out)
+    if iteration_log:
+        sets.append("Nonlinear solver/Iteration log=" + iteration_log)
+    return sc.vbe_command(vbe, "run", os.path.abspath(scene), sets)
+
+
 def run_vbe(checker, vbe, scene, work, label, overrides, mpiexec="",
             ranks=1, iteration_log=None, expect=0, timeout=300):
     """vbe run scene --set ... into work/label; a fatal failure unless the
     exit code is `expect`. Returns a loaded Run (if expect == 0)."""
     out = os.path.join(work, label)
-    command = [vbe, "run", os.path.abspath(scene)]
-    for o in list(overrides) + QUIET + ["Output/Directory=" + out]:
-        command += ["--set", o]
-    if iteration_log:
-        command += ["--set", "Nonlinear solver/Iteration log=" + iteration_log]
-    if ranks > 1:
-        command = [mpiexec, "-np", str(ranks), "--oversubscribe"] + command
+    command = sc.on_ranks(run_command(vbe, scene, out, overrides,
+                                      iteration_log), ranks, mpiexec)
     result = sc.run(command, cwd=work, timeout=timeout)
     run = Run(label, out, result)
     if result.returncode != expect:
@@ -153,12 +152,6 @@ def check_every_step_converged(checker, run, n_steps, retries=0):
     return ok
 
 
-def energy_scale(row):
-    """Magnitude of the energies of one statistics row (J): the total is a
-    sum of terms that partly cancel, so compare against the largest."""
-    return max(abs(row[k]) for k in ENERGY_KEYS)
-
-
 def compare_runs(checker, a, b, relative, energy_keys=ENERGY_KEYS,
                  steps="all"):
     """Same probe displacements and energies at every step (or only the
@@ -179,7 +172,8 @@ def compare_runs(checker, a, b, relative, energy_keys=ENERGY_KEYS,
         checker.check(sc.close(ra["time"], rb["time"], 1e-11, 1e-14),
                       "step %d: time %r (%s) != %r (%s)"
                       % (n, ra["time"], a.label, rb["time"], b.label))
-        scale = max(energy_scale(ra), 1e-300)
+        # The energies of the step partly cancel: the largest is the scale.
+        scale = sc.energy_scale([ra], ENERGY_KEYS)
         for key in energy_keys:
             d = abs(ra[key] - rb[key]) / scale
             worst_energy = max(worst_energy, d)
@@ -214,20 +208,3 @@ def compare_runs(checker, a, b, relative, energy_keys=ENERGY_KEYS,
           "energy difference %.3g (relative to the step's energy scale)"
           % (a.label, b.label, worst_probe, U, worst_energy), flush=True)
     return worst_probe, worst_energy
-
-
-def iterations_by_attempt(log):
-    """{(step, attempt): [rows in iteration order]} of an iteration log."""
-    groups = {}
-    for row in log:
-        groups.setdefault((int(row["step"]), int(row["attempt"])),
-                          []).append(row)
-    return groups
-
-
-def is_close_relative(a, b, relative):
-    return abs(a - b) <= relative * max(abs(a), abs(b), 1e-300)
-
-
-def finite(x):
-    return isinstance(x, float) and math.isfinite(x)
