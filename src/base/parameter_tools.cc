@@ -45,6 +45,39 @@ namespace vbe
 
   namespace
   {
+    // Which component fails, parsed alone, so that the parser's position
+    // refers to that component and not to the whole entry.
+    template <int dim>
+    std::string
+    failing_component(const std::string &expressions,
+                      const std::string &variables,
+                      const unsigned int n_components,
+                      const std::string &whole_message)
+    {
+      const auto parts = dealii::Utilities::split_string_list(expressions, ';');
+      if (parts.size() != n_components)
+        return whole_message; // the count is what is wrong
+      for (unsigned int c = 0; c < n_components; ++c)
+        try
+          {
+            dealii::FunctionParser<dim> f(1);
+            f.initialize(variables, parts[c], {{"pi", M_PI}},
+                         variables.find('t') != std::string::npos);
+            f.value(dealii::Point<dim>(), 0);
+          }
+        catch (const std::exception &e)
+          {
+            std::string why = exception_message(e);
+            const auto  said = why.find("The parser said: ");
+            if (said != std::string::npos)
+              why = why.substr(said + 17);
+            return "component " + std::to_string(c + 1) + " of " +
+                   std::to_string(n_components) + " ('" + parts[c] +
+                   "'): " + why;
+          }
+      return whole_message;
+    }
+
     template <int dim>
     void
     check_expressions_in_dim(const ParseContext &context,
@@ -83,8 +116,11 @@ namespace vbe
                          (n_components == 1 ?
                             " expression" :
                             " expressions separated by ';'") +
-                         " in the variables " +
-                         variables + ": " + exception_message(e));
+                         " in the variables " + variables + " (and pi): " +
+                         failing_component<dim>(expressions,
+                                                variables,
+                                                n_components,
+                                                exception_message(e)));
         }
     }
   } // namespace

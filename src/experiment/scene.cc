@@ -1,3 +1,4 @@
+#include <vbe/base/declared_names.h>
 #include <vbe/base/input_error.h>
 #include <vbe/experiment/scene.h>
 
@@ -193,6 +194,8 @@ namespace vbe
         // Pass 2: strict.
         ParameterHandler prm;
         declare_parameters(prm, shape.material_ids, shape.dimension);
+        // A misspelled name gets the nearest declared one as a suggestion.
+        check_declared_names(file_name, scene.text, prm);
         prm.parse_input(file_name, "", false);
         for (const auto &o : overrides)
           apply_override(prm, file_name, o);

@@ -44,6 +44,8 @@ foreach(case
     fe_degree_out_of_range
     gravity_wrong_length
     material_id_not_listed
+    misspelled_entry
+    misspelled_subsection
     material_region_malformed
     output_directory_unwritable
     override_without_value
