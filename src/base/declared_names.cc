@@ -53,6 +53,20 @@ namespace vbe
       return out;
     }
 
+    // A name as deal.II compares it: tabs and runs of blanks are one blank.
+    std::string
+    normalized(const std::string &name)
+    {
+      std::string out;
+      for (const char c : dealii::Utilities::trim(name))
+        {
+          const char blank = (c == '\t') ? ' ' : c;
+          if (!(blank == ' ' && !out.empty() && out.back() == ' '))
+            out += blank;
+        }
+      return out;
+    }
+
     // A file's lines without comments, with "\" continuations joined.
     std::vector<std::pair<unsigned int, std::string>>
     logical_lines(const std::string &text)
@@ -75,7 +89,7 @@ namespace vbe
               pending += line.substr(0, line.size() - 1) + " ";
               continue;
             }
-          lines.emplace_back(first, pending + line);
+          lines.emplace_back(first, normalized(pending + line));
           pending.clear();
         }
       return lines;
@@ -93,15 +107,15 @@ namespace vbe
         {
           if (line.rfind("subsection ", 0) == 0)
             {
-              const std::string name = dealii::Utilities::trim(line.substr(11));
+              const std::string name = normalized(line.substr(11));
               names.subsections[joined(path)].insert(name);
               path.push_back(name);
             }
           else if (line == "end" && !path.empty())
             path.pop_back();
           else if (line.rfind("set ", 0) == 0)
-            names.entries[joined(path)].insert(dealii::Utilities::trim(
-              line.substr(4, line.find('=') - 4)));
+            names.entries[joined(path)].insert(
+              normalized(line.substr(4, line.find('=') - 4)));
         }
       return names;
     }
@@ -145,7 +159,7 @@ namespace vbe
         const std::string at = "line " + std::to_string(number) + ": ";
         if (line.rfind("subsection ", 0) == 0)
           {
-            const std::string name = dealii::Utilities::trim(line.substr(11));
+            const std::string name = normalized(line.substr(11));
             const auto &known = names.subsections[joined(path)];
             if (known.count(name) == 0)
               throw InputError(file_name,
@@ -164,7 +178,7 @@ namespace vbe
         else if (line.rfind("set ", 0) == 0 && line.find('=') != std::string::npos)
           {
             const std::string name =
-              dealii::Utilities::trim(line.substr(4, line.find('=') - 4));
+              normalized(line.substr(4, line.find('=') - 4));
             const auto &known = names.entries[joined(path)];
             if (known.count(name) == 0)
               throw InputError(file_name,
