@@ -12,33 +12,30 @@ with the same assembly threads (2), so the same bits are expected.
 """
 
 import argparse
-import csv
 import pathlib
 import re
-import subprocess
 import sys
 import tempfile
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / 'scripts'))
+import vbe_tools as vt  # noqa: E402
+
 TIMING = re.compile(r'wall|seconds', re.I)
 
 
 def run(binary, args, cwd):
-    p = subprocess.run([str(binary)] + args, cwd=cwd, capture_output=True,
-                       text=True, timeout=3600)
+    p = vt.run([str(binary)] + args, cwd=cwd, timeout=3600)
     return p.returncode, p.stdout, p.stderr
 
 
 def csv_without_timing(path):
-    """The rows of a CSV with the columns that hold wall times dropped."""
+    """The rows of a CSV (dicts of cells as written) with the columns that
+    hold wall times dropped; None if vbe did not write it."""
     if not path.exists():
         return None
-    with open(path) as f:
-        rows = list(csv.reader(f))
-    if not rows:
-        return rows
-    keep = [i for i, name in enumerate(rows[0]) if not TIMING.search(name)]
-    return [[r[i] for i in keep if i < len(r)] for r in rows]
+    return [{k: v for k, v in row.items() if not TIMING.search(k)}
+            for row in vt.read_rows(path)]
 
 
 def first_steps(scene, steps=3):

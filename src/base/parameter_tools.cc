@@ -45,6 +45,25 @@ namespace vbe
 
   namespace
   {
+    // Parses @p expressions as a scene's fields are parsed (pi defined, t
+    // a time variable if listed); throws what the parser throws.
+    template <int dim>
+    void
+    parse_and_evaluate(const std::string &expressions,
+                       const std::string &variables,
+                       const unsigned int n_components)
+    {
+      dealii::FunctionParser<dim> f(n_components);
+      f.initialize(variables,
+                   expressions,
+                   {{"pi", M_PI}},
+                   variables.find('t') != std::string::npos);
+      // FunctionParser parses lazily: evaluate every component once.
+      dealii::Point<dim> p;
+      for (unsigned int c = 0; c < n_components; ++c)
+        f.value(p, c);
+    }
+
     // Which component fails, parsed alone, so that the parser's position
     // refers to that component and not to the whole entry.
     template <int dim>
@@ -60,10 +79,7 @@ namespace vbe
       for (unsigned int c = 0; c < n_components; ++c)
         try
           {
-            dealii::FunctionParser<dim> f(1);
-            f.initialize(variables, parts[c], {{"pi", M_PI}},
-                         variables.find('t') != std::string::npos);
-            f.value(dealii::Point<dim>(), 0);
+            parse_and_evaluate<dim>(parts[c], variables, 1);
           }
         catch (const std::exception &e)
           {
@@ -99,15 +115,7 @@ namespace vbe
       } restore{std::cerr.rdbuf(parser_output.rdbuf())};
       try
         {
-          dealii::FunctionParser<dim> f(n_components);
-          f.initialize(variables,
-                       expressions,
-                       {{"pi", M_PI}},
-                       variables.find('t') != std::string::npos);
-          // FunctionParser parses lazily: evaluate every component once.
-          dealii::Point<dim> p;
-          for (unsigned int c = 0; c < n_components; ++c)
-            f.value(p, c);
+          parse_and_evaluate<dim>(expressions, variables, n_components);
         }
       catch (const std::exception &e)
         {

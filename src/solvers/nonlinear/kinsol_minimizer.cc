@@ -294,13 +294,7 @@ namespace vbe
           }
         auto                    scope = time_section(timer, "linear setup");
         const LinearSolveReport r     = linear_solver.setup(hessian);
-        if (!r.success)
-          {
-            ++failed_solves;
-            last_solver_message = r.message;
-            return 1;
-          }
-        return 0;
+        return linear_outcome(r);
       }
 
       int
@@ -309,6 +303,14 @@ namespace vbe
         auto                    scope = time_section(timer, "linear solve");
         const LinearSolveReport r     = linear_solver.solve(dst, rhs);
         report.linear_iterations += r.iterations;
+        return linear_outcome(r);
+      }
+
+      // KINSOL's return code for a linear setup or solve: 1 (recoverable)
+      // on failure, whose message the report keeps.
+      int
+      linear_outcome(const LinearSolveReport &r)
+      {
         if (!r.success)
           {
             ++failed_solves;
