@@ -64,6 +64,46 @@ def fit(xs, ys):
     return slope, math.sqrt(ssr / (n - 2) / sxx)
 
 
+def fit_against_reference(xs, ys, x_ref):
+    """Order p and its standard error (or None) of |u(x) - u_ref| ~
+    C (x^p - x_ref^p): the reference's own error C x_ref^p is part of the
+    model, so that a reference only a few times finer does not bias p
+    upwards (with x_ref = 0 this is the plain log-log slope)."""
+    pts = [(x, y) for x, y in zip(xs, ys) if x > x_ref > 0 and y > 0]
+    n = len(pts)
+    if n < 2:
+        return None, None
+
+    def model(p):
+        return [math.log(x ** p - x_ref ** p) for x, _ in pts]
+
+    def ssr(p):
+        m = model(p)
+        c = sum(math.log(y) - mi for (_, y), mi in zip(pts, m)) / n
+        return sum((math.log(y) - c - mi) ** 2 for (_, y), mi in zip(pts, m))
+
+    # SSR(p) is smooth on [0.05, 10]; a coarse scan, then golden section.
+    grid = [0.05 * 1.05 ** k for k in range(110)]
+    best = min(range(len(grid)), key=lambda k: ssr(grid[k]))
+    a, b = grid[max(best - 1, 0)], grid[min(best + 1, len(grid) - 1)]
+    g = (math.sqrt(5) - 1) / 2
+    for _ in range(80):
+        c1, c2 = b - g * (b - a), a + g * (b - a)
+        if ssr(c1) < ssr(c2):
+            b = c2
+        else:
+            a = c1
+    p = (a + b) / 2
+    if n < 3:
+        return p, None
+    # Standard error of the linearized model: d/dp log(x^p - x_ref^p).
+    d = [(x ** p * math.log(x) - x_ref ** p * math.log(x_ref))
+         / (x ** p - x_ref ** p) for x, _ in pts]
+    md = sum(d) / n
+    sdd = sum((v - md) ** 2 for v in d)
+    return p, (math.sqrt(ssr(p) / (n - 2) / sdd) if sdd > 0 else None)
+
+
 def size(axis, value):
     """What an order is measured against: h ~ 2^-r for refinements."""
     v = float(value)
@@ -83,7 +123,10 @@ def ok(r):
     return r["success"] == "1" and (number(r["l2_error"]) or 0) > 0
 
 
-def orders(runs, axes):
+def orders(runs, axes, reference=None):
+    """Fitted orders along the time step and the refinements, against the
+    reference's value of the axis where it has one (see
+    fit_against_reference)."""
     lines = []
     for axis in axes:
         if axis not in (TIME, REFINE) or any(number(r[axis]) is None
@@ -91,8 +134,13 @@ def orders(runs, axes):
             continue
         for key, group in families(runs, axes, axis).items():
             good = sorted((r for r in group if ok(r)), key=lambda r: -size(axis, r[axis]))
-            slope, se = fit([size(axis, r[axis]) for r in good],
-                            [float(r["l2_error"]) for r in good])
+            xs = [size(axis, r[axis]) for r in good]
+            ys = [float(r["l2_error"]) for r in good]
+            x_ref = number(reference.get(axis)) if reference else None
+            if x_ref is not None:
+                slope, se = fit_against_reference(xs, ys, size(axis, x_ref))
+            else:
+                slope, se = fit(xs, ys)
             if slope is None:
                 continue
             fam = ", ".join("%s = %s" % (a.split("/")[-1], v) for a, v in key) or "all"
@@ -187,15 +235,44 @@ def fmt(x):
     return "-" if x is None else "%.3g" % x
 
 
+COLUMNS = ["ok", "wall s", "iterations", "L2 error (m)", "probe error (m)",
+           "energy error", "time part", "space part", "solver part", "Pareto"]
+
+LEGEND = """Columns:
+
+- wall s: the fastest of Sweep/Repeats runs of the grid point.
+- L2 error (m): mass-weighted RMS of u - u_ref at the end time,
+  sqrt(int rho |u - u_ref|^2 dV / int rho dV), at the quadrature points of
+  the scene's mesh; absolute.
+- probe error (m): the largest |u - u_ref| at a probe point over the times
+  both runs have; absolute.
+- energy error: |E - E_ref| of the total energy at the end time over the
+  reference's largest elastic + kinetic energy; relative.
+- time, space, solver part (m): the error at the first probe split by
+  Richardson extrapolation along each swept axis (see scripts/plot_sweep.py);
+  '-' where the grid does not allow it.
+- Pareto: on the front of runs that no other run beats in both wall time
+  and L2 error.
+"""
+
+
+def reference_text(directory):
+    """What vbe sweep wrote about its reference run (older sweeps: none)."""
+    try:
+        with open(f"{directory}/reference.txt") as f:
+            return f.read().strip()
+    except OSError:
+        return "the sweep's reference run"
+
+
 def write_markdown(directory, reference, runs, axes, order_lines, parts, front):
     names = [a.split("/")[-1] for a in axes]
     with open(f"{directory}/sweep.md", "w") as md:
-        md.write("Reference: %s. Errors against it at the end time; "
-                 "probe: the first probe point.\n\n" % reference["label"])
-        md.write("| " + " | ".join(names) + " | ok | wall s | iterations | "
-                 "L2 error (m) | probe error (m) | energy error | time part | "
-                 "space part | solver part | Pareto |\n")
-        md.write("|" + "---|" * (len(names) + 11) + "\n")
+        md.write("Reference: %s. Errors are against it, at the end time.\n\n"
+                 % reference_text(directory))
+        md.write(LEGEND + "\n")
+        md.write("| " + " | ".join(names + COLUMNS) + " |\n")
+        md.write("|" + "---|" * (len(names) + len(COLUMNS)) + "\n")
         on_front = {r["label"] for r in front}
         for r in runs:
             t, s, v = parts.get(r["label"], (None, None, None))
@@ -207,7 +284,10 @@ def write_markdown(directory, reference, runs, axes, order_lines, parts, front):
                 fmt(number(r["relative_energy_error"]) if ok(r) else None),
                 fmt(t), fmt(s), fmt(v), "*" if r["label"] in on_front else ""))
         if order_lines:
-            md.write("\nFitted orders (L2 error ~ C x^p):\n\n| axis | x | family | points | p | std. error |\n|---|---|---|---|---|---|\n")
+            md.write("\nFitted orders (L2 error ~ C |x^p - x_ref^p|, x_ref "
+                     "the reference's value of the axis, so that its own "
+                     "error is part of the model; C x^p where the reference "
+                     "is not finer along the axis):\n\n| axis | x | family | points | p | std. error |\n|---|---|---|---|---|---|\n")
             for axis, against, fam, n, p, se, _ in order_lines:
                 md.write("| %s | %s | %s | %d | %.3f | %s |\n" % (
                     axis.split("/")[-1], against, fam, n, p,
@@ -258,7 +338,7 @@ def plot(directory, runs, axes, order_lines, front):
 
 def main(directory):
     reference, runs, axes, probe = read(directory)
-    order_lines = orders(runs, axes)
+    order_lines = orders(runs, axes, reference)
     # Orders per family, with the tolerance at its tightest value where the
     # family still varies it (the split extrapolates converged runs only).
     fitted = {}

@@ -561,10 +561,18 @@ def write_doc(sections, order):
             "`vbe compare`. Scenes with contact (`contact_*`) also show their rigid "
             "obstacles where they are at that time.\n\n"
             f"Made by `{COMMAND}` (all scenes; their runs, timed below, take "
-            f"{total:.0f} s together on 2 cores; it "
-            "installs python3-vtk9, xvfb and xauth with apt-get if missing and "
-            "renders in Xvfb when there is no display), or `... make_gallery.py "
-            "SCENE.prm ...` for some scenes.\n\n")
+            f"{total:.0f} s together on 2 cores), or `... make_gallery.py "
+            "SCENE.prm ...` for some scenes.\n\n"
+            "Rendering needs an X display. Debian's python3-vtk9 is built for X "
+            "only (no OSMesa or EGL), so rendering off screen without one aborts "
+            "(\"bad X server connection\"). The script takes care of it: without "
+            "`$DISPLAY` it re-runs itself under `xvfb-run -a` (a virtual X "
+            "server; Mesa's software OpenGL draws), and it installs what is "
+            "missing (python3-vtk9; on a headless machine also xvfb and xauth) "
+            "with apt-get, which needs root (elsewhere, have them installed "
+            "first). Starting it as `xvfb-run -a /usr/bin/python3 "
+            "bench/gallery/make_gallery.py` does the same by hand. Opening the "
+            "`.pvd`/`.vtu` files in ParaView on a desktop needs none of this.\n\n")
     with open(DOC, "w") as f:
         f.write(head + "\n".join(old[n] for n in names))
 

@@ -7,6 +7,7 @@
 #include <vbe/io/output_error.h>
 #include <vbe/base/input_error.h>
 #include <vbe/experiment/scene.h>
+#include <vbe/experiment/scene_summary.h>
 
 #include <deal.II/base/exceptions.h>
 #include <deal.II/base/mpi.h>
@@ -154,7 +155,11 @@ input or usage, 3 internal error. Under MPI: mpirun -np N vbe run FILE.prm
       {
         vbe::validate_scene(scene, comm);
         if (root)
-          std::cout << "vbe: " << line.file << " is valid\n";
+          {
+            std::cout << "vbe: " << line.file << " is valid; it models\n";
+            for (const std::string &term : vbe::energy_term_lines(scene))
+              std::cout << "       " << term << '\n';
+          }
         return 0;
       }
     vbe::stop_on_signals();

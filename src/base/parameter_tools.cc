@@ -1,6 +1,8 @@
 #include <vbe/base/input_error.h>
 #include <vbe/base/parameter_tools.h>
 
+#include <filesystem>
+
 #include <deal.II/base/function_parser.h>
 #include <deal.II/base/types.h>
 #include <deal.II/base/utilities.h>
@@ -34,6 +36,26 @@ namespace vbe
   zero_expressions(const unsigned int dimension)
   {
     return dimension == 2 ? "0; 0" : "0; 0; 0";
+  }
+
+  std::string
+  zero_numbers(const unsigned int dimension)
+  {
+    return dimension == 2 ? "0, 0" : "0, 0, 0";
+  }
+
+  std::string
+  resolve_scene_path(const std::string &scene_file, const std::string &path)
+  {
+    const std::filesystem::path p(path);
+    if (path.empty() || p.is_absolute())
+      return path;
+    // Absolute, so that the path survives being handed to another run
+    // (an experiment's runs get their folders as --set values).
+    return std::filesystem::absolute(
+             std::filesystem::path(scene_file).parent_path() / p)
+      .lexically_normal()
+      .string();
   }
 
   std::vector<double>

@@ -68,12 +68,14 @@ namespace vbe
                                      const unsigned int        dimension)
   {
     in_subsection(prm, "Loads", [&]() {
+      // Off unless asked for: a missing line must not add a load
+      // (doc/loads.md, "Gravity is off by default").
       prm.declare_entry("Gravity",
-                        dimension == 2 ? "0, -9.81" : "0, 0, -9.81",
+                        zero_numbers(dimension),
                         Patterns::List(Patterns::Double(), 2, 3),
                         "Gravitational acceleration in m/s^2, dim "
-                        "components (default: -9.81 along the last axis). All zero: the scene has no gravity "
-                        "term.");
+                        "components, e.g. 0, 0, -9.81 (default: none). All "
+                        "zero: the scene has no gravity term.");
       prm.declare_entry(
         "Body force",
         zero_expressions(dimension),

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <algorithm>
 #include <sstream>
 
 #ifndef VBE_SOURCE_DIR
@@ -110,6 +111,7 @@ namespace vbe
     void
     run_variants(const std::vector<Variant> &variants,
                  const std::vector<Scene>   &scenes,
+                 const unsigned int          repeats,
                  const ErrorMeasure         &errors,
                  MPI_Comm                    comm,
                  const bool                  root,
@@ -119,7 +121,8 @@ namespace vbe
         {
           if (root)
             std::cout << "vbe compare: " << variants[v].label << std::endl;
-          const VariantRun run = run_quietly(scenes[v], comm, errors.options());
+          const VariantRun run = fastest_run(scenes[v], comm, errors.options(),
+                                             repeats);
           measured.add(errors.measure(variants[v].label, run), run);
           const ComparisonRow &row = measured.rows.back();
           if (root)
@@ -141,7 +144,8 @@ namespace vbe
     {
       CsvWriter csv(dir + "/comparison.csv",
                     {"label", "success", "converged_steps", "planned_steps",
-                     "retries", "wall_seconds", "assembly_seconds",
+                     "retries", "wall_seconds", "repeats",
+                     "wall_seconds_max", "assembly_seconds",
                      "linear_solve_seconds", "iterations",
                      "iterations_per_step", "linear_iterations",
                      "energy_evaluations", "jacobian_setups", "l2_error",
@@ -152,6 +156,8 @@ namespace vbe
                  std::to_string(r.converged_steps),
                  std::to_string(r.planned_steps), std::to_string(r.retries),
                  CsvWriter::number(r.wall_seconds),
+                 std::to_string(r.repeats),
+                 CsvWriter::number(r.wall_seconds_max),
                  CsvWriter::number(r.assembly_seconds),
                  CsvWriter::number(r.linear_seconds),
                  std::to_string(r.iterations),
@@ -178,18 +184,73 @@ namespace vbe
                          "failed: " + md_failure;
     }
 
+    // "1.23" or, over repeats, "1.23 (slowest 1.31)".
+    std::string
+    wall_cell(const ComparisonRow &r)
+    {
+      return r.repeats > 1 ? format(r.wall_seconds) + " (slowest " +
+                               format(r.wall_seconds_max) + ")" :
+                             format(r.wall_seconds);
+    }
+
+    // What the numbers mean: the reference, the scene's test, the error
+    // measures and how far the wall times can be trusted.
+    void
+    write_markdown_context(std::ostream                     &md,
+                           const Scene                      &base,
+                           const Scene                      &reference,
+                           const std::vector<ComparisonRow> &rows)
+    {
+      const auto &cmp = base.comparison;
+      md << "# Comparison of " << base.file << "\n\n"
+         << "Every variant is the scene with its overrides; the scene stops "
+            "each step at the "
+         << base.nonlinear.convergence_test << " test, tolerance "
+         << base.nonlinear.tolerance << " (absolute floor "
+         << base.nonlinear.absolute_tolerance << " N).\n\n"
+         << "Reference: Newton at tolerance " << cmp.reference_tolerance
+         << " (same test), dt " << reference.time.time_step << " s (the "
+         << "scene's / " << cmp.reference_time_step_divisor << "), "
+         << reference.mesh.global_refinements << " global refinements (the "
+         << "scene's + " << cmp.reference_refinements << "), degree "
+         << reference.discretization.fe_degree << ".\n\n"
+         << "- L2 error (m): mass-weighted RMS of u - u_ref at the end time, "
+            "sqrt(int rho |u - u_ref|^2 dV / int rho dV) at the quadrature "
+            "points of the scene's mesh; absolute.\n"
+         << "- probe error (m): the largest |u - u_ref| at a probe point "
+            "over the times both runs have; absolute.\n"
+         << "- energy error: |E - E_ref| of the total energy at the end "
+            "time over the reference's largest elastic + kinetic energy; "
+            "relative.\n";
+      double spread = 0;
+      for (const auto &r : rows)
+        if (r.success && r.repeats > 1 && r.wall_seconds > 0)
+          spread = std::max(spread, r.wall_seconds_max / r.wall_seconds - 1);
+      if (cmp.repeats > 1)
+        md << "- wall s: the fastest of " << cmp.repeats
+           << " runs, the slowest in parentheses; the slowest was up to "
+           << format(100 * spread) << "% slower than the fastest here.\n\n";
+      else
+        md << "- wall s: one run each; repeated runs on one machine differ "
+              "(set Comparison/Repeats to see by how much): compare times "
+              "that differ by more than that.\n\n";
+    }
+
     void
     write_comparison_markdown(const std::string                &dir,
+                              const Scene                      &base,
+                              const Scene                      &reference,
                               const std::vector<ComparisonRow> &rows)
     {
       std::ofstream md(dir + "/comparison.md");
+      write_markdown_context(md, base, reference, rows);
       md << "| variant | steps ok | wall s | assembly s | linear s | "
             "iterations (per step) | linear its | E evals | setups | "
             "L2 error (m) | probe error (m) | energy error | note |\n"
          << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
       for (const auto &r : rows)
         md << "| " << r.label << " | " << r.converged_steps << "/"
-           << r.planned_steps << " | " << format(r.wall_seconds) << " | "
+           << r.planned_steps << " | " << wall_cell(r) << " | "
            << format(r.assembly_seconds) << " | "
            << format(r.linear_seconds) << " | " << r.iterations << " ("
            << format(iterations_per_step(r)) << ") | " << r.linear_iterations
@@ -244,13 +305,14 @@ namespace vbe
     const VariantRun ref =
       run_comparison_reference(reference, base, errors, comm, root);
     measured.add(errors.measure("reference", ref), ref);
-    run_variants(variants, scenes, errors, comm, root, measured);
+    run_variants(variants, scenes, base.comparison.repeats, errors, comm,
+                 root, measured);
 
     if (root)
       {
         std::filesystem::create_directories(dir);
         write_comparison_csv(dir, measured.rows);
-        write_comparison_markdown(dir, measured.rows);
+        write_comparison_markdown(dir, base, reference, measured.rows);
         write_gradient_histories(dir, measured);
         if (!run_plot_script(std::string(VBE_SOURCE_DIR) +
                                "/scripts/plot_comparison.py",

@@ -45,7 +45,9 @@ namespace vbe
         "What `vbe compare` runs: variants separated by ';', each 'label: "
         "Subsection/Entry=value & Subsection/Entry=value ...' (the same "
         "paths as --set). Example: 'kinsol-ls: Nonlinear solver/Backend="
-        "kinsol & Nonlinear solver/KINSOL/Strategy=linesearch'.");
+        "kinsol & Nonlinear solver/KINSOL/Strategy=linesearch'. `vbe "
+        "compare --variant '...'` adds variants after these (it does not "
+        "replace them).");
       prm.declare_entry("Reference tolerance",
                         "1e-11",
                         Patterns::Double(0),
@@ -65,6 +67,12 @@ namespace vbe
                         Patterns::Integer(0),
                         "Step whose gradient norm per iteration is plotted "
                         "for every variant.");
+      prm.declare_entry("Repeats",
+                        "1",
+                        Patterns::Integer(1, 20),
+                        "Runs per variant: the fastest wall time is "
+                        "reported with the slowest (the answers are the "
+                        "same bits).");
       prm.declare_entry("Directory",
                         "",
                         Patterns::Anything(),
@@ -98,7 +106,8 @@ namespace vbe
         prm.get_integer("Reference time step divisor");
       reference_refinements = prm.get_integer("Reference refinements");
       history_step          = prm.get_integer("History step");
-      directory             = prm.get("Directory");
+      repeats   = prm.get_integer("Repeats");
+      directory = resolve_scene_path(context.file, prm.get("Directory"));
     });
   }
 } // namespace vbe

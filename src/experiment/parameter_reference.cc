@@ -75,7 +75,14 @@ namespace vbe
         << "A scene file sets these entries with `set Entry = value` inside\n"
         << "`subsection Name ... end` blocks. Every material id listed in\n"
         << "`Materials / Material ids` has its own `Material <id>` "
-           "subsection;\nonly `Material 0` is shown here.\n\n";
+           "subsection;\nonly `Material 0` is shown here.\n\n"
+        << "**Relative paths.** A relative path in a scene, read or "
+           "written\n(`Mesh / File`, `Output / Directory`, "
+           "`Comparison / Directory`,\n`Sweep / Directory`), is relative to "
+           "the folder of the scene file, also\nwhen it is given with "
+           "`--set`: a scene means the same files from wherever\nvbe runs. "
+           "Command-line paths (the scene file itself, `--resume DIR`) "
+           "are\nrelative to the current folder, as in any program.\n\n";
     write_markdown(tree, "", out);
     return out.str();
   }

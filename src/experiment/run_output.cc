@@ -158,6 +158,8 @@ namespace vbe
           }
         probes.row(cells);
       }
+    last_probe_time = row.time;
+    last_probe_values = flat;
     if (options.keep_steps)
       result.probe_displacements.push_back(flat);
     check_outputs();

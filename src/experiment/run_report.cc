@@ -1,4 +1,5 @@
 #include <vbe/experiment/scene_run.h>
+#include <vbe/experiment/scene_summary.h>
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/multithread_info.h>
@@ -27,8 +28,17 @@ namespace vbe
         << (linear.solver == "cg" || linear.solver == "gmres" ?
               "+" + linear.preconditioner :
               std::string())
-        << (scene.linear.solver == "auto" ? " (auto)" : "") << "\n"
-        << " step       time         dt  its  lin        |grad|"
+        << (scene.linear.solver == "auto" ? " (auto)" : "") << "\n";
+    // KLU gathers the matrix on rank 0: more ranks only add transfers.
+    if (linear.solver == "klu" &&
+        dealii::Utilities::MPI::n_mpi_processes(comm) > 1)
+      out << "vbe: note: KLU factorizes on one rank, so its solves do not "
+             "get faster with more ranks (Linear solver/Solver = mumps or "
+             "cg do; README, 'Using the whole machine')\n";
+    out << "vbe: the scene models\n";
+    for (const std::string &line : energy_term_lines(scene))
+      out << "       " << line << '\n';
+    out << " step       time         dt  its  lin        |grad|"
            "        energy    min J  wall s\n";
   }
 
@@ -56,14 +66,39 @@ namespace vbe
     out << timing_text.str();
     if (!result.success)
       out << "vbe: " << result.failure << '\n';
-    out << "vbe: output in " << dir
-        << "/ (open solution.pvd in ParaView)\n";
+    print_final_probes();
+    // Even a quiet run says where its output went (an experiment's runs
+    // do not: the experiment reports its own folder).
+    if (root && options.announce_output)
+      std::cout << "vbe: output in " << dir
+                << "/ (open solution.pvd in ParaView)\n";
+  }
+
+  // The answer most scenes are run for, without opening probes.csv.
+  template <int dim>
+  void
+  SceneRun<dim>::print_final_probes()
+  {
+    const auto &points = scene.output.probe_points;
+    for (std::size_t k = 0; k * dim < last_probe_values.size(); ++k)
+      {
+        out << std::defaultfloat << std::setprecision(6) << "vbe: probe "
+            << k << " (";
+        for (unsigned int d = 0; d < dim; ++d)
+          out << (d ? ", " : "") << points[k][d];
+        out << "): u = (";
+        for (unsigned int d = 0; d < dim; ++d)
+          out << (d ? ", " : "") << last_probe_values[k * dim + d];
+        out << ") m at t = " << last_probe_time << '\n';
+      }
   }
 
   template void SceneRun<2>::print_header();
   template void SceneRun<2>::print_step(const StepStatistics &);
   template void SceneRun<2>::report_end();
+  template void SceneRun<2>::print_final_probes();
   template void SceneRun<3>::print_header();
   template void SceneRun<3>::print_step(const StepStatistics &);
   template void SceneRun<3>::report_end();
+  template void SceneRun<3>::print_final_probes();
 } // namespace vbe

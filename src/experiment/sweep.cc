@@ -6,8 +6,11 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <iostream>
 #include <limits>
+#include <map>
 
 #ifndef VBE_SOURCE_DIR
 #  define VBE_SOURCE_DIR "."
@@ -77,33 +80,83 @@ namespace vbe
       return v;
     }
 
-    // The reference: finer than every grid point in dt, mesh and degree.
+    bool
+    is_swept(const std::vector<Axis> &axes, const std::string &path)
+    {
+      return std::any_of(axes.begin(), axes.end(),
+                         [&](const Axis &a) { return a.path == path; });
+    }
+
+    /** The reference of a sweep and, in words, why it is what it is. */
+    struct SweepReference
+    {
+      Scene       scene;
+      std::string description;
+      /** Its value of each axis it was made finer along, by path. */
+      std::map<std::string, std::string> axis_values;
+    };
+
+    // The reference is finer only along the swept axes (time: dt; space:
+    // mesh and degree), so that an order fitted along an axis measures
+    // that axis's error alone. Its solver tolerance is always the tight
+    // one: the solver's error is an error of every grid point.
     template <typename SceneFor>
-    Scene
+    SweepReference
     reference_scene(const Scene       &base,
                     const std::string &file,
                     const SceneFor    &scene_for)
     {
-      const auto &sweep = base.sweep;
+      const auto &sweep       = base.sweep;
+      const bool  time_swept  = is_swept(sweep.axes, "Time/Time step");
+      const bool  space_swept =
+        is_swept(sweep.axes, "Mesh/Global refinements") ||
+        is_swept(sweep.axes, "Discretization/Finite element degree");
       try
         {
+          const unsigned int divisor =
+            time_swept ? sweep.reference_time_step_divisor : 1;
           const double dt = extreme_value(sweep.axes, "Time/Time step",
                                           base.time.time_step, true);
-          const double refinements =
+          const auto refinements = static_cast<unsigned int>(
             extreme_value(sweep.axes, "Mesh/Global refinements",
-                          base.mesh.global_refinements, false);
-          const double degree =
+                          base.mesh.global_refinements, false) +
+            (space_swept ? sweep.reference_refinements : 0));
+          const auto degree = static_cast<unsigned int>(
             extreme_value(sweep.axes, "Discretization/Finite element degree",
-                          base.discretization.fe_degree, false);
-          const unsigned int divisor = sweep.reference_time_step_divisor;
+                          base.discretization.fe_degree, false));
           auto extra = reference_overrides(
             sweep.reference_tolerance, dt / divisor,
             std::min(base.time.minimum_time_step, dt) / divisor,
-            static_cast<unsigned int>(refinements) +
-              sweep.reference_refinements);
+            refinements);
           extra.push_back("Discretization/Finite element degree=" +
-                          std::to_string(static_cast<unsigned int>(degree)));
-          return scene_for(extra, "reference");
+                          std::to_string(degree));
+          std::ostringstream why;
+          why << "Newton at tolerance " << sweep.reference_tolerance
+              << " (the scene's " << base.nonlinear.convergence_test
+              << " test), dt " << dt / divisor << " s ("
+              << (time_swept ? "the smallest swept dt / " +
+                                 std::to_string(divisor) :
+                               std::string("the scene's: dt is not swept"))
+              << "), " << refinements << " global refinements and degree "
+              << degree << " ("
+              << (space_swept ? "the finest swept mesh + " +
+                                  std::to_string(sweep.reference_refinements) +
+                                  " refinements, the highest swept degree" :
+                                std::string("the scene's: the mesh and the "
+                                            "degree are not swept"))
+              << ")";
+          std::map<std::string, std::string> values = {
+            {"Nonlinear solver/Tolerance",
+             exact_text(sweep.reference_tolerance)}};
+          if (time_swept)
+            values["Time/Time step"] = exact_text(dt / divisor);
+          if (space_swept)
+            {
+              values["Mesh/Global refinements"] = std::to_string(refinements);
+              values["Discretization/Finite element degree"] =
+                std::to_string(degree);
+            }
+          return {scene_for(extra, "reference"), why.str(), values};
         }
       catch (const std::invalid_argument &)
         {
@@ -150,25 +203,6 @@ namespace vbe
       }
     };
 
-    // The fastest of @p repeats runs of @p scene (fewer if one fails):
-    // the wall time of a grid point is its best.
-    VariantRun
-    fastest_run(const Scene       &scene,
-                MPI_Comm           comm,
-                const RunOptions  &options,
-                const unsigned int repeats)
-    {
-      VariantRun run = run_quietly(scene, comm, options);
-      for (unsigned int r = 1; r < repeats && run.completed; ++r)
-        {
-          const VariantRun again = run_quietly(scene, comm, options);
-          if (again.completed &&
-              again.result.wall_seconds < run.result.wall_seconds)
-            run = again;
-        }
-      return run;
-    }
-
     void
     run_grid(const std::vector<Scene>       &scenes,
              const std::vector<std::string> &labels,
@@ -209,10 +243,12 @@ namespace vbe
       return columns;
     }
 
-    // Row @p i: the axis values of its grid point ("reference" for the
-    // reference), work, errors and the final probe displacements.
+    // Row @p i: the axis values of its grid point (of the reference: its
+    // value where it is finer, else "reference"), work, errors and the
+    // final probe displacements.
     std::vector<std::string>
     sweep_cells(const std::vector<Axis>                     &axes,
+                const std::map<std::string, std::string>     &reference_values,
                 const std::vector<std::vector<std::size_t>> &points,
                 const SweepRuns                             &sweep_runs,
                 const std::size_t                            i,
@@ -221,8 +257,12 @@ namespace vbe
       const auto              &r     = sweep_runs.rows[i];
       std::vector<std::string> cells = {r.label};
       for (std::size_t a = 0; a < axes.size(); ++a)
-        cells.push_back(i == 0 ? "reference" :
-                                 axes[a].values[points[i - 1][a]]);
+        if (i > 0)
+          cells.push_back(axes[a].values[points[i - 1][a]]);
+        else if (reference_values.count(axes[a].path))
+          cells.push_back(reference_values.at(axes[a].path));
+        else
+          cells.push_back("reference");
       for (const auto &v :
            {std::string(r.success ? "1" : "0"),
             std::to_string(r.converged_steps),
@@ -247,6 +287,7 @@ namespace vbe
     void
     write_sweep_csv(const std::string                           &dir,
                     const Scene                                 &base,
+                    const std::map<std::string, std::string>     &reference_values,
                     const std::vector<std::vector<std::size_t>> &points,
                     const SweepRuns                             &sweep_runs)
     {
@@ -259,7 +300,8 @@ namespace vbe
                     true);
       for (std::size_t i = 0; i < sweep_runs.rows.size(); ++i)
         csv.row(
-          sweep_cells(base.sweep.axes, points, sweep_runs, i, n_probe_values));
+          sweep_cells(base.sweep.axes, reference_values, points, sweep_runs,
+                      i, n_probe_values));
     }
   } // namespace
 
@@ -282,7 +324,7 @@ namespace vbe
                               base.output.directory + "/sweep-runs/" +
                                 folder_name(label));
     };
-    const Scene reference = reference_scene(base, file, scene_for);
+    const SweepReference reference = reference_scene(base, file, scene_for);
 
     // Every grid scene is parsed and checked before anything runs.
     const auto               points = grid_points(sweep.axes);
@@ -298,12 +340,9 @@ namespace vbe
     ErrorMeasure errors(base, comm);
     if (root)
       std::cout << "vbe sweep: " << scenes.size() << " runs; reference: "
-                << "Newton, tolerance " << sweep.reference_tolerance
-                << ", dt " << reference.time.time_step << ", "
-                << reference.mesh.global_refinements << " refinements, degree "
-                << reference.discretization.fe_degree << std::endl;
+                << reference.description << std::endl;
     SweepRuns        sweep_runs;
-    const VariantRun ref = run_reference(reference, comm, errors.options(),
+    const VariantRun ref = run_reference(reference.scene, comm, errors.options(),
                                          errors, "the sweep's reference run");
     sweep_runs.add(errors.measure("reference", ref), ref);
     run_grid(scenes, labels, errors, sweep.repeats, comm, root, sweep_runs);
@@ -311,7 +350,9 @@ namespace vbe
     if (root)
       {
         std::filesystem::create_directories(dir);
-        write_sweep_csv(dir, base, points, sweep_runs);
+        write_sweep_csv(dir, base, reference.axis_values, points, sweep_runs);
+        // For sweep.md: what the errors are measured against.
+        std::ofstream(dir + "/reference.txt") << reference.description << '\n';
         // The report is a convenience: its absence is reported, not fatal.
         if (!run_plot_script(std::string(VBE_SOURCE_DIR) +
                                "/scripts/plot_sweep.py",

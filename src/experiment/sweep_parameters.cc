@@ -53,15 +53,19 @@ namespace vbe
       prm.declare_entry("Reference time step divisor",
                         "4",
                         Patterns::Integer(1, 1024),
-                        "... with the smallest time step of the sweep (or of "
-                        "the scene) divided by this, ...");
+                        "... with, when Time/Time step is swept, the "
+                        "smallest swept time step divided by this (else the "
+                        "scene's time step), ...");
       prm.declare_entry("Reference refinements",
                         "1",
                         Patterns::Integer(0, 4),
-                        "... on the finest mesh of the sweep refined this "
-                        "many more times, with the highest degree of the "
-                        "sweep. Errors are measured at the quadrature points "
-                        "of the scene's own mesh and at the probes.");
+                        "... and, when Mesh/Global refinements or the "
+                        "degree is swept, on the finest swept mesh refined "
+                        "this many more times with the highest swept degree "
+                        "(else on the scene's mesh and degree): the "
+                        "reference is finer only along the swept axes. "
+                        "Errors are measured at the quadrature points of the "
+                        "scene's own mesh and at the probes.");
       prm.declare_entry("Repeats",
                         "1",
                         Patterns::Integer(1, 20),
@@ -86,7 +90,7 @@ namespace vbe
       reference_time_step_divisor = prm.get_integer("Reference time step divisor");
       reference_refinements       = prm.get_integer("Reference refinements");
       repeats                     = prm.get_integer("Repeats");
-      directory                   = prm.get("Directory");
+      directory = resolve_scene_path(context.file, prm.get("Directory"));
     });
     try
       {

@@ -82,15 +82,40 @@ namespace vbe
   run_quietly(const Scene &scene, MPI_Comm comm, const RunOptions &options)
   {
     VariantRun run;
+    RunOptions quiet     = options;
+    quiet.announce_output = false;
     try
       {
-        run.result    = run_scene(scene, comm, options);
+        run.result    = run_scene(scene, comm, quiet);
         run.completed = run.result.success;
       }
     catch (const std::exception &e)
       {
         run.result.success = false;
         run.result.failure = e.what();
+      }
+    return run;
+  }
+
+  VariantRun
+  fastest_run(const Scene       &scene,
+              MPI_Comm           comm,
+              const RunOptions  &options,
+              const unsigned int repeats)
+  {
+    VariantRun run           = run_quietly(scene, comm, options);
+    run.slowest_wall_seconds = run.result.wall_seconds;
+    for (unsigned int r = 1; r < repeats && run.completed; ++r)
+      {
+        const VariantRun again = run_quietly(scene, comm, options);
+        if (!again.completed)
+          break;
+        ++run.repeats;
+        const double slowest =
+          std::max(run.slowest_wall_seconds, again.result.wall_seconds);
+        if (again.result.wall_seconds < run.result.wall_seconds)
+          run.result = again.result;
+        run.slowest_wall_seconds = slowest;
       }
     return run;
   }
@@ -169,6 +194,8 @@ namespace vbe
     row.converged_steps =
       run.result.steps.empty() ? 0 : run.result.steps.size() - 1;
     row.wall_seconds     = run.result.wall_seconds;
+    row.repeats          = run.repeats;
+    row.wall_seconds_max = run.slowest_wall_seconds;
     const auto &sections = run.result.section_seconds;
     if (sections.count("assembly"))
       row.assembly_seconds = sections.at("assembly");

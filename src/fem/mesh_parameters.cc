@@ -126,13 +126,9 @@ namespace vbe
       {
         if (file.empty())
           context.fail("Mesh/File", "is empty but Source = file");
-        std::filesystem::path path(file);
-        if (path.is_relative())
-          path = std::filesystem::path(context.file).parent_path() / path;
-        if (!std::filesystem::is_regular_file(path))
-          context.fail("Mesh/File",
-                       "mesh file '" + path.string() + "' does not exist");
-        file = path.string();
+        file = resolve_scene_path(context.file, file);
+        if (!std::filesystem::is_regular_file(file))
+          context.fail("Mesh/File", "mesh file '" + file + "' does not exist");
       }
   }
 } // namespace vbe

@@ -13,7 +13,8 @@ namespace vbe
       prm.declare_entry("Directory",
                         "output",
                         Patterns::DirectoryName(),
-                        "Output folder (relative to the working directory).");
+                        "Output folder; a relative path is relative to the scene "
+                        "file's folder, like every path of a scene.");
       prm.declare_entry("Interval",
                         "1",
                         Patterns::Integer(0),
@@ -64,7 +65,7 @@ namespace vbe
   {
     std::string points;
     in_subsection(prm, "Output", [&]() {
-      directory = prm.get("Directory");
+      directory = resolve_scene_path(context.file, prm.get("Directory"));
       interval  = prm.get_integer("Interval");
       quiet     = prm.get_bool("Quiet");
       checkpoint_interval      = prm.get_integer("Checkpoint interval");

@@ -12,6 +12,20 @@ vbe_python_test(NAME scene_default_short SCRIPT check_default_short.py
 vbe_python_test(NAME scene_minimal_2d SCRIPT check_minimal_2d.py
   LABELS scene)
 
+# What a scene models on screen, its answer at the end, one rule for
+# relative paths (issue 29).
+if(VBE_MPIEXEC)
+  vbe_python_test(NAME scene_report_lists_terms SCRIPT check_scene_report.py
+    LABELS scene mpi
+    PROCESSORS 2
+    ARGS --mpiexec ${VBE_MPIEXEC})
+else()
+  vbe_python_test(NAME scene_report_lists_terms SCRIPT check_scene_report.py
+    LABELS scene)
+endif()
+vbe_python_test(NAME scene_relative_paths SCRIPT check_relative_paths.py
+  LABELS scene)
+
 vbe_python_test(NAME scene_energy_decay SCRIPT check_energy_decay.py
   LABELS scene
   ARGS --scene ${VBE_SCENES_DIR}/energy_decay.prm)

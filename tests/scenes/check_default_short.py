@@ -81,8 +81,11 @@ def main():
         "Time/End time=%g" % END_TIME] + sc.output_sets(out, interval=None) + [
         "Nonlinear solver/Iteration log=iterations.csv"]), cwd=work)
     sc.require_success(c, result, "vbe run (default scene, 0.3 s)")
-    c.check(result.stdout.strip() == "",
-            "Quiet = true, but vbe wrote to stdout:\n" + result.stdout[-2000:])
+    # Quiet: the one line saying where the output went, nothing else.
+    expected = "vbe: output in %s/ (open solution.pvd in ParaView)" % out
+    c.check(result.stdout.strip() == expected,
+            "Quiet = true: expected only %r on stdout, got:\n%s"
+            % (expected, result.stdout[-2000:]))
 
     for name in ("statistics.csv", "probes.csv", "iterations.csv",
                  "parameters.prm", "timings.txt", "solution.pvd"):

@@ -9,11 +9,14 @@ form. Checks
 
   * exit 0 and every step converged;
   * the same run with each of those entries written out explicitly in 2D
-    ("0; 0", "0, -9.81", "10, 1 : 0, 0 : 1, 0.1 : true") gives the same
+    ("0; 0", "0, 0", "10, 1 : 0, 0 : 1, 0.1 : true") gives the same
     statistics.csv and probes.csv to the last printed digit: the defaults
     are exactly those values, not something else that happens to run;
-  * gravity acts along -y: the tip of the clamped bar moves down (u_y < 0,
-    growing) and does not move sideways more than it sags;
+  * a scene without a Gravity line has no load (gravity is off by default,
+    doc/loads.md): the bar stays exactly at rest;
+  * with `Loads/Gravity = 0, -9.81` gravity acts along -y: the tip of the
+    clamped bar moves down (u_y < 0, growing) and does not move sideways
+    more than it sags;
   * the parameters.prm copy validates (its defaults are 2D too).
 """
 
@@ -39,7 +42,7 @@ EXPLICIT = [
     "Boundary conditions/Prescribed displacement=0; 0",
     "Initial conditions/Initial displacement=0; 0",
     "Initial conditions/Initial velocity=0; 0",
-    "Loads/Gravity=0, -9.81",
+    "Loads/Gravity=0, 0",
 ]
 
 
@@ -49,7 +52,8 @@ def main():
     scene = sc.write_text(os.path.join(work, "minimal_2d.prm"), SCENE)
 
     outputs = {}
-    for label, sets in (("defaults", []), ("explicit", EXPLICIT)):
+    for label, sets in (("defaults", []), ("explicit", EXPLICIT),
+                        ("gravity", ["Loads/Gravity=0, -9.81"])):
         outputs[label], _ = sc.run_scene(c, args.vbe, scene, work, label, sets)
 
     stats = sc.statistics(outputs["defaults"])
@@ -58,8 +62,8 @@ def main():
         c.check(r["converged"] == 1, "step %s did not converge" % r["step"])
 
     for name in ("statistics.csv", "probes.csv"):
-        rows = {label: sc.read_csv(os.path.join(out, name))
-                for label, out in outputs.items()}
+        rows = {label: sc.read_csv(os.path.join(outputs[label], name))
+                for label in ("defaults", "explicit")}
         skip = ("wall_seconds",)
         for a, b in zip(rows["defaults"], rows["explicit"]):
             for key in a:
@@ -71,7 +75,11 @@ def main():
         c.check(len(rows["defaults"]) == len(rows["explicit"]),
                 "%s: different row counts" % name)
 
-    tip = sc.probes(outputs["defaults"])
+    for r in sc.probes(outputs["defaults"]):
+        c.check(r["ux"] == 0 and r["uy"] == 0,
+                "step %s: tip u = (%.3g, %.3g) without a Gravity line: "
+                "expected exactly 0 (no load)" % (r["step"], r["ux"], r["uy"]))
+    tip = sc.probes(outputs["gravity"])
     for a, b in zip(tip, tip[1:]):
         c.check(b["uy"] < 0 and b["uy"] < a["uy"],
                 "step %s: tip u_y = %.6g after %.6g: expected negative and "

@@ -59,6 +59,9 @@ end
 subsection Boundary conditions
   set Clamped boundary ids = 1
 end
+subsection Loads
+  set Gravity = 0, 0, -9.81
+end
 subsection Time
   set Time step = 0.01
   set End time = 0.05

@@ -50,7 +50,8 @@ N_STEPS = 4
 TAU_REFERENCE = 1e-11   # Comparison/Reference tolerance (default)
 KAPPA_R = 10.0
 COLUMNS = ["label", "success", "converged_steps", "planned_steps", "retries",
-           "wall_seconds", "assembly_seconds", "linear_solve_seconds",
+           "wall_seconds", "repeats", "wall_seconds_max",
+           "assembly_seconds", "linear_solve_seconds",
            "iterations", "iterations_per_step", "linear_iterations",
            "energy_evaluations", "jacobian_setups", "l2_error",
            "max_probe_error", "relative_energy_error", "failure"]

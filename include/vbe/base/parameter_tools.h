@@ -35,6 +35,19 @@ namespace vbe
   std::string
   zero_expressions(unsigned int dimension);
 
+  /** "0, 0" (dimension 2) or "0, 0, 0": the default of vector numbers. */
+  std::string
+  zero_numbers(unsigned int dimension);
+
+  /**
+   * The one rule for relative paths in a scene (doc/parameters.md, top): a
+   * relative @p path, read or written, is relative to the folder of
+   * @p scene_file, so that a scene means the same files from wherever it
+   * is run. Absolute paths and empty ones are returned unchanged.
+   */
+  std::string
+  resolve_scene_path(const std::string &scene_file, const std::string &path);
+
   /** "1, 2.5, 3" as numbers; throws on a non-number. */
   std::vector<double>
   parse_doubles(const std::string &text);

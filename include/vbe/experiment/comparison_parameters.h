@@ -21,6 +21,7 @@ namespace vbe
     unsigned int         reference_time_step_divisor = 1;
     unsigned int         reference_refinements       = 0;
     unsigned int         history_step                = 1;
+    unsigned int         repeats                     = 1; // runs per variant
     std::string          directory; // empty: <Output/Directory>/comparison
 
     /** Parses "label: A/B=v & C/D=w" into a Variant; throws std::invalid_argument. */

@@ -59,6 +59,9 @@ namespace vbe
     /** A checkpoint folder, or an output folder whose newest checkpoint
      * the run continues from (empty: start at t = 0). */
     std::string resume_from;
+    /** Print where the output went, even when the scene is quiet (an
+     * experiment's runs do not: the experiment names its own folder). */
+    bool announce_output = true;
   };
 
   /** What a run did; the same on every rank. */

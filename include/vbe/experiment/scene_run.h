@@ -79,6 +79,8 @@ namespace vbe
     RunResult                             result;
     unsigned int                          step         = 0;
     unsigned int                          last_written = 0;
+    std::vector<double> last_probe_values; // dim per probe, last state
+    double              last_probe_time = 0.0;
     /** A checkpoint being resumed from, until its state is handed on. */
     struct Resumed
     {
@@ -172,6 +174,10 @@ namespace vbe
     /** The timings (also into timings.txt) and the outcome of the run. */
     void
     report_end();
+
+    /** The displacement at each probe point at the last accepted state. */
+    void
+    print_final_probes();
 
     // Checkpoints (run_checkpoint.cc).
 

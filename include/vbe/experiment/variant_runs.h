@@ -18,6 +18,8 @@ namespace vbe
     std::string  failure;
     unsigned int converged_steps = 0, planned_steps = 0, retries = 0;
     double       wall_seconds = 0, assembly_seconds = 0, linear_seconds = 0;
+    unsigned int repeats          = 1; // runs; wall_seconds is the fastest
+    double       wall_seconds_max = 0; // the slowest of them
     unsigned int iterations = 0, linear_iterations = 0;
     unsigned int energy_evaluations = 0, jacobian_setups = 0;
     double       l2_error     = -1; // mass-weighted RMS at the end time, m
@@ -28,13 +30,26 @@ namespace vbe
   /** A run that may fail without stopping the experiment. */
   struct VariantRun
   {
-    RunResult result;
-    bool      completed = false; // reached the end time
+    RunResult    result;
+    bool         completed = false; // reached the end time
+    unsigned int repeats   = 1;     // runs this is the fastest of
+    double       slowest_wall_seconds = 0;
   };
 
   /** Runs @p scene; an exception becomes a failed run with its reason. */
   VariantRun
   run_quietly(const Scene &scene, MPI_Comm comm, const RunOptions &options);
+
+  /**
+   * The fastest of @p repeats runs of @p scene (fewer if one fails), with
+   * the slowest wall time: the answers are the same bits, the wall times
+   * are the machine's noise.
+   */
+  VariantRun
+  fastest_run(const Scene       &scene,
+              MPI_Comm           comm,
+              const RunOptions  &options,
+              unsigned int       repeats);
 
   /**
    * @brief The error measures that `vbe compare` and `vbe sweep` share: at

@@ -148,6 +148,8 @@ namespace vbe
                                            &gradient);
         }
         ++report.energy_evaluations;
+        if (final_value.feasible)
+          record_iterate({0, final_value.value, gradient.l2_norm()});
         report.final_energy  = final_value.value;
         report.gradient_norm = final_value.feasible ?
                                  gradient.l2_norm() :
@@ -270,9 +272,10 @@ namespace vbe
           }
         previous_point = last_point;
         last_point     = x;
-        report.history.push_back({static_cast<unsigned int>(
-                                    report.history.size()),
-                                  value.value, g.l2_norm()});
+        // An iterate only if KINSOL then solves from it (line-search
+        // trials are not): the history counts iterations, as Newton's.
+        pending = {0, value.value, g.l2_norm()};
+        pending_is_new = true;
         return 0;
       }
 
@@ -297,9 +300,26 @@ namespace vbe
         return linear_outcome(r);
       }
 
+      // The history row of an iterate, unless it repeats the last row
+      // (the initial guess, whose row the start wrote).
+      void
+      record_iterate(const IterationRecord &record)
+      {
+        if (!report.history.empty() &&
+            report.history.back().energy == record.energy &&
+            report.history.back().gradient_norm == record.gradient_norm)
+          return;
+        report.history.push_back(record);
+        report.history.back().iteration =
+          static_cast<unsigned int>(report.history.size() - 1);
+      }
+
       int
       solve_linear(const VectorType &rhs, VectorType &dst)
       {
+        if (pending_is_new)
+          record_iterate(pending);
+        pending_is_new = false;
         auto                    scope = time_section(timer, "linear solve");
         const LinearSolveReport r     = linear_solver.solve(dst, rhs);
         report.linear_iterations += r.iterations;
@@ -384,6 +404,9 @@ namespace vbe
       // The last two points whose gradient KINSOL asked for: the last step.
       VectorType previous_point, last_point, work;
       bool       fixed_point_ready = false;
+      // The last point KINSOL evaluated: an iterate if a solve follows.
+      IterationRecord pending;
+      bool            pending_is_new = false;
     };
   } // namespace
 
