@@ -33,9 +33,11 @@ usage:
                             (or from checkpoint folder DIR), see 'Output /
                             Checkpoint interval'
   vbe validate FILE.prm [--set ...]
-                            parse and check a scene and its mesh; no output
+                            parse and check a scene and its mesh, list
+                            what it models; no output files
   vbe compare FILE.prm [--set ...] [--variant "label: A/B=v & C/D=w" ...]
-                            run the scene's Comparison variants and a
+                            run the scene's Comparison variants (each
+                            --variant adds one after them) and a
                             reference; write comparison.csv/.md/.png
   vbe sweep FILE.prm [--set ...]
                             run every combination of the scene's Sweep axes
@@ -47,6 +49,7 @@ usage:
 
 exit codes: 0 success, 1 the simulation failed (see its report), 2 bad
 input or usage, 3 internal error. Under MPI: mpirun -np N vbe run FILE.prm
+Relative paths in a scene are relative to its folder (Output, Mesh/File).
 )";
 
   /** A mistake on the command line (not in a scene): the usage follows.

@@ -88,6 +88,7 @@ namespace vbe
       {
         run.result    = run_scene(scene, comm, quiet);
         run.completed = run.result.success;
+        run.slowest_wall_seconds = run.result.wall_seconds;
       }
     catch (const std::exception &e)
       {
@@ -103,8 +104,7 @@ namespace vbe
               const RunOptions  &options,
               const unsigned int repeats)
   {
-    VariantRun run           = run_quietly(scene, comm, options);
-    run.slowest_wall_seconds = run.result.wall_seconds;
+    VariantRun run = run_quietly(scene, comm, options);
     for (unsigned int r = 1; r < repeats && run.completed; ++r)
       {
         const VariantRun again = run_quietly(scene, comm, options);
