@@ -41,6 +41,13 @@ if(VBE_MPIEXEC)
   set_tests_properties(unit_mumps_solver_np2 PROPERTIES
     LABELS unit PROCESSORS 2 TIMEOUT 60
     ENVIRONMENT "${VBE_TEST_ENVIRONMENT}")
+  # The contact surface gathered from cells on two ranks.
+  add_test(NAME unit_contact_surface_np2
+    COMMAND ${VBE_MPIEXEC} -np 2 $<TARGET_FILE:vbe_unit_tests>
+            --gtest_filter=ContactSurface.*)
+  set_tests_properties(unit_contact_surface_np2 PROPERTIES
+    LABELS "unit;mpi" PROCESSORS 2 TIMEOUT 60
+    ENVIRONMENT "${VBE_TEST_ENVIRONMENT}")
 endif()
 
 # vbe_python_test(NAME name SCRIPT checker.py LABELS ... [TIMEOUT s]

@@ -10,17 +10,6 @@
 
 namespace vbe
 {
-  template <int dim>
-  std::array<double, 3>
-  ContactTerm<dim>::barrier(const double d, const double d_hat)
-  {
-    if (d >= d_hat)
-      return {{0.0, 0.0, 0.0}};
-    const double g = d - d_hat, l = std::log(d / d_hat);
-    return {{-g * g * l, -2.0 * g * l - g * g / d,
-             -2.0 * l - 4.0 * g / d + g * g / (d * d)}};
-  }
-
   namespace
   {
     // The nodes of face @p f of @p cell into @p nodes (by base-element
@@ -75,15 +64,10 @@ namespace vbe
                                 const double               body_stiffness)
     : disc(discretization)
     , parameters(parameters_)
-    , d_hat(parameters_.barrier_distance > 0 ? parameters_.barrier_distance :
-                                               1e-3 * discretization.body_size())
-    , kappa(parameters_.barrier_stiffness)
+    , d_hat(vbe::barrier_distance(parameters_, discretization.body_size()))
     , cell_nodes(discretization.triangulation.n_active_cells())
   {
-    const double mean_face_size = collect_surface_nodes();
-    if (kappa == 0.0)
-      kappa = body_stiffness / std::max(mean_face_size, 1e-300);
-    initial_kappa = kappa;
+    kappa_state.emplace(parameters, body_stiffness, collect_surface_nodes());
 
     for (const auto &o : parameters.obstacles)
       {
@@ -201,8 +185,8 @@ namespace vbe
               }
             if (d >= d_hat)
               continue;
-            const auto   b = barrier(d, d_hat);
-            const double s = kappa * node.weight;
+            const auto   b = log_barrier(d, d_hat);
+            const double s = stiffness() * node.weight;
             out.value += s * b[0];
             out.magnitude += std::abs(s * b[0]);
             if (level == EvaluationLevel::value)
@@ -376,7 +360,8 @@ namespace vbe
                 const double           d = distance(k, x, n, nullptr);
                 min_distance             = std::min(min_distance, d);
                 if (d > 0 && d < d_hat)
-                  force[k] -= kappa * node.weight * barrier(d, d_hat)[1] * n;
+                  force[k] -= stiffness() * node.weight *
+                              log_barrier(d, d_hat)[1] * n;
               }
           }
       }
@@ -402,20 +387,15 @@ namespace vbe
   void
   ContactTerm<dim>::adapt_stiffness(const double min_distance)
   {
-    if (parameters.adaptive_stiffness && min_distance >= 0 &&
-        min_distance < 0.1 * d_hat && last_min_distance >= 0 &&
-        min_distance < last_min_distance && kappa < 1000.0 * initial_kappa)
-      kappa *= 2.0;
-    last_min_distance = min_distance;
+    kappa_state->adapt(min_distance, d_hat);
   }
 
   template <int dim>
   void
-  ContactTerm<dim>::restore_stiffness(const double kappa_,
+  ContactTerm<dim>::restore_stiffness(const double kappa,
                                       const double previous_min_distance)
   {
-    kappa             = kappa_;
-    last_min_distance = previous_min_distance;
+    kappa_state->restore(kappa, previous_min_distance);
   }
 
   template class ContactTerm<2>;

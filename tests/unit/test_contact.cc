@@ -94,9 +94,9 @@ namespace
     for (const double d : {1e-4 * d_hat, 0.01 * d_hat, 0.3 * d_hat, 0.9 * d_hat})
       {
         const double h = 1e-6 * d;
-        const auto   b = ContactTerm<2>::barrier(d, d_hat);
-        const auto   p = ContactTerm<2>::barrier(d + h, d_hat);
-        const auto   m = ContactTerm<2>::barrier(d - h, d_hat);
+        const auto   b = log_barrier(d, d_hat);
+        const auto   p = log_barrier(d + h, d_hat);
+        const auto   m = log_barrier(d - h, d_hat);
         EXPECT_NEAR((p[0] - m[0]) / (2 * h), b[1], 1e-7 * std::abs(b[1])) << d;
         EXPECT_NEAR((p[1] - m[1]) / (2 * h), b[2], 1e-7 * std::abs(b[2])) << d;
         EXPECT_GT(b[0], 0.0);
@@ -104,11 +104,11 @@ namespace
         EXPECT_GT(b[2], 0.0); // convex
       }
     // C2 at d_hat: value, slope and curvature vanish there.
-    const auto near = ContactTerm<2>::barrier(d_hat * (1 - 1e-6), d_hat);
+    const auto near = log_barrier(d_hat * (1 - 1e-6), d_hat);
     EXPECT_LT(std::abs(near[0]), 1e-12 * d_hat * d_hat);
     EXPECT_LT(std::abs(near[1]), 1e-11 * d_hat);
     EXPECT_LT(std::abs(near[2]), 1e-5);
-    EXPECT_EQ(ContactTerm<2>::barrier(2 * d_hat, d_hat)[0], 0.0);
+    EXPECT_EQ(log_barrier(2 * d_hat, d_hat)[0], 0.0);
   }
 
   template <int dim>
@@ -313,10 +313,10 @@ namespace
     const double         area = dim == 2 ? 1.0 : 0.4;
     EXPECT_NEAR(m.min_distance, gap - c, 1e-14);
     EXPECT_NEAR(m.force,
-                -1e6 * area * ContactTerm<dim>::barrier(gap - c, d_hat)[1],
+                -1e6 * area * log_barrier(gap - c, d_hat)[1],
                 1e-10 * m.force);
     const PotentialValue e = f.potential.evaluate(u, EvaluationLevel::value);
-    EXPECT_NEAR(e.value, 1e6 * area * ContactTerm<dim>::barrier(gap - c, d_hat)[0],
+    EXPECT_NEAR(e.value, 1e6 * area * log_barrier(gap - c, d_hat)[0],
                 1e-10 * e.value);
   }
 

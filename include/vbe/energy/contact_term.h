@@ -1,6 +1,7 @@
 #pragma once
 
 #include <vbe/energy/contact_parameters.h>
+#include <vbe/energy/log_barrier.h>
 #include <vbe/energy/energy_term.h>
 #include <vbe/energy/time_dependent_term.h>
 #include <vbe/fem/discretization.h>
@@ -10,6 +11,7 @@
 
 #include <array>
 #include <memory>
+#include <optional>
 #include <vector>
 
 namespace vbe
@@ -109,7 +111,7 @@ namespace vbe
     double
     stiffness() const
     {
-      return kappa;
+      return kappa_state->value();
     }
     /** For a checkpoint: kappa and the previous step's smallest distance. */
     void
@@ -117,7 +119,7 @@ namespace vbe
     double
     previous_min_distance() const
     {
-      return last_min_distance;
+      return kappa_state->previous_min_distance();
     }
 
     /** A surface node of an owned cell: its dofs, reference position and
@@ -158,12 +160,10 @@ namespace vbe
     double
     normal_force(const double d, const double weight) const
     {
-      return d > 0 && d < d_hat ? -kappa * weight * barrier(d, d_hat)[1] : 0.0;
+      return d > 0 && d < d_hat ?
+               -stiffness() * weight * log_barrier(d, d_hat)[1] :
+               0.0;
     }
-
-    /** b(d), b'(d) and b''(d) (zero for d >= d_hat; for tests too). */
-    static std::array<double, 3>
-    barrier(double d, double d_hat);
 
   private:
     /** Fills cell_nodes with the nodes of the contact faces of the owned
@@ -180,9 +180,8 @@ namespace vbe
     const Discretization<dim> &disc;
     ContactParameters          parameters;
     double                     d_hat;
-    double                     kappa;
-    double                     initial_kappa;
-    double                     last_min_distance = -1.0;
+    /** Set once the mean face size is known (in the constructor). */
+    std::optional<BarrierStiffness> kappa_state;
     /** Per active cell index: its contact nodes (empty for most cells). */
     std::vector<std::vector<Node>> cell_nodes;
     /** Plane offsets or sphere centres at the current time. */
