@@ -4,7 +4,9 @@ include(GoogleTest)
 # Unit tests: one executable, every tests/unit/*.cc, with an MPI-aware main.
 file(GLOB VBE_UNIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cc)
 add_executable(vbe_unit_tests ${VBE_UNIT_SOURCES})
-target_link_libraries(vbe_unit_tests vbe_core GTest::gtest)
+# CGAL (header-only, with GMP and MPFR for its exact predicates) is the
+# independent oracle of the contact tests: tests/support/cgal_surface_check.h.
+target_link_libraries(vbe_unit_tests vbe_core GTest::gtest gmp mpfr)
 # Fixtures shared with the benchmarks (box_scene.h, deformed_cantilever.h).
 target_include_directories(vbe_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 deal_ii_setup_target(vbe_unit_tests)
