@@ -2,6 +2,8 @@
 #include <vbe/base/input_error.h>
 #include <vbe/experiment/scene.h>
 
+#include <array>
+
 #include <deal.II/base/utilities.h>
 
 #include <fstream>
@@ -179,6 +181,32 @@ namespace vbe
       prm.print_parameters(effective, ParameterHandler::ShortPRM);
       return effective.str();
     }
+
+    // The scene's relative paths, resolved from its folder, as set lines
+    // after the text: the copy in the output folder then means the same
+    // files wherever it is (its own folder is another).
+    std::string
+    pinned_paths(ParameterHandler &prm, const Scene &scene)
+    {
+      const std::vector<std::array<std::string, 3>> paths = {
+        {"Mesh", "File", scene.mesh.file},
+        {"Output", "Directory", scene.output.directory},
+        {"Comparison", "Directory", scene.comparison.directory},
+        {"Sweep", "Directory", scene.sweep.directory}};
+      std::ostringstream block;
+      for (const auto &[section, entry, resolved] : paths)
+        {
+          std::string raw;
+          in_subsection(prm, section, [&]() { raw = prm.get(entry); });
+          if (raw != resolved)
+            block << "subsection " << section << "\n  set " << entry << " = "
+                  << resolved << "\nend\n";
+        }
+      const std::string text = block.str();
+      return text.empty() ? text :
+                            "\n# vbe: the relative paths above, resolved from "
+                            "the scene's folder\n" + text;
+    }
   } // namespace
 
   Scene
@@ -205,6 +233,7 @@ namespace vbe
         scene.settings = settings.str();
         if (!overrides.empty())
           scene.text = effective_input(file_name, overrides, prm);
+        scene.text += pinned_paths(prm, scene);
       }
     catch (const InputError &)
       {

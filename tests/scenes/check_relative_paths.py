@@ -12,7 +12,10 @@ work/elsewhere/. Checks
   * `--set Output/Directory=out2` follows the same rule: work/scenes/out2;
   * `vbe sweep` writes its tables into work/scenes/tables
     (Sweep/Directory = tables);
-  * an absolute Output/Directory is used as it is.
+  * an absolute Output/Directory is used as it is;
+  * the copy out/parameters.prm, run from yet another folder, reads the
+    same mesh and writes into the same folder (the copy pins the resolved
+    paths), with the same probes.csv.
 """
 
 import os
@@ -134,6 +137,15 @@ def main():
     sc.require_success(c, r, "vbe run with an absolute Output/Directory")
     c.check(os.path.isfile(os.path.join(absolute, "probes.csv")),
             "an absolute Output/Directory was not used as it is")
+
+    before = open(os.path.join(out, "probes.csv")).read()
+    os.remove(os.path.join(out, "probes.csv"))
+    r = sc.run([args.vbe, "run", os.path.join(out, "parameters.prm")],
+               cwd=work)
+    sc.require_success(c, r, "vbe run of the copy out/parameters.prm")
+    again = os.path.join(out, "probes.csv")
+    c.check(os.path.isfile(again) and open(again).read() == before,
+            "the copy out/parameters.prm did not reproduce out/probes.csv")
     c.finish()
 
 
