@@ -25,8 +25,8 @@ namespace vbe
      * the hulls' parameters lambda and taken at its minimum lambda*(x). The
      * squared distance is F = |q|^2 at lambda*, and by the envelope theorem
      *   dF/dx_k     = 2 c_k q,
-     *   d2F/dx_k x_l = 2 c_k c_l I - F_{x_k lambda} F_{lambda lambda}^{-1}
-     *                  F_{lambda x_l},
+     *   d2F/dx_k dx_l = 2 c_k c_l I - F_{x_k lambda} F_{lambda lambda}^{-1}
+     *                   F_{lambda x_l},
      * with F_{x_k lambda_a} = 2 (slope_ka q + c_k g_a) and F_{lambda
      * lambda} = 2 G (g_a = dq/dlambda_a, G their Gram matrix). One
      * derivative routine then serves every case.

@@ -17,25 +17,32 @@
  *   inside it.
  * - point-triangle (3D): point-plane where the projection of p on the
  *   triangle's plane falls inside the triangle (its barycentric
- *   coordinates, as signed areas, all >= 0); otherwise the nearest of the
- *   three edges as point-edge (point-line or point-point). A triangle with
- *   sin^2 of its angle at t0 below 1e-16 (collinear to round-off) has no
- *   face case.
+ *   coordinates, as signed areas, all >= 0); otherwise point-line for the
+ *   edge with p beyond its line and within its strip, else point-point for
+ *   the vertex whose wedge holds p (the Voronoi regions of the projection).
+ *   A triangle with sin^2 of its angle at t0 below 1e-16 (flat to
+ *   round-off) has no face case: the nearest of its edges is taken.
  * - edge-edge (3D): line-line where the closest points of the two lines
- *   lie inside both edges; otherwise the nearest of the four endpoint-to-
- *   edge pairs (4 point-line, 4 point-point). Edges with sin^2 of their
- *   angle below 1e-16 count as parallel and skip the line-line case (it
- *   divides by |ea x eb|^2); the endpoint cases then differ from the true
- *   distance by at most 1e-16 times the squared edge length.
+ *   lie inside both edges; otherwise the endpoint-to-edge pair (4
+ *   point-line, 4 point-point) whose two points are each the other's
+ *   closest. Edges with sin^2 of their angle below 1e-16 count as parallel
+ *   and skip the line-line case (it divides by |ea x eb|^2); the endpoint
+ *   cases then differ from the true distance by at most 1e-16 times the
+ *   squared edge length.
+ *
+ * The classification uses sign tests (first order in the coordinates), not
+ * comparisons of candidate distances (which differ at second order near a
+ * switch and would misplace it by sqrt(eps) times the size).
  *
  * Where it is smooth: each case's formula is C-infinity where it is defined
- * (edge of nonzero length, non-degenerate triangle, non-parallel lines).
- * The classified distance is continuous everywhere and C1 across case
+ * (edge of nonzero length, non-flat triangle, non-parallel lines). The
+ * classified distance is continuous everywhere and C1 across case
  * boundaries (the closest points move continuously, and the gradient is
  * 2 q times each vertex's weight in the closest points); its Hessian jumps
- * there. At parallel edges the edge-edge distance is continuous but not C1
- * (the closest pair jumps along the edges): IPC multiplies the edge-edge
- * barrier by edge_edge_mollifier(), which vanishes there.
+ * there. At parallel edges (and flat triangles) the distance is continuous
+ * but not C1, as the closest pair's weights on the vertices jump: IPC
+ * multiplies the edge-edge barrier by edge_edge_mollifier(), which
+ * vanishes there.
  *
  * Derivatives are with respect to the pair's coordinates in argument order,
  * dim entries per vertex: (p, t0, t1, t2), (ea0, ea1, eb0, eb1), (p, e0,
