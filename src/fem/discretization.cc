@@ -274,6 +274,31 @@ namespace vbe
 
   template <int dim>
   void
+  Discretization<dim>::reinit_matrix(
+    MatrixType &m,
+    const std::vector<std::pair<dealii::types::global_dof_index,
+                                dealii::types::global_dof_index>> &extra) const
+  {
+    // The cells' couplings made again (iterating a distributed Trilinos
+    // pattern row by row costs O(n) per row), then the extra entries.
+    dealii::DynamicSparsityPattern dsp(relevant_dofs);
+    dealii::DoFTools::make_sparsity_pattern(dof_handler, dsp,
+                                            homogeneous_constraints, false);
+    for (const auto &[row, column] : extra)
+      {
+        Assert(owned_dofs.is_element(row), dealii::ExcInternalError());
+        dsp.add(row, column);
+      }
+    dealii::SparsityTools::distribute_sparsity_pattern(dsp, owned_dofs,
+                                                       mpi_communicator,
+                                                       relevant_dofs);
+    dealii::TrilinosWrappers::SparsityPattern pattern;
+    pattern.reinit(owned_dofs, owned_dofs, dsp, mpi_communicator);
+    m.reinit(pattern);
+  }
+
+  template <int dim>
+  void
   Discretization<dim>::apply_boundary_values(const double time,
                                              VectorType  &u) const
   {

@@ -55,6 +55,18 @@ namespace vbe
     /** A matrix with the sparsity of the system (constraints condensed). */
     void
     reinit_matrix(MatrixType &m) const;
+    /**
+     * The cells' couplings and @p extra (row, column) pairs, each row owned
+     * by this rank: the pattern of a Hessian with terms that couple dofs of
+     * different cells (contact between surface primitives). A new matrix
+     * structure: a solver that kept a factorization or a hierarchy of the
+     * old one must start over.
+     */
+    void
+    reinit_matrix(
+      MatrixType &m,
+      const std::vector<std::pair<dealii::types::global_dof_index,
+                                  dealii::types::global_dof_index>> &extra) const;
 
     /** Sets the constrained entries of @p u to the boundary values at @p t. */
     void
