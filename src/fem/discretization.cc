@@ -239,16 +239,31 @@ namespace vbe
         mapping, dof_handler, id, zero, homogeneous_constraints);
     homogeneous_constraints.close();
 
+    make_pattern({}, sparsity);
+  }
+
+  // The cells' couplings and @p extra (owned rows) into @p pattern. Made
+  // from the cells each time: iterating a distributed Trilinos pattern row
+  // by row costs O(n) per row.
+  template <int dim>
+  void
+  Discretization<dim>::make_pattern(
+    const std::vector<std::pair<dealii::types::global_dof_index,
+                                dealii::types::global_dof_index>> &extra,
+    dealii::TrilinosWrappers::SparsityPattern &pattern) const
+  {
     dealii::DynamicSparsityPattern dsp(relevant_dofs);
-    dealii::DoFTools::make_sparsity_pattern(dof_handler,
-                                            dsp,
-                                            homogeneous_constraints,
-                                            false);
-    dealii::SparsityTools::distribute_sparsity_pattern(dsp,
-                                                       owned_dofs,
-                                                       communicator,
+    dealii::DoFTools::make_sparsity_pattern(dof_handler, dsp,
+                                            homogeneous_constraints, false);
+    for (const auto &[row, column] : extra)
+      {
+        Assert(owned_dofs.is_element(row), dealii::ExcInternalError());
+        dsp.add(row, column);
+      }
+    dealii::SparsityTools::distribute_sparsity_pattern(dsp, owned_dofs,
+                                                       mpi_communicator,
                                                        relevant_dofs);
-    sparsity.reinit(owned_dofs, owned_dofs, dsp, communicator);
+    pattern.reinit(owned_dofs, owned_dofs, dsp, mpi_communicator);
   }
 
   template <int dim>
@@ -279,21 +294,8 @@ namespace vbe
     const std::vector<std::pair<dealii::types::global_dof_index,
                                 dealii::types::global_dof_index>> &extra) const
   {
-    // The cells' couplings made again (iterating a distributed Trilinos
-    // pattern row by row costs O(n) per row), then the extra entries.
-    dealii::DynamicSparsityPattern dsp(relevant_dofs);
-    dealii::DoFTools::make_sparsity_pattern(dof_handler, dsp,
-                                            homogeneous_constraints, false);
-    for (const auto &[row, column] : extra)
-      {
-        Assert(owned_dofs.is_element(row), dealii::ExcInternalError());
-        dsp.add(row, column);
-      }
-    dealii::SparsityTools::distribute_sparsity_pattern(dsp, owned_dofs,
-                                                       mpi_communicator,
-                                                       relevant_dofs);
     dealii::TrilinosWrappers::SparsityPattern pattern;
-    pattern.reinit(owned_dofs, owned_dofs, dsp, mpi_communicator);
+    make_pattern(extra, pattern);
     m.reinit(pattern);
   }
 

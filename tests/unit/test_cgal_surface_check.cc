@@ -6,8 +6,8 @@
 #include <vbe/experiment/scene.h>
 #include <vbe/fem/contact_surface.h>
 
-#include "box_scene.h"
 #include "cgal_surface_check.h"
+#include "two_box_surfaces.h"
 
 #include <gtest/gtest.h>
 
@@ -15,25 +15,11 @@ namespace
 {
   using namespace vbe;
 
-  // The Q1 box surface 1 x 0.5 x 0.4 and its copy shifted along z by
-  // 0.4 + gap, as one surface.
+  // The upper box 0.4 + gap above the lower one's bottom: gap between them.
   ContactSurface<3>
   two_boxes(const double gap)
   {
-    const Scene s = vbe_test::neo_hookean_box(
-      3, 1, "2, 1, 1 : 0, 0, 0 : 1, 0.5, 0.4 : true");
-    const Discretization<3> disc(discretization_settings(s), MPI_COMM_WORLD);
-    ContactSurface<3>       one  = extract_contact_surface(disc, {});
-    ContactSurface<3>       both = one;
-    const auto              n    = static_cast<unsigned int>(one.vertices.size());
-    for (auto v : one.vertices)
-      {
-        v.X[2] += 0.4 + gap;
-        both.vertices.push_back(v);
-      }
-    for (auto f : one.faces)
-      both.faces.push_back({f[0] + n, f[1] + n, f[2] + n});
-    return both;
+    return vbe_test::two_box_surfaces<3>(dealii::Tensor<1, 3>({0, 0, 0.4 + gap}));
   }
 
   std::vector<dealii::Point<3>>

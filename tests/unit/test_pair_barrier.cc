@@ -13,7 +13,7 @@
 
 #include <deal.II/lac/full_matrix.h>
 
-#include "box_scene.h"
+#include "two_box_surfaces.h"
 
 #include <gtest/gtest.h>
 
@@ -23,39 +23,6 @@
 namespace
 {
   using namespace vbe;
-
-  // The box surface and a copy shifted by @p shift, as one surface of two
-  // components.
-  template <int dim>
-  ContactSurface<dim>
-  two_boxes(const dealii::Tensor<1, dim> &shift)
-  {
-    Scene s = vbe_test::neo_hookean_box(
-      dim, 1,
-      dim == 2 ? "3, 2 : 0, 0 : 1, 0.5 : true" :
-                 "2, 1, 1 : 0, 0, 0 : 1, 0.5, 0.4 : true");
-    const Discretization<dim> disc(discretization_settings(s), MPI_COMM_WORLD);
-    ContactSurface<dim>       one = extract_contact_surface(disc, {});
-    ContactSurface<dim>       both = one;
-    const auto                n    = static_cast<unsigned int>(one.vertices.size());
-    for (auto v : one.vertices)
-      {
-        v.X += shift;
-        both.vertices.push_back(v);
-      }
-    for (auto f : one.faces)
-      {
-        for (auto &k : f)
-          k += n;
-        both.faces.push_back(f);
-      }
-    for (auto e : one.edges)
-      both.edges.push_back({e[0] + n, e[1] + n});
-    both.component.assign(2 * n, 0);
-    std::fill(both.component.begin() + n, both.component.end(), 1u);
-    both.n_components = 2;
-    return both;
-  }
 
   template <int dim>
   std::vector<dealii::Point<dim>>
@@ -80,7 +47,7 @@ namespace
     dealii::Tensor<1, dim> shift;
     shift[dim - 1] = (dim == 2 ? 0.5 : 0.4) + gap;
     shift[0]       = 0.13; // so that edges and vertices do not line up
-    const auto         surface = two_boxes<dim>(shift);
+    const auto         surface = vbe_test::two_box_surfaces<dim>(shift);
     const auto         weights = surface_weights(surface);
     std::mt19937       rng(3);
     const auto         x = perturbed(surface, rng, 0.2 * gap);
@@ -149,7 +116,7 @@ namespace
 
   TEST(PairBarrier, WeightsAndRange)
   {
-    const auto surface = two_boxes<3>(dealii::Tensor<1, 3>({0, 0, 1.0}));
+    const auto surface = vbe_test::two_box_surfaces<3>(dealii::Tensor<1, 3>({0, 0, 1.0}));
     const auto w       = surface_weights(surface);
     double     vertex = 0, edge = 0;
     for (const double a : w.vertex)

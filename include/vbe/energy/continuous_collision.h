@@ -24,8 +24,7 @@ namespace vbe
    * point, which an energy with a log barrier cannot afford.
    *
    * Each returns the time t in [0, t_max] up to which the path is free,
-   * or t_max's successor +infinity if the primitives stay apart on all of
-   * [0, t_max]. Positions are not translated: pass them as they are.
+   * or +infinity if the primitives stay apart on all of [0, t_max].
    */
   struct CollisionSettings
   {

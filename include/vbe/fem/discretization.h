@@ -126,5 +126,11 @@ namespace vbe
     BoundaryParameters                boundary; // the Dirichlet boundaries
     double                            size_of_body = 1.0;
     dealii::TrilinosWrappers::SparsityPattern sparsity;
+
+    void
+    make_pattern(
+      const std::vector<std::pair<dealii::types::global_dof_index,
+                                  dealii::types::global_dof_index>> &extra,
+      dealii::TrilinosWrappers::SparsityPattern &pattern) const;
   };
 } // namespace vbe
