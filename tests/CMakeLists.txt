@@ -47,7 +47,7 @@ if(VBE_MPIEXEC)
   # term between its primitives evaluated on them.
   add_test(NAME unit_contact_surface_np2
     COMMAND ${VBE_MPIEXEC} -np 2 $<TARGET_FILE:vbe_unit_tests>
-            --gtest_filter=ContactSurface.*:SurfaceContactTerm.*)
+            --gtest_filter=ContactSurface.*:SurfaceContactTerm.*:ContactPotential.*)
   set_tests_properties(unit_contact_surface_np2 PROPERTIES
     LABELS "unit;mpi" PROCESSORS 2 TIMEOUT 60
     ENVIRONMENT "${VBE_TEST_ENVIRONMENT}")

@@ -31,6 +31,43 @@ namespace vbe
     energy_terms.push_back(std::move(term));
   }
 
+  template <int dim>
+  void
+  IncrementalPotential<dim>::add_global_term(
+    std::shared_ptr<const GlobalEnergyTerm<dim>> term)
+  {
+    global_terms.push_back(std::move(term));
+  }
+
+  template <int dim>
+  std::vector<GlobalContribution>
+  IncrementalPotential<dim>::evaluate_global_terms(
+    const VectorType       &u,
+    const EvaluationLevel   level,
+    MatrixType             *hessian,
+    const HessianProjection projection) const
+  {
+    std::vector<GlobalContribution> contributions;
+    for (const auto &term : global_terms)
+      contributions.push_back(term->evaluate(u, level, projection));
+    if (hessian == nullptr || global_terms.empty())
+      return contributions;
+    bool holds = true;
+    for (const auto &c : contributions)
+      holds = holds && pattern_holds(c, *hessian);
+    if (dealii::Utilities::MPI::min(holds ? 1 : 0, disc.communicator()) == 1)
+      return contributions;
+    std::vector<typename GlobalEnergyTerm<dim>::Coupling> extra;
+    for (const auto &term : global_terms)
+      {
+        const auto c = term->couplings(u);
+        extra.insert(extra.end(), c.begin(), c.end());
+      }
+    disc.reinit_matrix(*hessian, extra);
+    ++n_pattern_rebuilds;
+    return contributions;
+  }
+
   namespace
   {
     // Per-thread scratch of one evaluation pass.
@@ -320,6 +357,8 @@ namespace vbe
     Assert(!need_gradient || gradient != nullptr, dealii::ExcInternalError());
     Assert(!need_hessian || hessian != nullptr, dealii::ExcInternalError());
 
+    const auto global = evaluate_global_terms(
+      u, level, need_hessian ? hessian : nullptr, projection);
     ghosted_u = u;
     local_indices.update_ghosted(disc, ghosted_u);
     if (need_gradient)
@@ -359,12 +398,37 @@ namespace vbe
       EvaluationScratch<dim>(disc, flags),
       copy_prototype);
 
+    bool global_feasible = true;
+    for (const auto &c : global)
+      global_feasible = global_feasible && c.feasible;
+    if (need_gradient && global_feasible)
+      for (const auto &c : global)
+        add_contribution(c, gradient, need_hessian ? hessian : nullptr);
+
     // Collective calls: every rank takes part, feasible or not.
     if (need_gradient)
       gradient->compress(dealii::VectorOperation::add);
     if (need_hessian)
       hessian->compress(dealii::VectorOperation::add);
-    return reduce_over_ranks(sums.result, sums.min_J, disc.communicator());
+    PotentialValue result =
+      reduce_over_ranks(sums.result, sums.min_J, disc.communicator());
+    // The global terms' values are the same on every rank: added once.
+    for (const auto &c : global)
+      result.term_values.push_back(c.value);
+    if (!result.feasible)
+      return result;
+    if (!global_feasible)
+      {
+        result.feasible = false;
+        result.value    = std::numeric_limits<double>::infinity();
+        return result;
+      }
+    for (const auto &c : global)
+      {
+        result.value += c.value;
+        result.magnitude += c.magnitude;
+      }
+    return result;
   }
 
   template <int dim>
@@ -374,9 +438,13 @@ namespace vbe
                                                const double      limit) const
   {
     // The same terms on every rank: all return here, or none.
+    double global_step = std::numeric_limits<double>::infinity();
+    for (const auto &term : global_terms)
+      global_step =
+        std::min(global_step, term->max_feasible_step(u, dx, limit));
     if (std::none_of(energy_terms.begin(), energy_terms.end(),
                      [](const auto &term) { return term->restricts_steps(); }))
-      return std::numeric_limits<double>::infinity();
+      return global_step;
     ghosted_u  = u;
     ghosted_dx = dx;
     local_indices.update_ghosted(disc, ghosted_u);
@@ -424,7 +492,8 @@ namespace vbe
                   dealii::Vector<double>(n_dofs),
                   std::vector<dealii::Tensor<2, dim>>(n_q)},
       std::numeric_limits<double>::infinity());
-    return dealii::Utilities::MPI::min(step, disc.communicator());
+    return std::min(global_step,
+                    dealii::Utilities::MPI::min(step, disc.communicator()));
   }
 
   template class IncrementalPotential<2>;

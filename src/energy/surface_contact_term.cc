@@ -3,6 +3,8 @@
 
 #include <deal.II/base/mpi.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <array>
 #include <functional>
@@ -13,6 +15,26 @@ namespace vbe
 {
   namespace
   {
+    // The nearest positive semi-definite matrix (clamped eigenvalues).
+    template <int n>
+    dealii::Tensor<2, n>
+    positive_semidefinite_part(const dealii::Tensor<2, n> &h)
+    {
+      Eigen::Matrix<double, n, n> m;
+      for (unsigned int i = 0; i < n; ++i)
+        for (unsigned int j = 0; j < n; ++j)
+          m(i, j) = 0.5 * (h[i][j] + h[j][i]);
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, n, n>> eigen(m);
+      const auto clamped = eigen.eigenvalues().cwiseMax(0.0).asDiagonal();
+      const Eigen::Matrix<double, n, n> p =
+        eigen.eigenvectors() * clamped * eigen.eigenvectors().transpose();
+      dealii::Tensor<2, n> out;
+      for (unsigned int i = 0; i < n; ++i)
+        for (unsigned int j = 0; j < n; ++j)
+          out[i][j] = p(i, j);
+      return out;
+    }
+
     // The length kappa = auto divides by: the mean sqrt(area) of the
     // triangles (2D: the mean segment length), as for the obstacles.
     template <int dim>
@@ -74,11 +96,13 @@ namespace vbe
   }
 
   template <int dim>
-  bool
-  SurfaceContactTerm<dim>::free_dof(
-    const dealii::types::global_dof_index dof) const
+  dealii::types::global_dof_index
+  SurfaceContactTerm<dim>::assembled(const dealii::types::global_dof_index dof,
+                                     const bool column) const
   {
-    return !disc.homogeneous_constraints.is_constrained(dof);
+    const bool kept = !disc.homogeneous_constraints.is_constrained(dof) &&
+                      (column || disc.owned_dofs.is_element(dof));
+    return kept ? dof : dealii::numbers::invalid_dof_index;
   }
 
   template <int dim>
@@ -111,11 +135,10 @@ namespace vbe
   }
 
   template <int dim>
-  SurfaceContactValue
-  SurfaceContactTerm<dim>::add(const VectorType     &u,
-                               const EvaluationLevel level,
-                               VectorType           *gradient,
-                               MatrixType           *hessian) const
+  GlobalContribution
+  SurfaceContactTerm<dim>::evaluate(const VectorType       &u,
+                                    const EvaluationLevel   level,
+                                    const HessianProjection projection) const
   {
     const auto x = positions(u);
     const auto candidates =
@@ -124,34 +147,59 @@ namespace vbe
     const auto barrier = evaluate_pair_barrier(contact_surface, weights,
                                                candidates, x, d_hat,
                                                kappa->value(), with_hessian);
-    SurfaceContactValue result{barrier.value, barrier.feasible,
-                               barrier.min_distance};
+    GlobalContribution result;
+    result.value     = barrier.value;
+    result.magnitude = std::abs(barrier.value);
+    result.feasible  = barrier.feasible;
     if (level == EvaluationLevel::value || !barrier.feasible)
       return result;
     const auto &vertices = contact_surface.vertices;
     for (std::size_t k = 0; k < vertices.size(); ++k)
       for (unsigned int d = 0; d < dim; ++d)
-        {
-          const auto dof = vertices[k].dofs[d];
-          if (disc.owned_dofs.is_element(dof) && free_dof(dof))
-            (*gradient)(dof) += barrier.gradient[k][d];
-        }
+        if (barrier.gradient[k][d] != 0.0)
+          if (const auto dof = assembled(vertices[k].dofs[d], false);
+              dof != dealii::numbers::invalid_dof_index)
+            result.gradient.emplace_back(dof, barrier.gradient[k][d]);
     if (!with_hessian)
       return result;
+    constexpr unsigned int n = PairBarrier<dim>::n_coordinates;
     for (const auto &block : barrier.hessian)
-      for (unsigned int i = 0; i < block.vertices.size() * dim; ++i)
-        {
-          const auto row = vertices[block.vertices[i / dim]].dofs[i % dim];
-          if (!disc.owned_dofs.is_element(row) || !free_dof(row))
-            continue;
-          for (unsigned int j = 0; j < block.vertices.size() * dim; ++j)
-            {
-              const auto column = vertices[block.vertices[j / dim]].dofs[j % dim];
-              if (free_dof(column))
-                hessian->add(row, column, block.hessian[i][j]);
-            }
-        }
+      {
+        GlobalContribution::Block out;
+        out.rows.resize(n);
+        out.columns.resize(n);
+        bool any_row = false;
+        for (unsigned int i = 0; i < n; ++i)
+          {
+            const auto dof = vertices[block.vertices[i / dim]].dofs[i % dim];
+            out.rows[i]    = assembled(dof, false);
+            out.columns[i] = assembled(dof, true);
+            any_row = any_row || out.rows[i] != dealii::numbers::invalid_dof_index;
+          }
+        if (!any_row)
+          continue;
+        out.values.reinit(n, n);
+        const auto h = projection == HessianProjection::none ?
+                         block.hessian :
+                         positive_semidefinite_part(block.hessian);
+        for (unsigned int i = 0; i < n; ++i)
+          for (unsigned int j = 0; j < n; ++j)
+            out.values(i, j) = h[i][j];
+        result.hessian.push_back(std::move(out));
+      }
     return result;
+  }
+
+  template <int dim>
+  double
+  SurfaceContactTerm<dim>::min_distance(const VectorType &u) const
+  {
+    const auto x = positions(u);
+    const auto candidates =
+      find_contact_candidates(contact_surface, x, x, d_hat, self_contact);
+    return evaluate_pair_barrier(contact_surface, weights, candidates, x, d_hat,
+                                 kappa->value(), false)
+      .min_distance;
   }
 
   template <int dim>
@@ -160,21 +208,23 @@ namespace vbe
   {
     const auto x = positions(u);
     const auto candidates =
-      find_contact_candidates(contact_surface, x, x, d_hat, self_contact);
+      find_contact_candidates(contact_surface, x, x, 2 * d_hat, self_contact);
     const auto           &vertices = contact_surface.vertices;
     std::vector<Coupling> entries;
+    constexpr auto        invalid = dealii::numbers::invalid_dof_index;
     for_each_pair<dim>(contact_surface, candidates,
                        [&](const unsigned int *v, const unsigned int n, bool) {
                          for (unsigned int a = 0; a < n * dim; ++a)
                            {
-                             const auto row = vertices[v[a / dim]].dofs[a % dim];
-                             if (!disc.owned_dofs.is_element(row) || !free_dof(row))
+                             const auto row =
+                               assembled(vertices[v[a / dim]].dofs[a % dim], false);
+                             if (row == invalid)
                                continue;
                              for (unsigned int b = 0; b < n * dim; ++b)
                                {
-                                 const auto column =
-                                   vertices[v[b / dim]].dofs[b % dim];
-                                 if (free_dof(column))
+                                 const auto column = assembled(
+                                   vertices[v[b / dim]].dofs[b % dim], true);
+                                 if (column != invalid)
                                    entries.emplace_back(row, column);
                                }
                            }
@@ -182,6 +232,16 @@ namespace vbe
     std::sort(entries.begin(), entries.end());
     entries.erase(std::unique(entries.begin(), entries.end()), entries.end());
     return entries;
+  }
+
+  template <int dim>
+  bool
+  SurfaceContactTerm<dim>::admits_guess(const VectorType &start,
+                                        const VectorType &guess) const
+  {
+    VectorType dx(guess);
+    dx -= start;
+    return !(max_feasible_step(start, dx, 1.0) <= 1.0);
   }
 
   template <int dim>

@@ -16,7 +16,7 @@
 
 #include <deal.II/dofs/dof_tools.h>
 
-#include "box_scene.h"
+#include "squashed_box.h"
 
 #include <gtest/gtest.h>
 
@@ -28,73 +28,10 @@ namespace
 {
   using namespace vbe;
 
-  constexpr double height = 0.4;
-  constexpr double gap    = 0.01;
-  constexpr double d_hat  = 0.02;
-
-  struct Squashed
-  {
-    Squashed()
-      : scene(vbe_test::neo_hookean_box(
-          3, 1, "2, 1, 1 : 0, 0, 0 : 1, 0.5, 0.4 : true"))
-      , disc(discretization_settings(scene), MPI_COMM_WORLD)
-    {
-      parameters.barrier_distance  = d_hat;
-      parameters.barrier_stiffness = 1e5;
-      disc.reinit_vector(u);
-      // u_z = -(height - gap) z / height: the top face ends gap above the
-      // bottom one; and a small random wrinkle on every free dof.
-      std::map<dealii::types::global_dof_index, dealii::Point<3>> support;
-      dealii::DoFTools::map_dofs_to_support_points(disc.mapping,
-                                                   disc.dof_handler, support);
-      std::mt19937                           rng(4);
-      std::uniform_real_distribution<double> wrinkle(-0.1 * gap, 0.1 * gap);
-      for (const auto dof : disc.owned_dofs)
-        {
-          if (disc.homogeneous_constraints.is_constrained(dof))
-            continue;
-          const auto  &X = support.at(dof);
-          const bool   z = component_of(dof) == 2;
-          u[dof] = (z ? -(height - gap) * X[2] / height : 0.0) + wrinkle(rng);
-        }
-      u.compress(dealii::VectorOperation::insert);
-    }
-
-    unsigned int
-    component_of(const dealii::types::global_dof_index dof) const
-    {
-      // FESystem of 3 FE_Q: the component of a dof at a support point.
-      std::vector<dealii::types::global_dof_index> dofs(
-        disc.fe.n_dofs_per_cell());
-      for (const auto &cell : disc.dof_handler.active_cell_iterators())
-        if (cell->is_locally_owned())
-          {
-            cell->get_dof_indices(dofs);
-            for (unsigned int i = 0; i < dofs.size(); ++i)
-              if (dofs[i] == dof)
-                return disc.fe.system_to_component_index(i).first;
-          }
-      return 0;
-    }
-
-    VectorType
-    random_direction(std::mt19937 &rng) const
-    {
-      VectorType                             w;
-      std::uniform_real_distribution<double> r(-1, 1);
-      disc.reinit_vector(w);
-      for (const auto dof : disc.owned_dofs)
-        if (!disc.homogeneous_constraints.is_constrained(dof))
-          w[dof] = r(rng);
-      w.compress(dealii::VectorOperation::insert);
-      return w;
-    }
-
-    Scene             scene;
-    Discretization<3> disc;
-    ContactParameters parameters;
-    VectorType        u;
-  };
+  using vbe_test::d_hat;
+  using vbe_test::gap;
+  using vbe_test::height;
+  using Squashed = vbe_test::SquashedBox;
 
   TEST(SurfaceContactTerm, DerivativesSelfContact)
   {
@@ -104,11 +41,16 @@ namespace
     MatrixType                   H;
     s.disc.reinit_vector(g);
     s.disc.reinit_matrix(H, term.couplings(s.u));
-    const auto v = term.add(s.u, EvaluationLevel::hessian, &g, &H);
+    const auto v =
+      term.evaluate(s.u, EvaluationLevel::hessian, HessianProjection::none);
+    ASSERT_TRUE(pattern_holds(v, H));
+    add_contribution(v, &g, &H);
     g.compress(dealii::VectorOperation::add);
     H.compress(dealii::VectorOperation::add);
     ASSERT_TRUE(v.feasible);
-    ASSERT_LT(v.min_distance, d_hat);
+    const double d_min = term.min_distance(s.u);
+    ASSERT_GT(d_min, 0.0);
+    ASSERT_LT(d_min, d_hat);
     ASSERT_GT(v.value, 0.0);
 
     std::mt19937 rng(9);
@@ -122,8 +64,13 @@ namespace
         s.disc.reinit_vector(gp);
         s.disc.reinit_vector(gm);
         s.disc.reinit_vector(Hw);
-        const double ep = term.add(up, EvaluationLevel::gradient, &gp, nullptr).value;
-        const double em = term.add(um, EvaluationLevel::gradient, &gm, nullptr).value;
+        const auto cp = term.evaluate(up, EvaluationLevel::gradient,
+                                      HessianProjection::none);
+        const auto cm = term.evaluate(um, EvaluationLevel::gradient,
+                                      HessianProjection::none);
+        add_contribution(cp, &gp, nullptr);
+        add_contribution(cm, &gm, nullptr);
+        const double ep = cp.value, em = cm.value;
         gp.compress(dealii::VectorOperation::add);
         gm.compress(dealii::VectorOperation::add);
         const double directional = g * w;
@@ -143,7 +90,9 @@ namespace
     Squashed                    s;
     const SurfaceContactTerm<3> term(s.disc, s.parameters, 1e6, false);
     EXPECT_TRUE(term.couplings(s.u).empty());
-    EXPECT_EQ(term.add(s.u, EvaluationLevel::value, nullptr, nullptr).value, 0.0);
+    EXPECT_EQ(
+      term.evaluate(s.u, EvaluationLevel::value, HessianProjection::none).value,
+      0.0);
   }
 
   // Squashing on by twice the gap along the same field: the top face

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <vbe/energy/energy_term.h>
+#include <vbe/energy/global_energy_term.h>
 #include <vbe/energy/local_assembly_indices.h>
 #include <vbe/fem/discretization.h>
 
@@ -15,17 +16,23 @@ namespace vbe
   {
     double              value    = 0.0; // +infinity where infeasible
     bool                feasible = true;
-    std::vector<double> term_values;    // in the order of the terms
+    std::vector<double> term_values;    // cell terms, then global terms
     double              min_J = 0.0;    // over all quadrature points
     double              magnitude = 0.0; // round-off scale of value
   };
 
   /**
-   * @brief E(u) = sum of the terms a scene declares, evaluated in one pass
-   * over the locally owned cells. The gradient and Hessian are condensed
+   * @brief E(u) = sum of the terms a scene declares: the cell terms in one
+   * pass over the locally owned cells, then the global terms (contact
+   * between surface primitives). The gradient and Hessian are condensed
    * with the homogeneous constraints: constrained rows are zero in the
    * gradient and identity-like in the Hessian, so Newton updates keep the
    * boundary values of the iterate.
+   *
+   * A global term's Hessian entries may lie outside the Hessian's pattern:
+   * evaluate() then reinitializes the matrix with the cells' couplings and
+   * the terms' couplings() (a new sparsity, which solvers recognise by
+   * MatrixIdentity) and counts it in pattern_rebuilds().
    */
   template <int dim>
   class IncrementalPotential
@@ -36,10 +43,20 @@ namespace vbe
     void
     add_term(std::shared_ptr<const EnergyTerm<dim>> term);
 
+    void
+    add_global_term(std::shared_ptr<const GlobalEnergyTerm<dim>> term);
+
     const std::vector<std::shared_ptr<const EnergyTerm<dim>>> &
     terms() const
     {
       return energy_terms;
+    }
+
+    /** How often evaluate() gave a Hessian a wider pattern. */
+    unsigned int
+    pattern_rebuilds() const
+    {
+      return n_pattern_rebuilds;
     }
 
     /**
@@ -78,8 +95,18 @@ namespace vbe
     }
 
   private:
+    /** The global terms at u, into @p result; before the cell pass, so
+     * that a Hessian that lacks their entries is widened first. */
+    std::vector<GlobalContribution>
+    evaluate_global_terms(const VectorType &u,
+                          EvaluationLevel   level,
+                          MatrixType       *hessian,
+                          HessianProjection projection) const;
+
     const Discretization<dim>                           &disc;
     std::vector<std::shared_ptr<const EnergyTerm<dim>>>  energy_terms;
+    std::vector<std::shared_ptr<const GlobalEnergyTerm<dim>>> global_terms;
+    mutable unsigned int                                 n_pattern_rebuilds = 0;
     mutable VectorType                                   ghosted_u;
     mutable VectorType                                   ghosted_dx;
     mutable LocalAssemblyIndices<dim>                    local_indices;

@@ -3,76 +3,112 @@
 #include <vbe/energy/contact_candidates.h>
 #include <vbe/energy/contact_parameters.h>
 #include <vbe/energy/energy_term.h>
+#include <vbe/energy/global_energy_term.h>
+#include <vbe/energy/time_dependent_term.h>
 #include <vbe/energy/log_barrier.h>
 #include <vbe/energy/pair_barrier.h>
 #include <vbe/fem/contact_surface.h>
 #include <vbe/fem/discretization.h>
 
 #include <optional>
+#include <string>
 #include <utility>
 #include <vector>
 
 namespace vbe
 {
-  /** What the contact term between surface primitives adds at u. */
-  struct SurfaceContactValue
-  {
-    double value    = 0.0; // the same on every rank
-    bool   feasible = true;
-    double min_distance = -1.0; // -1: no candidate pair
-  };
-
   /**
    * @brief IPC contact between the surface primitives of the mesh, between
    * bodies and within one (issue 24): the barrier of pair_barrier.h on the
-   * global vectors of the Discretization. Not yet a term of
-   * IncrementalPotential: this is its evaluation, tested on its own.
+   * global vectors of the Discretization, a GlobalEnergyTerm of the
+   * incremental potential.
    *
    * The surface is replicated (contact_surface.h), so each evaluation
    * gathers the displacement of its vertices on every rank (one all-reduce
    * of dim values per vertex), every rank evaluates every pair, and each
-   * rank adds the gradient and Hessian rows it owns. Constrained dofs
+   * rank keeps the gradient and Hessian rows it owns. Constrained dofs
    * (clamped, prescribed) get no rows and no columns, as in the cell
-   * assembly's elimination. The Hessian's entries must be in the matrix's
-   * pattern: couplings() names them, Discretization::reinit_matrix(m,
-   * extra) makes such a pattern.
+   * assembly's elimination. With a Hessian projection the pair blocks are
+   * made positive semi-definite (IPC's per-pair projection): the distance's
+   * curvature makes them indefinite.
    */
   template <int dim>
-  class SurfaceContactTerm
+  class SurfaceContactTerm : public GlobalEnergyTerm<dim>,
+                             public TimeDependentTerm<dim>
   {
   public:
-    using Coupling = std::pair<dealii::types::global_dof_index,
-                               dealii::types::global_dof_index>;
+    using typename GlobalEnergyTerm<dim>::Coupling;
 
-    /** @p stiffest_modulus: the largest Young's modulus (kappa = auto). */
+    /** @p stiffest_modulus: the largest Young's modulus (kappa = auto).
+     * @p self_contact: pairs within one connected surface too, else only
+     * between different ones (bodies). */
     SurfaceContactTerm(const Discretization<dim> &disc,
                        const ContactParameters   &parameters,
                        double                     stiffest_modulus,
                        bool                       self_contact);
 
+    std::string
+    name() const override
+    {
+      return "surface contact";
+    }
+
+    GlobalContribution
+    evaluate(const VectorType &u,
+             EvaluationLevel   level,
+             HessianProjection projection) const override;
+
+    /** The entries of the pairs closer than 2 d_hat at @p u. */
+    std::vector<Coupling>
+    couplings(const VectorType &u) const override;
+
+    /** The largest a <= @p limit such that u + s dx has no contact for s
+     * < a, by additive CCD of every candidate pair swept by the step
+     * (infinity if the whole step is free). */
+    double
+    max_feasible_step(const VectorType &u,
+                      const VectorType &dx,
+                      double            limit) const override;
+
+    void
+    set_time(double) override
+    {}
+
+    /** True if no pair meets on the straight path to @p guess. */
+    bool
+    admits_guess(const VectorType &start, const VectorType &guess) const override;
+
     /** x = X + u at every surface vertex, on every rank (collective). */
     std::vector<dealii::Point<dim>>
     positions(const VectorType &u) const;
 
-    /** The barrier at @p u; up to @p level its gradient and Hessian added
-     * into the owned rows of @p gradient and @p hessian (collective). */
-    SurfaceContactValue
-    add(const VectorType &u,
-        EvaluationLevel   level,
-        VectorType       *gradient,
-        MatrixType       *hessian) const;
-
-    /** The (owned row, column) entries the Hessian at @p u needs. */
-    std::vector<Coupling>
-    couplings(const VectorType &u) const;
-
-    /** The largest a <= @p limit such that u + s dx has no contact for s
-     * < a, by additive CCD of every candidate pair swept by the step
-     * (infinity if the whole step is free). Collective. */
+    /** The smallest distance between candidate pairs at @p u (-1 if no
+     * pair is within d_hat); collective. */
     double
-    max_feasible_step(const VectorType &u,
-                      const VectorType &dx,
-                      double            limit) const;
+    min_distance(const VectorType &u) const;
+
+    /** IPC's stiffness update after an accepted step. */
+    void
+    adapt_stiffness(double min_distance)
+    {
+      kappa->adapt(min_distance, d_hat);
+    }
+    double
+    stiffness() const
+    {
+      return kappa->value();
+    }
+    double
+    previous_min_distance() const
+    {
+      return kappa->previous_min_distance();
+    }
+    /** For a checkpoint. */
+    void
+    restore_stiffness(double k, double previous)
+    {
+      kappa->restore(k, previous);
+    }
 
     const ContactSurface<dim> &
     surface() const
@@ -90,15 +126,16 @@ namespace vbe
     std::vector<dealii::Tensor<1, dim>>
     gather(const VectorType &v) const;
 
-    /** Whether a dof takes part in the assembly (not constrained). */
-    bool
-    free_dof(dealii::types::global_dof_index dof) const;
+    /** The dof if it takes part in the assembly here (owned row, or
+     * any column if @p column), else invalid_dof_index. */
+    dealii::types::global_dof_index
+    assembled(dealii::types::global_dof_index dof, bool column) const;
 
-    const Discretization<dim>    &disc;
-    const ContactSurface<dim>     contact_surface;
-    const SurfaceWeights<dim>     weights;
-    const double                  d_hat;
-    const bool                    self_contact;
+    const Discretization<dim>      &disc;
+    const ContactSurface<dim>       contact_surface;
+    const SurfaceWeights<dim>       weights;
+    const double                    d_hat;
+    const bool                      self_contact;
     std::optional<BarrierStiffness> kappa;
   };
 } // namespace vbe

@@ -86,8 +86,11 @@ namespace vbe
   LinearSolver::setup(const MatrixType &new_matrix)
   {
     LinearSolveReport report;
-    const bool        same_matrix = matrix == &new_matrix;
-    matrix                        = &new_matrix;
+    // Same object and same sparsity, not just the same address: a reinit
+    // with new couplings keeps the wrapper and replaces its storage.
+    const bool same_matrix = prepared_for.same(new_matrix);
+    prepared_for.remember(new_matrix);
+    matrix = &new_matrix;
     if (parameters.solver == "mumps")
       {
         if (!mumps)

@@ -228,7 +228,7 @@ namespace vbe
     DMUMPS_STRUC_C &id = mumps->id;
     if (initialized)
       run_job(job_finalize, message);
-    analysed = nullptr;
+    analysed.forget();
     const auto &comm = dynamic_cast<const Epetra_MpiComm &>(
       matrix.trilinos_matrix().Comm());
     id              = DMUMPS_STRUC_C{};
@@ -273,7 +273,7 @@ namespace vbe
                                             row_map.Comm());
     to_root     = std::make_unique<Epetra_Import>(*root_map, row_map);
     root_vector = std::make_unique<Epetra_Vector>(*root_map);
-    analysed    = &matrix;
+    analysed.remember(matrix);
     return true;
   }
 
@@ -282,8 +282,8 @@ namespace vbe
   {
     MumpsFactorizationReport report;
     DMUMPS_STRUC_C          &id = mumps->id;
-    // A new matrix object may have a new sparsity: a fresh instance.
-    if (analysed != &matrix && !analyse(matrix, report.message))
+    // A new matrix object or a new sparsity: a fresh instance.
+    if (!analysed.same(matrix) && !analyse(matrix, report.message))
       return report;
     report.ordering = ordering_name(infog(id, 7));
 

@@ -3,6 +3,7 @@
 #include <vbe/fem/discretization.h>
 #include <vbe/fem/linear_coarse_level.h>
 #include <vbe/solvers/linear/linear_solver_parameters.h>
+#include <vbe/solvers/linear/matrix_identity.h>
 #include <vbe/solvers/linear/mumps_solver.h>
 #include <vbe/solvers/linear/p_multigrid.h>
 
@@ -68,8 +69,8 @@ namespace vbe
    *
    * Direct (Amesos KLU; MUMPS called directly in symmetric mode, see
    * MumpsSolver): the symbolic factorization is kept for as long as the
-   * matrix object (and so its sparsity) stays the same, and the matrix is
-   * refactored numerically at every setup(). Iterative (AztecOO
+   * matrix object and its sparsity stay the same (MatrixIdentity), and
+   * the matrix is refactored numerically at every setup(). Iterative (AztecOO
    * CG, GMRES) with ML AMG (near-null space: rigid-body modes), ILU, IC,
    * SSOR or Jacobi. The AMG hierarchy is reused (lagged) across setups
    * with the same matrix object: adaptively (rebuilt when the CG iterations
@@ -148,6 +149,7 @@ namespace vbe
     LinearSolverParameters                parameters;
     MultigridData                         multigrid;
     const MatrixType                     *matrix = nullptr;
+    MatrixIdentity                        prepared_for; // what setup() saw
     unsigned int                          n_setups = 0;
     // Adaptive AMG reuse: CG iterations per decade of residual reduction
     // of the first solve after the last rebuild, whether the current

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <vbe/fem/discretization.h>
+#include <vbe/solvers/linear/matrix_identity.h>
 
 #include <memory>
 #include <string>
@@ -89,7 +90,7 @@ namespace vbe
     SymmetricMatrixKind            kind;
     MumpsOrdering                  ordering;
     bool                           initialized = false; // job -1 ran
-    const MatrixType              *analysed = nullptr;
+    MatrixIdentity                 analysed; // what the analysis is of
     std::vector<int>               rows, columns;
     std::vector<double>            values;
     std::vector<int>               pivot_order; // METIS', on rank 0
