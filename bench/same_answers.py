@@ -31,10 +31,13 @@ def run(binary, args, cwd):
 
 def csv_without_timing(path):
     """The rows of a CSV (dicts of cells as written) with the columns that
-    hold wall times dropped; None if vbe did not write it."""
+    hold wall times dropped, and the columns added since the first
+    baselines (momentum_*), so that a baseline without them compares;
+    None if vbe did not write it."""
     if not path.exists():
         return None
-    return [{k: v for k, v in row.items() if not TIMING.search(k)}
+    return [{k: v for k, v in row.items()
+             if not TIMING.search(k) and not k.startswith('momentum_')}
             for row in vt.read_rows(path)]
 
 

@@ -10,6 +10,12 @@ target_link_libraries(vbe_unit_tests vbe_core GTest::gtest gmp mpfr)
 # Fixtures shared with the benchmarks (box_scene.h, deformed_cantilever.h).
 target_include_directories(vbe_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 deal_ii_setup_target(vbe_unit_tests)
+# The CGAL oracle for the contact surfaces a scene writes (tests/tools).
+add_executable(check_surface_intersections tools/check_surface_intersections.cc)
+target_link_libraries(check_surface_intersections vbe_core gmp mpfr)
+target_include_directories(check_surface_intersections PRIVATE
+  ${CMAKE_CURRENT_SOURCE_DIR}/support)
+deal_ii_setup_target(check_surface_intersections)
 gtest_discover_tests(vbe_unit_tests
   PROPERTIES LABELS unit
   DISCOVERY_TIMEOUT 60)
@@ -47,7 +53,7 @@ if(VBE_MPIEXEC)
   # term between its primitives evaluated on them.
   add_test(NAME unit_contact_surface_np2
     COMMAND ${VBE_MPIEXEC} -np 2 $<TARGET_FILE:vbe_unit_tests>
-            --gtest_filter=ContactSurface.*:SurfaceContactTerm.*:ContactPotential.*)
+            --gtest_filter=ContactSurface.*:SurfaceContactTerm.*:ContactPotential.*:ConnectedBodies.*)
   set_tests_properties(unit_contact_surface_np2 PROPERTIES
     LABELS "unit;mpi" PROCESSORS 2 TIMEOUT 60
     ENVIRONMENT "${VBE_TEST_ENVIRONMENT}")

@@ -106,11 +106,28 @@ namespace vbe
         "t; r: a number). Empty: the scene has no contact term. Contact is "
         "the IPC log barrier on the distance of the surface nodes "
         "(doc/contact.md).");
+      prm.declare_entry("Between bodies",
+                        "false",
+                        Patterns::Bool(),
+                        "Contact between the bodies of the mesh (its "
+                        "connected parts, e.g. the disconnected volumes of "
+                        "a gmsh file or the entries of Mesh/Bodies): IPC's "
+                        "barrier on the point-triangle and edge-edge "
+                        "distances of their surfaces (2D: point-segment), "
+                        "with a line search that never steps through a "
+                        "surface (doc/contact.md).");
+      prm.declare_entry("Self contact",
+                        "false",
+                        Patterns::Bool(),
+                        "Contact also between the surface primitives of one "
+                        "body that share no vertex (a mat that folds onto "
+                        "itself); implies Between bodies.");
       prm.declare_entry("Boundary ids",
                         "",
                         Patterns::List(Patterns::Integer(0, 255)),
-                        "Boundary ids of the body that may touch the "
-                        "obstacles; empty: its whole surface.");
+                        "Boundary ids of the surface that may touch (the "
+                        "obstacles, other bodies, itself); empty: the whole "
+                        "surface.");
       prm.declare_entry("Barrier distance",
                         "0",
                         Patterns::Double(0),
@@ -162,7 +179,15 @@ namespace vbe
       adaptive_stiffness = prm.get_bool("Adaptive stiffness");
       friction_coefficient = prm.get_double("Friction coefficient");
       friction_velocity    = prm.get_double("Friction velocity");
+      self_contact         = prm.get_bool("Self contact");
+      between_bodies       = prm.get_bool("Between bodies") || self_contact;
     });
+    if (friction_coefficient > 0 && between_bodies)
+      context.fail("Contact/Friction coefficient",
+                   "friction acts between a body and the obstacles only; "
+                   "friction between bodies is not available yet, so a "
+                   "scene with Between bodies or Self contact must keep "
+                   "Friction coefficient = 0");
     if (friction_coefficient > 0 && !(friction_velocity > 0))
       context.fail("Contact/Friction velocity",
                    "must be positive when there is friction");

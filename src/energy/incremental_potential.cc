@@ -398,20 +398,30 @@ namespace vbe
       EvaluationScratch<dim>(disc, flags),
       copy_prototype);
 
+    return add_global_terms(
+      global, reduce_over_ranks(sums.result, sums.min_J, disc.communicator()),
+      need_gradient ? gradient : nullptr, need_hessian ? hessian : nullptr);
+  }
+
+  template <int dim>
+  PotentialValue
+  IncrementalPotential<dim>::add_global_terms(
+    const std::vector<GlobalContribution> &global,
+    PotentialValue                          result,
+    VectorType                             *gradient,
+    MatrixType                             *hessian) const
+  {
     bool global_feasible = true;
     for (const auto &c : global)
       global_feasible = global_feasible && c.feasible;
-    if (need_gradient && global_feasible)
+    if (gradient != nullptr && global_feasible)
       for (const auto &c : global)
-        add_contribution(c, gradient, need_hessian ? hessian : nullptr);
-
+        add_contribution(c, gradient, hessian);
     // Collective calls: every rank takes part, feasible or not.
-    if (need_gradient)
+    if (gradient != nullptr)
       gradient->compress(dealii::VectorOperation::add);
-    if (need_hessian)
+    if (hessian != nullptr)
       hessian->compress(dealii::VectorOperation::add);
-    PotentialValue result =
-      reduce_over_ranks(sums.result, sums.min_J, disc.communicator());
     // The global terms' values are the same on every rank: added once.
     for (const auto &c : global)
       result.term_values.push_back(c.value);

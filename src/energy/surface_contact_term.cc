@@ -141,13 +141,18 @@ namespace vbe
                                     const HessianProjection projection) const
   {
     const auto x = positions(u);
+    GlobalContribution result;
+    if (!reached_without_crossing(x))
+      {
+        result.feasible = false;
+        return result;
+      }
     const auto candidates =
       find_contact_candidates(contact_surface, x, x, d_hat, self_contact);
     const bool with_hessian = level == EvaluationLevel::hessian;
     const auto barrier = evaluate_pair_barrier(contact_surface, weights,
                                                candidates, x, d_hat,
                                                kappa->value(), with_hessian);
-    GlobalContribution result;
     result.value     = barrier.value;
     result.magnitude = std::abs(barrier.value);
     result.feasible  = barrier.feasible;
@@ -246,16 +251,10 @@ namespace vbe
 
   template <int dim>
   double
-  SurfaceContactTerm<dim>::max_feasible_step(const VectorType &u,
-                                             const VectorType &dx,
-                                             const double      limit) const
+  SurfaceContactTerm<dim>::time_of_impact(
+    const std::vector<dealii::Point<dim>> &x0,
+    const std::vector<dealii::Point<dim>> &x1) const
   {
-    const double length = std::isfinite(limit) ? limit : 1.0;
-    const auto   x0     = positions(u);
-    const auto   step   = gather(dx);
-    std::vector<dealii::Point<dim>> x1(x0.size());
-    for (std::size_t k = 0; k < x0.size(); ++k)
-      x1[k] = x0[k] + length * step[k];
     const auto candidates =
       find_contact_candidates(contact_surface, x0, x1, 0.0, self_contact);
     double t = std::numeric_limits<double>::infinity();
@@ -278,9 +277,48 @@ namespace vbe
             t = std::min(t, point_edge_time_of_impact<2>(y, dy));
           }
       });
+    return t;
+  }
+
+  template <int dim>
+  double
+  SurfaceContactTerm<dim>::max_feasible_step(const VectorType &u,
+                                             const VectorType &dx,
+                                             const double      limit) const
+  {
+    const double length = std::isfinite(limit) ? limit : 1.0;
+    const auto   x0     = positions(u);
+    const auto   step   = gather(dx);
+    std::vector<dealii::Point<dim>> x1(x0.size());
+    for (std::size_t k = 0; k < x0.size(); ++k)
+      x1[k] = x0[k] + length * step[k];
+    const double t = time_of_impact(x0, x1);
     if (!std::isfinite(t))
       return std::isfinite(limit) ? t : length;
     return t * length;
+  }
+
+  template <int dim>
+  void
+  SurfaceContactTerm<dim>::guard_evaluations(const VectorType &u_safe)
+  {
+    safe_positions = positions(u_safe);
+    guarded        = true;
+  }
+
+  template <int dim>
+  bool
+  SurfaceContactTerm<dim>::reached_without_crossing(
+    const std::vector<dealii::Point<dim>> &x) const
+  {
+    if (!guarded)
+      return true;
+    if (!(time_of_impact(safe_positions, x) <= 1.0))
+      {
+        safe_positions = x;
+        return true;
+      }
+    return false;
   }
 
   template class SurfaceContactTerm<2>;

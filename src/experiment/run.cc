@@ -85,6 +85,8 @@ namespace vbe
       timed.push_back(sim.contact);
     if (sim.friction)
       timed.push_back(sim.friction); // after the contact: same time
+    if (sim.surface_contact)
+      timed.push_back(sim.surface_contact); // the predictor's path
     integrator->follow_time(timed);
     if (resumed)
       integrator->restore_state(resumed->u, resumed->v,
@@ -232,7 +234,9 @@ namespace vbe
         result.history.push_back(it.gradient_norm);
     sim.measure(integrator->displacement(), integrator->velocity(), row);
     if (sim.contact)
-      sim.contact->adapt_stiffness(row.min_distance);
+      sim.contact->adapt_stiffness(row.min_obstacle_distance);
+    if (sim.surface_contact)
+      sim.surface_contact->adapt_stiffness(row.min_surface_distance);
     row.wall_seconds = elapsed();
     record(row);
     print_step(row);
@@ -244,6 +248,8 @@ namespace vbe
         dealii::TimerOutput::Scope scope(timer, "output");
         writer->write(step, row.time, integrator->displacement(),
                       integrator->velocity());
+        if (sim.surface_contact)
+          write_surface(step);
         last_written = step;
       }
     return true;

@@ -52,6 +52,17 @@ namespace vbe
         sim.contact->restore_stiffness(saved["barrier_stiffness"],
                                        saved["previous_min_distance"]);
       }
+    if (sim.surface_contact)
+      {
+        std::map<std::string, double> saved(r.state.term_state.begin(),
+                                            r.state.term_state.end());
+        if (saved.count("surface_barrier_stiffness") == 0)
+          throw InputError(r.folder, "--resume",
+                           "the checkpoint has no surface barrier stiffness");
+        sim.surface_contact->restore_stiffness(
+          saved["surface_barrier_stiffness"],
+          saved["surface_previous_min_distance"]);
+      }
     step                 = r.state.step;
     last_written         = r.state.last_written;
     last_checkpoint_step = r.state.step;
@@ -85,6 +96,14 @@ namespace vbe
       state.term_state = {
         {"barrier_stiffness", sim.contact->stiffness()},
         {"previous_min_distance", sim.contact->previous_min_distance()}};
+    if (sim.surface_contact)
+      {
+        state.term_state.emplace_back("surface_barrier_stiffness",
+                                      sim.surface_contact->stiffness());
+        state.term_state.emplace_back(
+          "surface_previous_min_distance",
+          sim.surface_contact->previous_min_distance());
+      }
     write_checkpoint(dir, state, identity,
                      sim.disc.dof_handler.locally_owned_dofs(),
                      integrator->displacement(), integrator->velocity(),

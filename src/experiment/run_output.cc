@@ -1,5 +1,6 @@
 #include <vbe/base/input_error.h>
 #include <vbe/experiment/scene_run.h>
+#include <vbe/io/contact_surface_writer.h>
 #include <vbe/io/output_error.h>
 
 #include <cstdlib>
@@ -23,7 +24,8 @@ namespace vbe
               "min_J", "exact_l2_error", "converged", "energy_evaluations",
               "hessian_evaluations", "projected_fallbacks",
               "regularized_fallbacks", "gradient_fallbacks",
-              "feasibility_cuts", "wall_seconds"};
+              "feasibility_cuts", "wall_seconds", "momentum_x",
+              "momentum_y", "momentum_z"};
     }
 
     std::vector<std::string>
@@ -46,7 +48,9 @@ namespace vbe
               std::to_string(s.projected_fallbacks),
               std::to_string(s.regularized_fallbacks),
               std::to_string(s.gradient_fallbacks),
-              std::to_string(s.feasibility_cuts), N::number(s.wall_seconds)};
+              std::to_string(s.feasibility_cuts), N::number(s.wall_seconds),
+              N::number(s.momentum[0]), N::number(s.momentum[1]),
+              N::number(s.momentum[2])};
     }
   } // namespace
 
@@ -89,9 +93,10 @@ namespace vbe
     for (const auto &entry : fs::directory_iterator(dir))
       {
         const std::string name = entry.path().filename().string();
-        if (name.rfind("solution-", 0) == 0 &&
-            (fresh || step_of(name, "solution-") > after_step))
-          fs::remove(entry.path());
+        for (const std::string prefix : {"solution-", "contact_surface-"})
+          if (name.rfind(prefix, 0) == 0 &&
+              (fresh || step_of(name, prefix) > after_step))
+            fs::remove(entry.path());
       }
     const fs::path checkpoints = checkpoint_folder(dir);
     if (fresh)
@@ -136,6 +141,31 @@ namespace vbe
       iterations = open(scene.nonlinear.iteration_log, iteration_columns);
   }
 
+  // The contact surface as the contact term sees it, next to each frame
+  // (collective: the positions are gathered; rank 0 writes).
+  template <int dim>
+  void
+  SceneRun<dim>::write_surface(const unsigned int step_number)
+  {
+    const auto x = sim.surface_contact->positions(integrator->displacement());
+    std::string failure;
+    if (root)
+      try
+        {
+          write_contact_surface(sim.surface_contact->surface(), x,
+                                dir + "/contact_surface-" +
+                                  dealii::Utilities::int_to_string(step_number, 5) +
+                                  ".vtp");
+        }
+      catch (const std::exception &e)
+        {
+          failure = e.what();
+        }
+    failure = failure_on_any_rank(failure, comm, "rank 0 could not write");
+    if (!failure.empty())
+      throw OutputError(failure);
+  }
+
   // One row of statistics.csv and of probes.csv per accepted state.
   template <int dim>
   void
@@ -177,6 +207,8 @@ namespace vbe
       dealii::TimerOutput::Scope scope(timer, "output");
       writer->write(0, 0.0, integrator->displacement(),
                     integrator->velocity());
+      if (sim.surface_contact)
+        write_surface(0);
     }
     print_header();
   }

@@ -61,11 +61,15 @@ namespace vbe
     std::vector<std::string>
     contact_lines(const ContactParameters &c)
     {
-      std::string obstacles;
+      std::string against;
       for (std::size_t i = 0; i < c.obstacles.size(); ++i)
-        obstacles += (i ? "; " : "") + obstacle_text(c.obstacles[i]);
+        against += (i ? "; " : "") + obstacle_text(c.obstacles[i]);
+      if (c.between_surfaces())
+        against += std::string(against.empty() ? "" : "; ") +
+                   (c.self_contact ? "other bodies and itself (self contact)" :
+                                     "other bodies");
       std::vector<std::string> lines = {
-        "contact: IPC barrier against " + obstacles + "; on " +
+        "contact: IPC barrier against " + against + "; on " +
         (c.boundary_ids.empty() ? std::string("the whole surface") :
                                   "boundary ids " + ids_text(c.boundary_ids)) +
         ", d_hat " +
@@ -141,7 +145,7 @@ namespace vbe
           " mass");
     for (const auto &l : load_lines(scene.loads))
       lines.push_back(l);
-    if (scene.contact.active())
+    if (scene.contact.has_obstacles() || scene.contact.between_surfaces())
       for (const auto &l : contact_lines(scene.contact))
         lines.push_back(l);
     lines.push_back(constraint_line(scene.boundary));

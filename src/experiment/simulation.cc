@@ -1,4 +1,5 @@
 #include <vbe/base/input_error.h>
+#include <vbe/energy/surface_crossing.h>
 #include <vbe/experiment/simulation.h>
 #include <vbe/material/material_registry.h>
 
@@ -46,8 +47,10 @@ namespace vbe
         energies.add_term(gravity);
       }
     add_dead_loads();
-    if (scene.contact.active())
+    if (scene.contact.has_obstacles())
       add_contact();
+    if (scene.contact.between_surfaces())
+      add_surface_contact();
     build_kinetic_energy(densities);
 
     convergence.test               = scene.nonlinear.convergence_test;
@@ -129,6 +132,49 @@ namespace vbe
 
   template <int dim>
   void
+  Simulation<dim>::add_surface_contact()
+  {
+    double stiffest = 0.0;
+    for (const auto &m : scene.materials)
+      stiffest = std::max(stiffest, m.constants.youngs_modulus);
+    const auto &c   = scene.contact;
+    surface_contact = std::make_shared<SurfaceContactTerm<dim>>(
+      disc, c, stiffest, c.self_contact);
+    const auto &surface = surface_contact->surface();
+    if (surface.faces.empty())
+      throw InputError(scene.file, "Contact/Boundary ids",
+                       "no boundary face of the mesh has these ids");
+    if (!c.self_contact && surface.n_components < 2)
+      throw InputError(scene.file, "Contact/Between bodies",
+                       "the contact surface is one connected piece, so "
+                       "there are no other bodies to touch; set Self "
+                       "contact = true for a body touching itself");
+
+    // The initial state: no crossing and no contact (the barrier is
+    // infinite there).
+    VectorType u0;
+    disc.reinit_vector(u0);
+    disc.interpolate(scene.initial.displacement, u0);
+    disc.apply_boundary_values(0.0, u0);
+    const auto x = surface_contact->positions(u0);
+    if (const auto crossing = find_surface_crossing(surface, x, c.self_contact))
+      throw InputError(scene.file, "Mesh",
+                       "the bodies intersect at t = 0: " + *crossing);
+    const double d = surface_contact->min_distance(u0);
+    if (d >= 0 && !(d > 0))
+      throw InputError(scene.file, "Mesh",
+                       "the surfaces touch at t = 0 (a distance of 0 "
+                       "between primitives)");
+    // Newton asks for the feasible step; the other backends only see
+    // that an evaluation is infeasible.
+    if (scene.nonlinear.backend != "newton")
+      surface_contact->guard_evaluations(u0);
+    potential.add_global_term(surface_contact);
+    energies.add_global_term(surface_contact);
+  }
+
+  template <int dim>
+  void
   Simulation<dim>::build_kinetic_energy(
     const std::map<dealii::types::material_id, double> &densities)
   {
@@ -147,6 +193,20 @@ namespace vbe
     disc.reinit_vector(unused_gradient);
     kinetic.evaluate(zero, EvaluationLevel::hessian, &unused_gradient,
                      &mass_matrix);
+    translations.resize(dim);
+    std::vector<dealii::types::global_dof_index> dofs(disc.fe.n_dofs_per_cell());
+    for (auto &t : translations)
+      disc.reinit_vector(t);
+    for (const auto &cell : disc.dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          cell->get_dof_indices(dofs);
+          for (unsigned int i = 0; i < dofs.size(); ++i)
+            if (disc.owned_dofs.is_element(dofs[i]))
+              translations[disc.dof_component[i]][dofs[i]] = 1.0;
+        }
+    for (auto &t : translations)
+      t.compress(dealii::VectorOperation::insert);
   }
 
   template <int dim>
@@ -156,8 +216,10 @@ namespace vbe
                            StepStatistics   &row)
   {
     const PotentialValue e = energies.evaluate(u, EvaluationLevel::value);
-    // energies holds elastic, [gravity], the dead loads, [barrier].
-    const std::size_t n_terms = e.term_values.size() - (contact ? 1 : 0);
+    // energies holds elastic, [gravity], the dead loads, [barrier], then
+    // the global [surface barrier].
+    const std::size_t n_terms =
+      e.term_values.size() - (contact ? 1 : 0) - (surface_contact ? 1 : 0);
     row.elastic_energy       = e.term_values[0];
     row.gravitational_energy = gravity ? e.term_values[1] : 0.0;
     row.load_energy          = 0.0;
@@ -165,13 +227,31 @@ namespace vbe
       row.load_energy += e.term_values[t];
     if (contact)
       {
-        row.barrier_energy      = e.term_values.back();
+        row.barrier_energy      = e.term_values[n_terms];
         const ContactMeasure cm = contact->measure(u);
-        row.min_distance        = cm.min_distance;
-        row.contact_force       = cm.force;
+        row.min_obstacle_distance = cm.min_distance;
+        row.contact_force         = cm.force;
       }
+    if (surface_contact)
+      {
+        row.barrier_energy += e.term_values.back();
+        row.min_surface_distance = surface_contact->min_distance(u);
+      }
+    for (const double d : {row.min_obstacle_distance, row.min_surface_distance})
+      if (d >= 0 && (row.min_distance < 0 || d < row.min_distance))
+        row.min_distance = d;
     row.kinetic_energy =
       inertia ? kinetic.evaluate(v, EvaluationLevel::value).value : 0.0;
+    if (inertia)
+      {
+        // M v, then its sum per component: the translations are the
+        // first dim rigid-body modes of each body.
+        VectorType Mv;
+        disc.reinit_vector(Mv);
+        mass_matrix.vmult(Mv, v);
+        for (unsigned int d = 0; d < dim; ++d)
+          row.momentum[d] = Mv * translations[d];
+      }
     row.total_energy = row.elastic_energy + row.gravitational_energy +
                        row.load_energy + row.barrier_energy +
                        row.kinetic_energy;

@@ -1,4 +1,5 @@
 #include <vbe/base/input_error.h>
+#include <vbe/fem/mesh_bodies.h>
 #include <vbe/fem/mesh_factory.h>
 
 #include <deal.II/base/mpi.h>
@@ -11,6 +12,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <memory>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -23,13 +25,13 @@ namespace vbe
     // The cells a subdivided generator would make, before it makes them
     // (a typo in the repetitions must not exhaust memory); 0 if unknown.
     double
-    generated_cells(const DiscretizationSettings &settings, const unsigned int dim)
+    generated_cells(const std::string &name,
+                    const std::string &arguments,
+                    const unsigned int dim)
     {
-      const auto &name = settings.mesh.generator_name;
       if (name != "subdivided_hyper_rectangle" && name != "subdivided_hyper_cube")
         return 0;
-      const auto fields =
-        dealii::Utilities::split_string_list(settings.mesh.generator_arguments, ':');
+      const auto fields = dealii::Utilities::split_string_list(arguments, ':');
       if (fields.empty())
         return 0;
       double cells = 1;
@@ -38,31 +40,88 @@ namespace vbe
       return name == "subdivided_hyper_cube" ? std::pow(cells, dim) : cells;
     }
 
+    // One GridGenerator call; its errors name @p entry, the reason after
+    // @p what ("" for Mesh/Generator, "body 2 '...': " for Mesh/Bodies).
+    template <int dim>
+    void
+    call_generator(const std::string          &file,
+                   const std::string          &entry,
+                   const std::string          &what,
+                   const std::string          &name,
+                   const std::string          &arguments,
+                   dealii::Triangulation<dim> &generated)
+    {
+      if (generated_cells(name, arguments, dim) > 1e7)
+        throw InputError(file,
+                         entry,
+                         what +
+                           "the repetitions make more than 1e7 coarse cells; "
+                           "make big meshes with Mesh/Global refinements, "
+                           "which the memory estimate checks before refining");
+      try
+        {
+          dealii::GridGenerator::generate_from_name_and_arguments(generated,
+                                                                  name,
+                                                                  arguments);
+        }
+      catch (const std::exception &e)
+        {
+          throw InputError(file,
+                           entry,
+                           what + "generator '" + name +
+                             "' failed: " + exception_message(e));
+        }
+    }
+
+    // Mesh/Bodies: each body generated, of its material, shifted; then
+    // merged into one coarse mesh.
+    template <int dim>
+    void
+    generate_bodies(const DiscretizationSettings &settings,
+                    dealii::Triangulation<dim>   &merged)
+    {
+      const auto &bodies = settings.mesh.bodies;
+      std::vector<std::unique_ptr<dealii::Triangulation<dim>>> made;
+      std::vector<const dealii::Triangulation<dim> *>          parts;
+      for (std::size_t b = 0; b < bodies.size(); ++b)
+        {
+          made.push_back(std::make_unique<dealii::Triangulation<dim>>());
+          call_generator(settings.file,
+                         "Mesh/Bodies",
+                         "body " + std::to_string(b + 1) + " '" +
+                           bodies[b].text + "': ",
+                         bodies[b].generator_name,
+                         bodies[b].generator_arguments,
+                         *made.back());
+          for (const auto &cell : made.back()->active_cell_iterators())
+            cell->set_material_id(bodies[b].material_id);
+          dealii::Tensor<1, dim> shift; // no shift(...) given: none
+          for (unsigned int d = 0; d < dim && d < bodies[b].shift.size(); ++d)
+            shift[d] = bodies[b].shift[d];
+          dealii::GridTools::shift(shift, *made.back());
+          parts.push_back(made.back().get());
+        }
+      merge_bodies(settings, parts, merged);
+    }
+
     template <int dim>
     void
     generate(const DiscretizationSettings &settings, dealii::Triangulation<dim> &triangulation)
     {
-      if (generated_cells(settings, dim) > 1e7)
-        throw InputError(settings.file,
-                         "Mesh/Generator arguments",
-                         "the repetitions make more than 1e7 coarse cells; "
-                         "make big meshes with Mesh/Global refinements, which "
-                         "the memory estimate checks before refining");
       dealii::Triangulation<dim> generated;
-      try
+      if (settings.mesh.bodies.empty())
         {
-          dealii::GridGenerator::generate_from_name_and_arguments(
-            generated, settings.mesh.generator_name, settings.mesh.generator_arguments);
+          call_generator(settings.file,
+                         "Mesh/Generator arguments",
+                         "",
+                         settings.mesh.generator_name,
+                         settings.mesh.generator_arguments,
+                         generated);
+          for (const auto &cell : generated.active_cell_iterators())
+            cell->set_material_id(0); // colorize would number octants
         }
-      catch (const std::exception &e)
-        {
-          throw InputError(settings.file,
-                           "Mesh/Generator arguments",
-                           "generator '" + settings.mesh.generator_name +
-                             "' failed: " + exception_message(e));
-        }
-      for (const auto &cell : generated.active_cell_iterators())
-        cell->set_material_id(0); // colorize would number octants
+      else
+        generate_bodies(settings, generated);
       if (settings.mesh.simplex_generator)
         dealii::GridGenerator::convert_hypercube_to_simplex_mesh(generated,
                                                                  triangulation);

@@ -2,11 +2,48 @@
 
 #include <deal.II/base/utilities.h>
 
+#include <cctype>
+#include <cmath>
 #include <filesystem>
+#include <set>
 
 namespace vbe
 {
   namespace Patterns = dealii::Patterns;
+
+  namespace
+  {
+    // Mesh/Bodies; its documentation is the reference of the syntax.
+    void
+    declare_bodies(dealii::ParameterHandler &prm)
+    {
+      prm.declare_entry(
+        "Bodies",
+        "",
+        Patterns::Anything(),
+        "Several generated bodies in one mesh (Source = generator), e.g. "
+        "bodies that meet by contact: entries separated by ';', each "
+        "'generator(arguments) shift(x, y[, z]) material(id)', where shift "
+        "and material may be left out (no shift, material id 0). "
+        "'generator(arguments)' is a deal.II GridGenerator name with the "
+        "text that Generator arguments would hold for it: ':' between "
+        "arguments, ',' inside points, every argument written, the optional "
+        "ones too. Example: 'hyper_ball(0, 0, 0 : 0.5 : false) "
+        "shift(-0.6, 0, 0) material(1); hyper_ball(0, 0, 0 : 0.5 : false) "
+        "shift(0.6, 0, 0) material(2)'. Each body is generated, all its "
+        "cells get its material id (listed in Materials/Material ids), it "
+        "is moved by its shift (one number per dimension) and the bodies "
+        "are merged into one mesh that keeps each body's boundary ids (with "
+        "colorize every body has the same face ids). Bodies must not touch: "
+        "two bodies that share a vertex are an error naming both by their "
+        "place in the list (from 1); overlap without a shared vertex is "
+        "left to the contact checks. Generator and Generator arguments are "
+        "ignored when Bodies is set; Cell type and Material regions apply to "
+        "the merged mesh. The merged mesh has no curved manifolds: "
+        "refinement splits a curved body's cells (hyper_ball) flat. Empty: "
+        "the one body of Generator and Generator arguments.");
+    }
+  } // namespace
 
   void
   MeshParameters::declare_parameters(dealii::ParameterHandler &prm,
@@ -60,6 +97,7 @@ namespace vbe
         "corner' separated by ';'; a cell whose centre lies in the box gets "
         "the id (later entries win). Generated meshes start with material id "
         "0 everywhere; gmsh meshes with their physical volume ids.");
+      declare_bodies(prm);
       prm.declare_entry("Global refinements",
                         "0",
                         Patterns::Integer(0, 40),
@@ -103,13 +141,147 @@ namespace vbe
         }
       return r;
     }
+
+    // One call 'name(inside)' of a body's text.
+    struct Call
+    {
+      std::string name, inside;
+    };
+
+    // "hyper_ball(0, 0 : 1) shift(1, 0)" -> its calls in order; the
+    // parentheses are counted, so arguments may hold their own.
+    std::vector<Call>
+    split_calls(const std::string &text, std::string &why)
+    {
+      std::vector<Call> calls;
+      std::size_t       at         = 0;
+      const auto        skip_space = [&]() {
+        while (at < text.size() &&
+               std::isspace(static_cast<unsigned char>(text[at])))
+          ++at;
+      };
+      for (skip_space(); at < text.size(); skip_space())
+        {
+          const std::size_t begin = at;
+          while (at < text.size() &&
+                 (std::isalnum(static_cast<unsigned char>(text[at])) ||
+                  text[at] == '_'))
+            ++at;
+          Call call{text.substr(begin, at - begin), ""};
+          skip_space();
+          if (call.name.empty() || at == text.size() || text[at] != '(')
+            {
+              why = "expected 'name(...)' at '" + text.substr(begin) + "'";
+              return {};
+            }
+          const std::size_t open  = at;
+          unsigned int      depth = 0;
+          for (; at < text.size(); ++at)
+            if (text[at] == '(')
+              ++depth;
+            else if (text[at] == ')' && --depth == 0)
+              break;
+          if (at == text.size())
+            {
+              why = "the '(' after '" + call.name + "' is not closed";
+              return {};
+            }
+          call.inside =
+              dealii::Utilities::trim(text.substr(open + 1, at - open - 1));
+          calls.push_back(call);
+          ++at;
+        }
+      return calls;
+    }
+
+    // shift(...) and material(...) of a body into @p body; "" or the
+    // reason they are wrong.
+    std::string
+    parse_body_options(const std::vector<Call> &calls,
+                       const ParseContext      &context,
+                       MeshParameters::Body    &body)
+    {
+      const std::string     dimension = std::to_string(context.dimension);
+      std::set<std::string> seen;
+      for (std::size_t c = 1; c < calls.size(); ++c)
+        {
+          const Call       &call    = calls[c];
+          const std::string written = call.name + "(" + call.inside + ")";
+          if (call.name != "shift" && call.name != "material")
+            return "'" + written + "' is neither shift(...) nor material(...)";
+          if (!seen.insert(call.name).second)
+            return call.name + "(...) is given twice";
+          if (call.name == "shift")
+            {
+              std::vector<double> shift;
+              try
+                {
+                  shift = parse_doubles(call.inside);
+                }
+              catch (const std::exception &)
+                {
+                  return written + " is not " + dimension + " numbers";
+                }
+              for (const double x : shift)
+                if (!std::isfinite(x))
+                  return written + " is not " + dimension + " finite numbers";
+              if (shift.size() != context.dimension)
+                return written + " has " + std::to_string(shift.size()) +
+                       " numbers for " + dimension + " dimensions";
+              body.shift = shift;
+            }
+          else
+            {
+              int id = -1;
+              try
+                {
+                  id = dealii::Utilities::string_to_int(call.inside);
+                }
+              catch (const std::exception &)
+                {
+                }
+              if (id < 0 || id > 255)
+                return written + " is not a material id 0..255";
+              body.material_id = static_cast<unsigned int>(id);
+            }
+        }
+      return "";
+    }
+
+    // Body @p index (from 1) of Mesh/Bodies, or throws naming it.
+    MeshParameters::Body
+    parse_body(const std::string  &text,
+               const unsigned int  index,
+               const ParseContext &context)
+    {
+      MeshParameters::Body body;
+      body.text = text;
+      std::string why;
+      const auto  calls = split_calls(text, why);
+      if (text.empty())
+        why = "is empty";
+      else if (why.empty() &&
+               (calls[0].name == "shift" || calls[0].name == "material"))
+        why = "starts with " + calls[0].name + "(...), not with a generator";
+      if (why.empty())
+        why = parse_body_options(calls, context, body);
+      if (!why.empty())
+        context.fail("Mesh/Bodies",
+                     "body " + std::to_string(index) + " '" + text + "': " +
+                         why + " (a body is 'generator(arguments) [shift(" +
+                         (context.dimension == 2 ? "x, y" : "x, y, z") +
+                         ")] [material(id)]')");
+      body.generator_name      = calls[0].name;
+      body.generator_arguments = calls[0].inside;
+      return body;
+    }
   } // namespace
 
   void
   MeshParameters::parse_parameters(dealii::ParameterHandler &prm,
                                    const ParseContext       &context)
   {
-    std::string regions;
+    std::string regions, bodies_text;
     in_subsection(prm, "Mesh", [&]() {
       source              = prm.get("Source");
       generator_name      = prm.get("Generator");
@@ -118,10 +290,21 @@ namespace vbe
       simplex_generator   = prm.get("Cell type") == "simplex";
       global_refinements  = prm.get_integer("Global refinements");
       regions             = prm.get("Material regions");
+      bodies_text         = prm.get("Bodies");
     });
     material_regions.clear();
     for (const auto &region : dealii::Utilities::split_string_list(regions, ';'))
       material_regions.push_back(parse_region(region, context));
+    // Bodies are generated; a gmsh file holds its own bodies.
+    if (source == "file" && !dealii::Utilities::trim(bodies_text).empty())
+      context.fail("Mesh/Bodies",
+                   "is set but Source = file; bodies are generated, set "
+                   "Source = generator or leave Bodies empty");
+    bodies.clear();
+    for (const auto &body :
+         dealii::Utilities::split_string_list(bodies_text, ';'))
+      bodies.push_back(parse_body(
+          dealii::Utilities::trim(body), bodies.size() + 1, context));
     if (source == "file")
       {
         if (file.empty())

@@ -1,8 +1,8 @@
+#include <vbe/fem/connected_bodies.h>
 #include <vbe/fem/rigid_body_modes.h>
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/dofs/dof_tools.h>
-#include <deal.II/grid/grid_tools.h>
 
 #include <map>
 
@@ -25,17 +25,19 @@ namespace vbe
           for (unsigned int i = 0; i < indices.size(); ++i)
             component_of[indices[i]] = fe.system_to_component_index(i).first;
         }
-    const auto &triangulation = dof_handler.get_triangulation();
-    const MPI_Comm comm       = triangulation.get_communicator();
-    const auto     box        = dealii::GridTools::compute_bounding_box(triangulation);
-    dealii::Point<dim> centre = box.center();
-    for (unsigned int d = 0; d < dim; ++d)
-      centre[d] = dealii::Utilities::MPI::sum(centre[d], comm) /
-                  dealii::Utilities::MPI::n_mpi_processes(comm);
+    // Bodies that share no dof move rigidly each on its own: every body
+    // gets its own modes, about its own centre, zero on the other bodies.
+    const ConnectedBodies<dim>      bodies = find_connected_bodies(dof_handler);
+    std::vector<dealii::Point<dim>> centres;
+    for (const auto &box : bodies.bounding_boxes)
+      centres.push_back(box.center());
 
-    const dealii::IndexSet &owned       = dof_handler.locally_owned_dofs();
-    const unsigned int      n_rotations = dim == 2 ? 1 : 3;
-    std::vector<dealii::TrilinosWrappers::MPI::Vector> modes(dim + n_rotations);
+    const MPI_Comm comm = dof_handler.get_triangulation().get_communicator();
+    const dealii::IndexSet &owned         = dof_handler.locally_owned_dofs();
+    const unsigned int      n_rotations   = dim == 2 ? 1 : 3;
+    const unsigned int      modes_of_body = dim + n_rotations;
+    std::vector<dealii::TrilinosWrappers::MPI::Vector> modes(bodies.n_bodies *
+                                                             modes_of_body);
     for (auto &m : modes)
       m.reinit(owned, comm);
     for (const auto &[dof, point] : points)
@@ -45,17 +47,20 @@ namespace vbe
         const auto found = component_of.find(dof);
         if (found == component_of.end())
           continue;
-        const unsigned int c = found->second;
-        const auto         X = point - centre;
-        modes[c][dof]        = 1.0;
+        const unsigned int body = bodies.body_of(dof);
+        auto *const        mode = &modes[body * modes_of_body];
+        const unsigned int c    = found->second;
+        const auto         X    = point - centres[body];
+        mode[c][dof]            = 1.0;
         if (dim == 2)
-          modes[2][dof] = c == 0 ? -X[1] : X[0];
+          mode[2][dof] = c == 0 ? -X[1] : X[0];
         else
           {
-            // omega_r x X for the unit rotation about axis r.
+            // X x e_r: the unit rotation about axis r (the sign is the
+            // former code's, kept so that one body's answers keep their bits).
             const unsigned int a = (c + 1) % 3, b = (c + 2) % 3;
-            modes[dim + a][dof] = -X[b];
-            modes[dim + b][dof] = X[a];
+            mode[dim + a][dof] = -X[b];
+            mode[dim + b][dof] = X[a];
           }
       }
     for (auto &m : modes)
@@ -64,7 +69,9 @@ namespace vbe
   }
 
   template std::vector<dealii::TrilinosWrappers::MPI::Vector>
-  make_rigid_body_modes(const dealii::Mapping<2> &, const dealii::DoFHandler<2> &);
+  make_rigid_body_modes(const dealii::Mapping<2> &,
+                        const dealii::DoFHandler<2> &);
   template std::vector<dealii::TrilinosWrappers::MPI::Vector>
-  make_rigid_body_modes(const dealii::Mapping<3> &, const dealii::DoFHandler<3> &);
+  make_rigid_body_modes(const dealii::Mapping<3> &,
+                        const dealii::DoFHandler<3> &);
 } // namespace vbe

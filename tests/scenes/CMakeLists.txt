@@ -61,6 +61,9 @@ foreach(case
     misspelled_entry
     misspelled_subsection
     material_region_malformed
+    mesh_bodies_bad_shift
+    mesh_bodies_touching
+    mesh_bodies_with_file
     output_directory_unwritable
     override_without_value
     missing_mesh_file
@@ -204,4 +207,22 @@ if(VBE_MPIEXEC)
     TIMEOUT 300
     ARGS --parameters ${CMAKE_SOURCE_DIR}/parameters
          --scene ${VBE_DEFAULT_SCENE} --case two_ranks --mpiexec ${VBE_MPIEXEC})
+endif()
+
+# Contact between bodies (issue 24): momentum, energy, no intersection by
+# CGAL's independent test, the same answer on 2 ranks.
+vbe_python_test(NAME contact_bodies_two_balls SCRIPT check_contact_bodies.py
+  LABELS scene contact
+  TIMEOUT 300
+  ARGS --scene ${CMAKE_SOURCE_DIR}/parameters/contact_two_balls.prm
+       --case two_balls
+       --surface-check $<TARGET_FILE:check_surface_intersections>)
+if(VBE_MPIEXEC)
+  vbe_python_test(NAME contact_bodies_two_balls_np2 SCRIPT check_contact_bodies.py
+    LABELS scene contact mpi
+    TIMEOUT 400
+    PROCESSORS 2
+    ARGS --scene ${CMAKE_SOURCE_DIR}/parameters/contact_two_balls.prm
+         --case two_balls_np2 --mpiexec ${VBE_MPIEXEC}
+         --surface-check $<TARGET_FILE:check_surface_intersections>)
 endif()

@@ -50,6 +50,10 @@ TETRAHEDRA = chain(setter("Mesh", "Source", "file"),
                    setter("Mesh", "File", TETRAHEDRAL_MESH),
                    setter("Boundary conditions", "Clamped boundary ids", "1"))
 
+# Half of the default bar, for Mesh/Bodies.
+BAR_HALF = ("subdivided_hyper_rectangle(8, 2, 2 : 0, 0, 0 : 0.5, 0.1, 0.1 "
+            ": true)")
+
 # name: (command, edit of the scene text, --set arguments, words that the
 # error line must contain: the entry and the reason).
 CASES = {
@@ -146,6 +150,23 @@ CASES = {
                                   setter("Mesh", "Material regions",
                                          "1 : 0, 0 : 1, 1"), [],
                                   ["Mesh/Material regions", "is not"]),
+    # Mesh/Bodies: a shift of the wrong length (found while parsing), two
+    # bodies that share a face (found when the mesh is made), bodies with
+    # a gmsh file.
+    "mesh_bodies_bad_shift": ("run",
+                              setter("Mesh", "Bodies", BAR_HALF + "; " +
+                                     BAR_HALF + " shift(0.6, 0)"), [],
+                              ["Mesh/Bodies", "body 2", "shift(0.6, 0)",
+                               "3 dimensions"]),
+    "mesh_bodies_touching": ("validate",
+                             setter("Mesh", "Bodies", BAR_HALF + "; " +
+                                    BAR_HALF + " shift(0.5, 0, 0)"), [],
+                             ["Mesh/Bodies", "bodies 1", "and 2", "touch"]),
+    "mesh_bodies_with_file": ("run",
+                              chain(setter("Mesh", "Source", "file"),
+                                    setter("Mesh", "File", TETRAHEDRAL_MESH),
+                                    setter("Mesh", "Bodies", BAR_HALF)), [],
+                              ["Mesh/Bodies", "Source = file"]),
     "material_id_not_listed": ("run",
                                setter("Mesh", "Material regions",
                                       "3 : 0, 0, 0 : 0.5, 1, 1"), [],

@@ -12,8 +12,8 @@ floating-point sums (assembly over cells, MPI reductions) differs, so the
 results differ at round-off amplified by the conditioning of the Newton
 systems. Integer columns (step, iteration and evaluation counts, retries,
 fallback counters, convergence flag: every column not named below) must
-match exactly. Energies, min_J, time and dt: relative 1e-8 + absolute 1e-12
-(J). gradient_norm and max_step_over_dt are the round-off left after
+match exactly. Energies, min_J, momentum, time and dt: relative 1e-8 +
+absolute 1e-12 (J, kg m/s). gradient_norm and max_step_over_dt are the round-off left after
 convergence (|g| ~ 1e-9 |g_0|) and are not compared; neither is
 wall_seconds. Probe displacements: absolute 1e-9 + 1e-8 * (largest probe
 displacement), i.e. 1e-8 relative to the probe magnitude.
@@ -32,7 +32,8 @@ INTERVAL = 5
 # iteration counts, retries, convergence flags and any other counter.
 CLOSE = ("time", "dt", "elastic_energy", "kinetic_energy",
          "gravitational_energy", "total_energy", "potential_start",
-         "potential_predictor", "potential_final", "min_J")
+         "potential_predictor", "potential_final", "min_J", "momentum_x",
+         "momentum_y", "momentum_z")
 IGNORED = ("gradient_norm", "max_step_over_dt", "wall_seconds")
 
 

@@ -10,7 +10,8 @@
 namespace vbe
 {
   /** Section "Contact": rigid analytic obstacles the body may touch and
-   * never penetrates; the barrier term exists only when there are any. */
+   * never penetrates, and contact between bodies and within one; each
+   * barrier term exists only when the scene asks for it. */
   struct ContactParameters
   {
     /** A half-space or a ball the body stays out of. */
@@ -37,11 +38,21 @@ namespace vbe
     /** Coulomb friction (IPC's lagged, smoothed model); 0: frictionless. */
     double friction_coefficient = 0.0;
     double friction_velocity    = 1e-3; // eps_v in m/s: below it, sticking
+    /** Contact between the surfaces of different bodies; and within one. */
+    bool between_bodies = false;
+    bool self_contact   = false;
 
+    /** Whether the scene has the obstacle term. */
     bool
-    active() const
+    has_obstacles() const
     {
       return !obstacles.empty();
+    }
+    /** Whether the scene has the term between surface primitives. */
+    bool
+    between_surfaces() const
+    {
+      return between_bodies || self_contact;
     }
     bool
     moving() const;

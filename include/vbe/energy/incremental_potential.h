@@ -103,6 +103,14 @@ namespace vbe
                           MatrixType       *hessian,
                           HessianProjection projection) const;
 
+    /** Adds the global terms' rows to the gradient and Hessian, compresses
+     * them, and their values to the ranks' sum @p result. */
+    PotentialValue
+    add_global_terms(const std::vector<GlobalContribution> &global,
+                     PotentialValue                          result,
+                     VectorType                             *gradient,
+                     MatrixType                             *hessian) const;
+
     const Discretization<dim>                           &disc;
     std::vector<std::shared_ptr<const EnergyTerm<dim>>>  energy_terms;
     std::vector<std::shared_ptr<const GlobalEnergyTerm<dim>>> global_terms;

@@ -78,6 +78,18 @@ namespace vbe
     bool
     admits_guess(const VectorType &start, const VectorType &guess) const override;
 
+    /**
+     * From now on, an evaluation at u is feasible only if the straight
+     * path to it from the last feasible evaluation (first: @p u_safe) is
+     * free of contact; so a state reached by a minimizer that does not
+     * ask max_feasible_step() (KINSOL, ROL) is free of intersections too:
+     * a free path from a state without intersections ends in one. Costs
+     * one CCD pass per evaluation, which Newton's feasible step makes
+     * unnecessary.
+     */
+    void
+    guard_evaluations(const VectorType &u_safe);
+
     /** x = X + u at every surface vertex, on every rank (collective). */
     std::vector<dealii::Point<dim>>
     positions(const VectorType &u) const;
@@ -131,11 +143,24 @@ namespace vbe
     dealii::types::global_dof_index
     assembled(dealii::types::global_dof_index dof, bool column) const;
 
+    /** The earliest time in [0, 1] of contact on the straight paths from
+     * @p x0 to @p x1 (conservative, additive CCD); infinity if none. */
+    double
+    time_of_impact(const std::vector<dealii::Point<dim>> &x0,
+                   const std::vector<dealii::Point<dim>> &x1) const;
+
+    /** With guarded evaluations: whether the path from the last safe
+     * state to @p x is free (then x becomes the safe state). */
+    bool
+    reached_without_crossing(const std::vector<dealii::Point<dim>> &x) const;
+
     const Discretization<dim>      &disc;
     const ContactSurface<dim>       contact_surface;
     const SurfaceWeights<dim>       weights;
     const double                    d_hat;
     const bool                      self_contact;
     std::optional<BarrierStiffness> kappa;
+    bool                            guarded = false;
+    mutable std::vector<dealii::Point<dim>> safe_positions;
   };
 } // namespace vbe

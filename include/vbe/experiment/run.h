@@ -4,6 +4,7 @@
 
 #include <mpi.h>
 
+#include <array>
 #include <map>
 #include <string>
 #include <vector>
@@ -33,9 +34,14 @@ namespace vbe
     double       gravitational_energy = 0.0;
     double       load_energy       = 0.0; // -f . u of the dead loads
     double       barrier_energy    = 0.0; // contact barrier B(x)
-    double       min_distance      = -1.0; // to the obstacles; -1: none
+    double       min_distance      = -1.0; // the smaller of the two below
+    double       min_obstacle_distance = -1.0; // -1: none
+    double       min_surface_distance  = -1.0; // between primitives
     double       contact_force     = 0.0; // sum of |resultant| per obstacle
     double       total_energy      = 0.0;
+    /** Total linear momentum M v (0 without inertia): conserved where no
+     * external force acts, e.g. by contact between free bodies. */
+    std::array<double, 3> momentum = {{0.0, 0.0, 0.0}};
     double       potential_start   = 0.0; // E_n(x_n)
     double       potential_predictor = 0.0; // E_n(chi_n)
     double       potential_final   = 0.0; // E_n(x_{n+1})

@@ -149,6 +149,10 @@ namespace vbe
     void
     record(const StepStatistics &row);
 
+    /** contact_surface-<step>.vtp: the contact surface at this state. */
+    void
+    write_surface(unsigned int step_number);
+
     /** Row and frame of the state at t = 0, then the header. */
     void
     record_initial_state();

@@ -7,6 +7,7 @@
 #include <vbe/energy/gravity_term.h>
 #include <vbe/energy/incremental_potential.h>
 #include <vbe/energy/inertia_term.h>
+#include <vbe/energy/surface_contact_term.h>
 #include <vbe/experiment/run.h>
 #include <vbe/experiment/scene.h>
 #include <vbe/fem/discretization.h>
@@ -54,9 +55,13 @@ namespace vbe
     std::vector<std::shared_ptr<DeadLoadTerm<dim>>> dead_loads;
     std::shared_ptr<ContactTerm<dim>>      contact; // if obstacles
     std::shared_ptr<FrictionTerm<dim>>     friction; // if mu > 0
+    /** Between bodies and within one, if the scene asks for it. */
+    std::shared_ptr<SurfaceContactTerm<dim>> surface_contact;
 
     ConvergenceTest                        convergence;
     MatrixType                             mass_matrix;
+    /** 1 on the dofs of component d: sums M v into the momentum. */
+    std::vector<VectorType>                translations;
     std::unique_ptr<ExactSolutionError<dim>> exact_error; // if given
 
   private:
@@ -71,6 +76,11 @@ namespace vbe
     /** The barrier of the obstacles and, if mu > 0, the friction. */
     void
     add_contact();
+
+    /** The barrier between surface primitives; InputError if the
+     * surfaces start crossing or touching. */
+    void
+    add_surface_contact();
 
     /** 1/2 v^T M v and its Hessian, the mass matrix. */
     void

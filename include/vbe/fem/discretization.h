@@ -77,8 +77,9 @@ namespace vbe
     interpolate(const std::string &expressions, VectorType &u) const;
 
     /**
-     * Translations and infinitesimal rotations about the centre of the
-     * body, as owned vectors: the near-null space of elasticity for AMG.
+     * Translations and infinitesimal rotations of each body about its own
+     * centre, as owned vectors: the near-null space of elasticity for AMG
+     * (make_rigid_body_modes).
      */
     std::vector<VectorType>
     rigid_body_modes() const;

@@ -25,13 +25,26 @@ namespace vbe
       std::vector<double> lower, upper;
     };
     std::vector<MaterialRegion> material_regions;
+    /** One body of Mesh/Bodies: a generator call, shifted, of one
+     * material. */
+    struct Body
+    {
+      std::string         text; // as written in the entry, for errors
+      std::string         generator_name;
+      std::string         generator_arguments;
+      std::vector<double> shift; // one number per dimension; empty: none
+      unsigned int        material_id = 0;
+    };
+    /** Mesh/Bodies; empty: the one body of Generator and its arguments. */
+    std::vector<Body> bodies;
 
     /** Declares subsection "Mesh" in the current one. */
     static void
     declare_parameters(dealii::ParameterHandler &prm,
                        unsigned int              dimension = 3);
 
-    /** Reads subsection "Mesh"; checks the regions and that File exists. */
+    /** Reads subsection "Mesh"; checks the regions, the syntax of the
+     * bodies and that File exists. */
     void
     parse_parameters(dealii::ParameterHandler &prm, const ParseContext &context);
   };

@@ -31,7 +31,7 @@ namespace vbe
   /** What the AMG and p-multigrid preconditioners know of the mesh. */
   struct MultigridData
   {
-    /** dim (dim+1)/2 owned vectors spanning the kernel of the
+    /** dim (dim+1)/2 owned vectors per body spanning the kernel of the
      * unconstrained elastic operator; may be empty. */
     std::vector<VectorType>                  rigid_body_modes;
     /** The Q1 level of a degree >= 2 discretization, for 'pmg'. */
