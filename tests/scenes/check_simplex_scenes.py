@@ -112,7 +112,8 @@ end
 
 CLOSE = ("time", "dt", "elastic_energy", "kinetic_energy",
          "gravitational_energy", "load_energy", "total_energy",
-         "potential_start", "potential_predictor", "potential_final", "min_J")
+         "potential_start", "potential_predictor", "potential_final", "min_J", "momentum_x",
+         "momentum_y", "momentum_z")
 IGNORED = ("gradient_norm", "max_step_over_dt", "wall_seconds")
 TIMEOUT = 600  # seconds per run
 
