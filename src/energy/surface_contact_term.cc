@@ -1,9 +1,8 @@
 #include <vbe/energy/continuous_collision.h>
 #include <vbe/energy/surface_contact_term.h>
+#include <vbe/material/tangent_projection.h>
 
 #include <deal.II/base/mpi.h>
-
-#include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <array>
@@ -15,26 +14,6 @@ namespace vbe
 {
   namespace
   {
-    // The nearest positive semi-definite matrix (clamped eigenvalues).
-    template <int n>
-    dealii::Tensor<2, n>
-    positive_semidefinite_part(const dealii::Tensor<2, n> &h)
-    {
-      Eigen::Matrix<double, n, n> m;
-      for (unsigned int i = 0; i < n; ++i)
-        for (unsigned int j = 0; j < n; ++j)
-          m(i, j) = 0.5 * (h[i][j] + h[j][i]);
-      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, n, n>> eigen(m);
-      const auto clamped = eigen.eigenvalues().cwiseMax(0.0).asDiagonal();
-      const Eigen::Matrix<double, n, n> p =
-        eigen.eigenvectors() * clamped * eigen.eigenvectors().transpose();
-      dealii::Tensor<2, n> out;
-      for (unsigned int i = 0; i < n; ++i)
-        for (unsigned int j = 0; j < n; ++j)
-          out[i][j] = p(i, j);
-      return out;
-    }
-
     // The length kappa = auto divides by: the mean sqrt(area) of the
     // triangles (2D: the mean segment length), as for the obstacles.
     template <int dim>
@@ -184,12 +163,11 @@ namespace vbe
         if (!any_row)
           continue;
         out.values.reinit(n, n);
-        const auto h = projection == HessianProjection::none ?
-                         block.hessian :
-                         positive_semidefinite_part(block.hessian);
         for (unsigned int i = 0; i < n; ++i)
           for (unsigned int j = 0; j < n; ++j)
-            out.values(i, j) = h[i][j];
+            out.values(i, j) = block.hessian[i][j];
+        if (projection != HessianProjection::none)
+          project_matrix_to_psd(out.values);
         result.hessian.push_back(std::move(out));
       }
     return result;

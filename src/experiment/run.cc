@@ -203,11 +203,9 @@ namespace vbe
   void
   SceneRun<dim>::set_initial_state()
   {
-    VectorType u0, v0;
-    sim.disc.reinit_vector(u0);
+    const VectorType u0 = sim.initial_displacement();
+    VectorType       v0;
     sim.disc.reinit_vector(v0);
-    sim.disc.interpolate(scene.initial.displacement, u0);
-    sim.disc.apply_boundary_values(0.0, u0);
     if (!scene.time.quasi_static)
       sim.disc.interpolate(scene.initial.velocity, v0);
     integrator->set_initial_state(u0, v0);

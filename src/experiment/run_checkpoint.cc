@@ -6,6 +6,9 @@
 #include <csignal>
 #include <filesystem>
 #include <map>
+#include <string>
+#include <utility>
+#include <vector>
 
 // The checkpoint glue of a run: what a checkpoint must match, reading one
 // to resume from, writing one, and the stop that a signal asks for.
@@ -30,6 +33,41 @@ namespace vbe
     return id;
   }
 
+  namespace
+  {
+    // A barrier's adaptive kappa and the smallest distance it adapts
+    // from, under names with @p prefix (the obstacles' and the surfaces'
+    // terms have the same state).
+    template <typename BarrierTerm>
+    void
+    save_barrier_stiffness(const BarrierTerm &term, const std::string &prefix,
+                           std::vector<std::pair<std::string, double>> &state)
+    {
+      state.emplace_back(prefix + "barrier_stiffness", term.stiffness());
+      state.emplace_back(prefix + "previous_min_distance",
+                         term.previous_min_distance());
+    }
+
+    template <typename BarrierTerm>
+    void
+    restore_barrier_stiffness(BarrierTerm                         &term,
+                              const std::map<std::string, double> &saved,
+                              const std::string                   &prefix,
+                              const std::string                   &folder)
+    {
+      const auto kappa    = saved.find(prefix + "barrier_stiffness");
+      const auto distance = saved.find(prefix + "previous_min_distance");
+      if (kappa == saved.end())
+        throw InputError(folder, "--resume",
+                         "the checkpoint has no " +
+                           (prefix.empty() ? std::string() : std::string("surface ")) +
+                           "barrier stiffness");
+      term.restore_stiffness(kappa->second, distance == saved.end() ?
+                                              0.0 :
+                                              distance->second);
+    }
+  } // namespace
+
   // Reads and checks the checkpoint to resume from (InputError).
   template <int dim>
   void
@@ -42,27 +80,13 @@ namespace vbe
     r.state = read_checkpoint(r.folder, dir, identity,
                               sim.disc.dof_handler.locally_owned_dofs(),
                               r.u, r.v, comm);
+    const std::map<std::string, double> saved(r.state.term_state.begin(),
+                                              r.state.term_state.end());
     if (sim.contact)
-      {
-        std::map<std::string, double> saved(r.state.term_state.begin(),
-                                            r.state.term_state.end());
-        if (saved.count("barrier_stiffness") == 0)
-          throw InputError(r.folder, "--resume",
-                           "the checkpoint has no barrier stiffness");
-        sim.contact->restore_stiffness(saved["barrier_stiffness"],
-                                       saved["previous_min_distance"]);
-      }
+      restore_barrier_stiffness(*sim.contact, saved, "", r.folder);
     if (sim.surface_contact)
-      {
-        std::map<std::string, double> saved(r.state.term_state.begin(),
-                                            r.state.term_state.end());
-        if (saved.count("surface_barrier_stiffness") == 0)
-          throw InputError(r.folder, "--resume",
-                           "the checkpoint has no surface barrier stiffness");
-        sim.surface_contact->restore_stiffness(
-          saved["surface_barrier_stiffness"],
-          saved["surface_previous_min_distance"]);
-      }
+      restore_barrier_stiffness(*sim.surface_contact, saved, "surface_",
+                                r.folder);
     step                 = r.state.step;
     last_written         = r.state.last_written;
     last_checkpoint_step = r.state.step;
@@ -93,17 +117,9 @@ namespace vbe
     if (!scene.nonlinear.iteration_log.empty())
       state.csv_bytes.emplace_back(base(iterations), iterations.size());
     if (sim.contact)
-      state.term_state = {
-        {"barrier_stiffness", sim.contact->stiffness()},
-        {"previous_min_distance", sim.contact->previous_min_distance()}};
+      save_barrier_stiffness(*sim.contact, "", state.term_state);
     if (sim.surface_contact)
-      {
-        state.term_state.emplace_back("surface_barrier_stiffness",
-                                      sim.surface_contact->stiffness());
-        state.term_state.emplace_back(
-          "surface_previous_min_distance",
-          sim.surface_contact->previous_min_distance());
-      }
+      save_barrier_stiffness(*sim.surface_contact, "surface_", state.term_state);
     write_checkpoint(dir, state, identity,
                      sim.disc.dof_handler.locally_owned_dofs(),
                      integrator->displacement(), integrator->velocity(),

@@ -9,6 +9,19 @@
 
 namespace vbe
 {
+  namespace
+  {
+    // The largest Young's modulus: what kappa = auto scales with.
+    double
+    stiffest_modulus(const Scene &scene)
+    {
+      double stiffest = 0.0;
+      for (const auto &m : scene.materials)
+        stiffest = std::max(stiffest, m.constants.youngs_modulus);
+      return stiffest;
+    }
+  } // namespace
+
   template <int dim>
   Simulation<dim>::Simulation(const Scene &scene, MPI_Comm comm)
     : scene(scene)
@@ -62,16 +75,24 @@ namespace vbe
         disc, scene.output.exact_displacement);
   }
 
+  template <int dim>
+  VectorType
+  Simulation<dim>::initial_displacement() const
+  {
+    VectorType u0;
+    disc.reinit_vector(u0);
+    disc.interpolate(scene.initial.displacement, u0);
+    disc.apply_boundary_values(0.0, u0);
+    return u0;
+  }
+
   // A body that starts inside an obstacle has no feasible state to
   // start from: bad input, found before anything is written.
   template <int dim>
   void
   Simulation<dim>::check_initial_contact() const
   {
-    VectorType u0;
-    disc.reinit_vector(u0);
-    disc.interpolate(scene.initial.displacement, u0);
-    disc.apply_boundary_values(0.0, u0);
+    const VectorType u0 = initial_displacement();
     const ContactMeasure m = contact->measure(u0);
     if (m.n_nodes == 0)
       throw InputError(scene.file, "Contact/Boundary ids",
@@ -112,9 +133,7 @@ namespace vbe
   void
   Simulation<dim>::add_contact()
   {
-    double stiffest = 0.0;
-    for (const auto &m : scene.materials)
-      stiffest = std::max(stiffest, m.constants.youngs_modulus);
+    const double stiffest = stiffest_modulus(scene);
     contact =
       std::make_shared<ContactTerm<dim>>(disc, scene.contact, stiffest);
     check_initial_contact();
@@ -134,9 +153,7 @@ namespace vbe
   void
   Simulation<dim>::add_surface_contact()
   {
-    double stiffest = 0.0;
-    for (const auto &m : scene.materials)
-      stiffest = std::max(stiffest, m.constants.youngs_modulus);
+    const double stiffest = stiffest_modulus(scene);
     const auto &c   = scene.contact;
     surface_contact = std::make_shared<SurfaceContactTerm<dim>>(
       disc, c, stiffest, c.self_contact);
@@ -152,10 +169,7 @@ namespace vbe
 
     // The initial state: no crossing and no contact (the barrier is
     // infinite there).
-    VectorType u0;
-    disc.reinit_vector(u0);
-    disc.interpolate(scene.initial.displacement, u0);
-    disc.apply_boundary_values(0.0, u0);
+    const VectorType u0 = initial_displacement();
     const auto x = surface_contact->positions(u0);
     if (const auto crossing = find_surface_crossing(surface, x, c.self_contact))
       throw InputError(scene.file, "Mesh",

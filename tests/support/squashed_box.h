@@ -13,6 +13,9 @@
 
 #include "box_scene.h"
 
+#include <gtest/gtest.h>
+
+#include <cmath>
 #include <map>
 #include <random>
 #include <string>
@@ -91,4 +94,46 @@ namespace vbe_test
     ContactParameters parameters;
     VectorType        u;
   };
+
+  /**
+   * Central differences at s.u along random free directions w with step
+   * 1e-7 gap: (E(u + h w) - E(u - h w)) / 2h against g . w (relative 1e-6
+   * + @p absolute), and the difference of the gradients against H w (1e-5
+   * of |H w|). @p value_and_gradient(u, g) returns E(u) and writes its
+   * gradient (compressed) into g.
+   */
+  template <typename ValueAndGradient>
+  void
+  expect_derivatives_match(const SquashedBox &s,
+                           const VectorType  &g,
+                           const MatrixType  &H,
+                           ValueAndGradient   value_and_gradient,
+                           const unsigned int seed,
+                           const int          directions,
+                           const double       absolute)
+  {
+    std::mt19937 rng(seed);
+    const double h = 1e-7 * gap;
+    for (int k = 0; k < directions; ++k)
+      {
+        const VectorType w = s.random_direction(rng);
+        VectorType       up(s.u), um(s.u), gp, gm, Hw;
+        up.add(h, w);
+        um.add(-h, w);
+        s.disc.reinit_vector(gp);
+        s.disc.reinit_vector(gm);
+        s.disc.reinit_vector(Hw);
+        const double ep          = value_and_gradient(up, gp);
+        const double em          = value_and_gradient(um, gm);
+        const double directional = g * w;
+        EXPECT_NEAR((ep - em) / (2 * h), directional,
+                    1e-6 * std::abs(directional) + absolute);
+        H.vmult(Hw, w);
+        VectorType fd(gp);
+        fd -= gm;
+        fd /= 2 * h;
+        fd -= Hw;
+        EXPECT_LT(fd.linfty_norm(), 1e-5 * Hw.linfty_norm());
+      }
+  }
 } // namespace vbe_test

@@ -79,31 +79,13 @@ namespace
     f.potential.evaluate(f.s.u, EvaluationLevel::hessian, &g, &H);
     EXPECT_EQ(f.potential.pattern_rebuilds(), 1u); // it holds now
 
-    std::mt19937 rng(3);
-    const double h = 1e-7 * vbe_test::gap;
-    for (int k = 0; k < 4; ++k)
-      {
-        const VectorType w = f.s.random_direction(rng);
-        VectorType       up(f.s.u), um(f.s.u), gp, gm, Hw;
-        up.add(h, w);
-        um.add(-h, w);
-        f.s.disc.reinit_vector(gp);
-        f.s.disc.reinit_vector(gm);
-        f.s.disc.reinit_vector(Hw);
-        const double ep =
-          f.potential.evaluate(up, EvaluationLevel::gradient, &gp).value;
-        const double em =
-          f.potential.evaluate(um, EvaluationLevel::gradient, &gm).value;
-        const double directional = g * w;
-        EXPECT_NEAR((ep - em) / (2 * h), directional,
-                    1e-6 * std::abs(directional) + 1e-10);
-        H.vmult(Hw, w);
-        VectorType fd(gp);
-        fd -= gm;
-        fd /= 2 * h;
-        fd -= Hw;
-        EXPECT_LT(fd.linfty_norm(), 1e-5 * Hw.linfty_norm());
-      }
+    vbe_test::expect_derivatives_match(
+      f.s, g, H,
+      [&](const VectorType &x, VectorType &gradient) {
+        return f.potential.evaluate(x, EvaluationLevel::gradient, &gradient)
+          .value;
+      },
+      3, 4, 1e-10);
   }
 
   // Projected pair blocks: H w . w >= the elastic part's for every w.

@@ -53,36 +53,16 @@ namespace
     ASSERT_LT(d_min, d_hat);
     ASSERT_GT(v.value, 0.0);
 
-    std::mt19937 rng(9);
-    const double h = 1e-7 * gap;
-    for (int k = 0; k < 5; ++k)
-      {
-        const VectorType w = s.random_direction(rng);
-        VectorType       up(s.u), um(s.u), gp, gm, Hw;
-        up.add(h, w);
-        um.add(-h, w);
-        s.disc.reinit_vector(gp);
-        s.disc.reinit_vector(gm);
-        s.disc.reinit_vector(Hw);
-        const auto cp = term.evaluate(up, EvaluationLevel::gradient,
-                                      HessianProjection::none);
-        const auto cm = term.evaluate(um, EvaluationLevel::gradient,
-                                      HessianProjection::none);
-        add_contribution(cp, &gp, nullptr);
-        add_contribution(cm, &gm, nullptr);
-        const double ep = cp.value, em = cm.value;
-        gp.compress(dealii::VectorOperation::add);
-        gm.compress(dealii::VectorOperation::add);
-        const double directional = g * w;
-        EXPECT_NEAR((ep - em) / (2 * h), directional,
-                    1e-6 * std::abs(directional) + 1e-12);
-        H.vmult(Hw, w);
-        VectorType fd(gp);
-        fd -= gm;
-        fd /= 2 * h;
-        fd -= Hw;
-        EXPECT_LT(fd.linfty_norm(), 1e-5 * Hw.linfty_norm());
-      }
+    vbe_test::expect_derivatives_match(
+      s, g, H,
+      [&](const VectorType &x, VectorType &gradient) {
+        const auto c =
+          term.evaluate(x, EvaluationLevel::gradient, HessianProjection::none);
+        add_contribution(c, &gradient, nullptr);
+        gradient.compress(dealii::VectorOperation::add);
+        return c.value;
+      },
+      9, 5, 1e-12);
   }
 
   TEST(SurfaceContactTerm, NoPairsWithinOneBodyWithoutSelfContact)

@@ -42,6 +42,11 @@ namespace vbe
     void
     measure(const VectorType &u, const VectorType &v, StepStatistics &row);
 
+    /** u at t = 0: Initial conditions/Displacement with the boundary
+     * values (an owned vector). */
+    VectorType
+    initial_displacement() const;
+
     const Scene                           &scene;
     Discretization<dim>                    disc;
     IncrementalPotential<dim>              potential; // E_n
