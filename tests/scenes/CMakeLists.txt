@@ -218,5 +218,7 @@ vbe_python_test(NAME contact_bodies_two_balls SCRIPT check_contact_bodies.py
        --case two_balls
        --surface-check $<TARGET_FILE:check_surface_intersections>)
 # contact_bodies_two_balls_np2 (check_contact_bodies.py --case
-# two_balls_np2) is not registered yet: its 1- and 2-rank runs part ways
-# sideways (a symmetry round-off breaks); issue 24 continues.
+# two_balls_np2) is not registered yet: at the first contact step the
+# 2-rank run misses the 50-iteration budget and halves dt where the 1-rank
+# run converges in 36, so their time steps and answers differ; issue 24
+# continues.
