@@ -62,3 +62,9 @@ if(benchmark_FOUND)
                              ${CMAKE_SOURCE_DIR}/tests/support)
   deal_ii_setup_target(vbe_assembly_benchmark)
 endif()
+
+# The cost of contact between bodies per Newton iteration
+# (bench/contact/surface_cost.py); not a test. Plain std::chrono timing.
+add_executable(vbe_surface_contact_cost bench/contact/surface_contact_cost.cc)
+target_link_libraries(vbe_surface_contact_cost vbe_core)
+deal_ii_setup_target(vbe_surface_contact_cost)

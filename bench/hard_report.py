@@ -10,7 +10,8 @@ KEEP = ("step", "time", "dt", "newton_iterations", "linear_iterations",
         "gravitational_energy", "total_energy", "min_J", "converged",
         "wall_seconds", "projected_fallbacks", "regularized_fallbacks",
         "gradient_fallbacks", "feasibility_cuts", "barrier_energy",
-        "min_distance", "contact_force")
+        "min_distance", "contact_force", "momentum_x", "momentum_y",
+        "momentum_z")
 
 PROJ = "Nonlinear solver/Hessian projection=quadrature_point"
 BACKENDS = {
@@ -85,6 +86,22 @@ CASES.update({
                               "sets": ["Time/End time=0.3",
                                        "Time/Minimum time step=6e-5"]},
 })
+# Contact between bodies (issue 24, doc/contact.md): IPC's barrier on the
+# distances of the bodies' surface triangles. Both scenes have one material
+# id (0) for all bodies, so the material column replaces every body's model.
+# Their ends: the balls have parted (t = 0.15 s), the stack is at rest
+# (t = 1 s).
+CASES.update({
+    "contact_two_balls": {"dir": "parameters",
+                          "scene": "contact_two_balls.prm",
+                          "kind": "contact_balls",
+                          "sets": ["Time/Minimum time step=7.5e-5"]},
+    "contact_block_stack": {"dir": "parameters",
+                            "scene": "contact_block_stack.prm",
+                            "kind": "contact_stack",
+                            "sets": ["Time/Minimum time step=1.5e-4"]},
+})
+STACK_WEIGHT = 31.7844   # N: (m1 + m2 + m3) g of contact_block_stack.prm
 INVERTED_START = ("inversion_mirror", "inversion_flat", "inversion_point",
                   "random_start")
 
@@ -105,6 +122,18 @@ CRITERIA = {
                "(no penetration), contact_force at the end within 1% of newton's "
                "with the same material (for the impact, at rest at t = 1 s, "
                "newton's is the weight to 1e-5)",
+    "contact_balls": "exit 0, every step converged, the balls come within "
+                     "d_hat (some min_distance >= 0) and min_distance > 0 "
+                     "at every step in contact (statistics.csv: -1 = no "
+                     "pair within d_hat), total momentum_x equal to the "
+                     "initial m v (3.0792 kg m/s) to 1e-6 at every step, "
+                     "and both probes' end displacements within 1% (of "
+                     "their norm) of newton's with the same material",
+    "contact_stack": "exit 0, every step converged, min_distance > 0 at "
+                     "every step (floor and between the blocks), and the "
+                     "floor's force at t = 1 s (body_forces.csv, obstacle_fz "
+                     "summed over the blocks) within 1%% of the total weight "
+                     "%.4f N (newton: 31.7843999659 N)" % STACK_WEIGHT,
 }
 KLU_TIP = {"stable_neo_hookean": -0.0589163141}
 
@@ -118,6 +147,16 @@ def energy_rises(stats, relative=1e-8):
 
 REFERENCE_W = {}   # (case, material) -> final W of newton, set by write()
 REFERENCE_F = {}   # (case, material) -> final contact force of newton
+REFERENCE_P = {}   # (case, material) -> newton's probes at the end
+
+
+def end_probes(r):
+    """[(ux, uy, uz) of each probe] at the last written step, or None."""
+    rows = r.get("probes_end")
+    if not rows:
+        return None
+    return [(p["ux"], p["uy"], p["uz"]) for p in
+            sorted(rows, key=lambda p: p["probe"])]
 
 
 def judge(r):
@@ -176,6 +215,39 @@ def judge(r):
         if ref is not None and abs(F - ref) > 1e-2 * abs(ref):
             return False, "F_end %.4g vs newton's %.4g" % (F, ref)
         return True, "min d %.2g, F %.4g" % (d, F)
+    if kind in ("contact_balls", "contact_stack"):
+        touching = [s["min_distance"] for s in stats
+                    if s["min_distance"] >= 0]
+        if not touching:
+            return False, "no contact"
+        d = min(touching)
+        if kind == "contact_stack":
+            d = min(s["min_distance"] for s in stats)
+        if not d > 0:
+            return False, "min distance %.3g: penetration" % d
+    if kind == "contact_balls":
+        p0 = stats[0]["momentum_x"]
+        dp = max(abs(s["momentum_x"] - p0) for s in stats)
+        if dp > 1e-6 * abs(p0):
+            return False, "momentum_x drifts by %.2g" % dp
+        P, ref = end_probes(r), REFERENCE_P.get((case, r["material"]))
+        if P is None:
+            return False, "no probes"
+        if ref is not None:
+            err = math.sqrt(sum((a - b) ** 2 for p, q in zip(P, ref)
+                                for a, b in zip(p, q)))
+            size = math.sqrt(sum(b * b for q in ref for b in q))
+            if err > 1e-2 * size:
+                return False, "probes %.3g m from newton's (%.2g%%)" % (
+                    err, 100 * err / size)
+        return True, "min d %.2g, u_x %.4g / %.4g" % (d, P[0][0], P[1][0])
+    if kind == "contact_stack":
+        F = r.get("floor_force")
+        if F is None:
+            return False, "no body_forces.csv"
+        if abs(F - STACK_WEIGHT) > 1e-2 * STACK_WEIGHT:
+            return False, "floor %.5g N vs weight %.4f N" % (F, STACK_WEIGHT)
+        return True, "min d %.2g, floor %.6g N" % (d, F)
     return False, "unknown case kind"
 
 
@@ -319,6 +391,69 @@ EXPLANATIONS += [
      "at a different phase of the bounce, as in contrast_cg_amg / "
      "kinsol-fp-aa."),
 ]
+# Contact between bodies (contact_two_balls, contact_block_stack).
+SURFACE_GUARD = (
+    "The retry's 'initial guess is infeasible' is wrong, and it ends the "
+    "run: the retried step starts from x_n, which is feasible (and "
+    "stable_neo_hookean / fixed_corotated are defined at J <= 0, so the "
+    "'J <= 0' of the message cannot be the cause). For every backend but "
+    "newton, src/experiment/simulation.cc calls "
+    "SurfaceContactTerm::guard_evaluations(u0) once, at t = 0, and an "
+    "evaluation is refused when the straight path from the last safe "
+    "evaluated state (safe_positions) to it crosses a surface "
+    "(reached_without_crossing); nothing resets safe_positions to x_n "
+    "when an attempt fails, so the retry's first evaluation is judged "
+    "from the failed attempt's last safe iterate, its x_n is refused, and "
+    "the rule 'an infeasible start is not retried' (finding 5) stops the "
+    "run far above the minimum time step. Fixed after this run: "
+    "SurfaceContactTerm::begin_step makes x_n the safe state of every "
+    "attempt; with it kinsol-fp-aa runs the two balls (as shipped, "
+    "neo_hookean) "
+    "to the end (steps 15-18 retried at dt/4 to dt/32, exit 0); these "
+    "entries are the run before the fix.")
+EXPLANATIONS += [
+    (("contact_two_balls", "kinsol-fp-aa", "fixed_corotated"),
+     "Step 15 (the first step in which the balls come within d_hat) was "
+     "still running when the matrix's 60 s limit stopped the run; the "
+     "iteration log ends with step 14 (steps 1 to 14, free flight, "
+     "converge at the predictor). stable_neo_hookean fails in this step "
+     "and neo_hookean in step 18 (see them)."),
+    (("contact_two_balls", "kinsol-fp-aa", "stable_neo_hookean"),
+     "Step 15, the first in contact: the chord iteration u <- u - H0^-1 "
+     "g(u) uses the Hessian of the step's start, where the balls are "
+     "beyond d_hat, so it has none of the barrier's stiffness, and it "
+     "diverges (|g| 30 -> 5e12 -> 1.4e44 N in iterations 1 to 3, inf "
+     "after 12, with 8 evaluations at infeasible states refused; the "
+     "same cause as "
+     "contact_ball_drop_0.3 / kinsol-fp-aa). " + SURFACE_GUARD),
+    (("contact_two_balls", "kinsol-fp-aa", "neo_hookean"),
+     "Steps 15 to 17, the first in contact, each fail twice (the chord "
+     "Hessian of the step's start has no barrier stiffness: |g| = 1.7e5 "
+     "to 2e17 at the end of the attempts) and pass at dt/4; step 18 "
+     "fails once (26 iterations, |g| = 269), and then " +
+     SURFACE_GUARD[0].lower() + SURFACE_GUARD[1:]),
+    (("contact_block_stack", "kinsol-fp-aa", None),
+     "Step 1 (neo_hookean: step 2, after step 1 passed at dt/2), the "
+     "blocks' landing: the chord iteration u <- u - H0^-1 g(u) uses the "
+     "Hessian of the step's start, where the gaps (1 mm) are beyond d_hat "
+     "(at rest the stack sits at gaps of 0.34 mm), so it has none of the "
+     "barrier's stiffness; with Anderson's extrapolation |g| jumps from "
+     "4.6 to 1.5e5 N in the first iteration and the attempt ends at "
+     "|g| = inf after 21 to 50 iterations, 15 to 27 evaluations at "
+     "infeasible states refused (as contact_ball_drop_0.3 / "
+     "kinsol-fp-aa). " +
+     SURFACE_GUARD),
+    (("contact_block_stack", "kinsol-ls", None),
+     "Not contact: the round-off floor of finding 3. From step 6 on the "
+     "stack is nearly at rest (|g_0| = 0.031 N at the step's start), the "
+     "target Tolerance |g_0| = 1e-8 x 0.031 = 3.1e-10 N (the scene's "
+     "Absolute tolerance is the default 1e-10) is at the gradient's "
+     "round-off for E = 1e8 blocks, and KINSOL's iterations end at |g| = "
+     "3.3e-10 to 4.5e-10 N in all 8 attempts (halving dt lowers |g_0| and "
+     "the target with it: 1.1e-10 N in the last). The report prints |g| "
+     "with 6 decimals, hence '|g| = 0.000000 above the tolerance' "
+     "(finding 15). Newton reaches the target in 5 iterations per step."),
+]
 KINSOL_LS_INCOMPRESSIBLE = (
     "KINSOL linesearch stagnates: the first full Newton step from the "
     "undeformed bar raises |g| from 6.8 to 1.0e4 (lambda/mu = 50 to 500 "
@@ -434,7 +569,8 @@ def plot(results, directory):
         return None
     cases = list(CASES)
     cols = 4
-    rows = int(math.ceil(len(cases) / cols))
+    # at least two empty panels at the end, for the legend
+    rows = int(math.ceil((len(cases) + 2) / cols))
     fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.0 * rows))
     styles = {"newton": "-", "kinsol-ls": "--", "kinsol-fp-aa": ":",
               "rol-tr": "-.", "rol-ls": (0, (5, 1, 1, 1, 1, 1))}
@@ -482,6 +618,10 @@ def write(results, root, directory, vbe):
                 and CASES[r["case"]]["kind"] == "contact"):
             REFERENCE_F[r["case"], r["material"]] = \
                 r["stats"][-1]["contact_force"]
+        if (r["backend"] == "newton" and r["returncode"] == 0 and r["stats"]
+                and CASES[r["case"]]["kind"] == "contact_balls"
+                and end_probes(r)):
+            REFERENCE_P[r["case"], r["material"]] = end_probes(r)
     cols = [(b, m) for b in BACKENDS for m in MATERIALS]
     png = plot(results, directory)
     L = []
@@ -534,10 +674,14 @@ def write(results, root, directory, vbe):
     n = len(results)
     npass = sum(1 for r in results if judge(r)[0])
     L.append("**%d of %d runs pass.**\n" % (npass, n))
-    if png:
+    old_png = os.path.join(directory, "energy.png")
+    if png or os.path.exists(old_png):
         L.append("![total energy per step](results/robustness/energy.png)\n")
         L.append("Total energy per step (line style: backend, colour: "
-                 "material; recovery cases on a symlog axis).\n")
+                 "material; recovery cases on a symlog axis)%s.\n" % (
+                     "" if png else "; not redrawn by the last run of the "
+                     "script (no matplotlib there): the cases added since "
+                     "may be missing from it"))
     L.append("## Measured per case (reference: newton, stable_neo_hookean)\n")
     L.append("| case | steps | retries | min J (run) | energy rises | "
              "max rise / scale | wall s |")
@@ -821,12 +965,34 @@ never exceed E_0.
    and, independent of the backend, the log repeats the last failed
    attempt of a step that fails at the minimum time step (attempts 0 to
    7 for 7 attempts, the last two identical; newton too).
+16. **Contact between bodies** (issue 24; rows contact_two_balls and
+   contact_block_stack, added later and run alone, with a copy of the
+   build of 2026-12-17 07:36 UTC (commit 6cff6e8 and the work in progress
+   on it): `bench/hard_cases --only two_balls,block_stack --merge`, 30
+   runs, 2 at a time, 259 s; the other rows were not rerun). Both scenes
+   have a single material id (0) shared by all bodies, so each material
+   column sets `Materials/Material 0/Model` and applies to every body;
+   none of the columns had to be skipped. newton, rol-tr and rol-ls pass
+   all 12 runs without a retry: the balls keep momentum_x = 3.0792 kg m/s
+   in every printed digit, their end probes agree with newton's to 2e-10
+   (rol-tr) and 4e-11 (rol-ls) of their displacement (kinsol-ls: 1.7e-9),
+   the stack's floor carries 31.7843999659 N in all 9 runs, the weight
+   (31.7844 N). KINSOL fails
+   9 of 12 runs (kinsol-ls passes the balls): fixed_point's chord Hessian
+   of the step's start has no barrier stiffness when contact begins
+   within a step (as in the ball drop), and its failed attempts then hit
+   a bug of the surface guard of the non-newton backends: the retry's
+   x_n is refused as 'the initial guess is infeasible', which also stops
+   the retries (failure list); kinsol-ls on the stack meets the
+   round-off floor of finding 3 once the stack is at rest (target
+   3.1e-10 N, KINSOL ends at 3.3e-10 to 4.5e-10 N).
 
 ## ROL (rol-tr, rol-ls)
 
 The matrix above is the current default, `ROL/Initial radius` = 1 (in
 ROL's trust-region norm; the preconditioner's for truncated CG): rol-tr
-passes 52 of 54 and rol-ls 51 (the whole matrix 217 of 270); rol-tr's
+passes 52 of 54 and rol-ls 51 (the whole matrix 217 of 270 before
+the two rows of finding 16, 238 of 300 with them); rol-tr's
 contact_impact / neo_hookean now passes (414 / 482 / 335 iterations on
 contact_impact against newton's 272 / 284 / 282), and rol-tr totals 14170
 iterations against newton's 13692. The numbers below were measured with
@@ -885,7 +1051,7 @@ sessions built and ran on the machine, the others two at a time (finding
 iterations), the ball drop takes newton 9.2 s, rol-ls 9.3 s and rol-tr
 12.6 s.
 
-Reproduce: `bench/hard_cases` (270 runs, 2 at a time; the 135 without
+Reproduce: `bench/hard_cases` (300 runs, 2 at a time; the 135 without
 contact and ROL took about 6 minutes; set `VBE` to another binary),
 `bench/hard_cases --from-json` rewrites this file from
 `doc/results/robustness/matrix.json`; `bench/hard_cases --only contact
@@ -893,7 +1059,9 @@ contact and ROL took about 6 minutes; set `VBE` to another binary),
 runs without ROL: 241 s, one at a time); `bench/hard_cases --backends
 rol-tr,rol-ls --merge --jobs 1` runs the two ROL columns (108 runs, 387 s
 one at a time, next to other sessions' builds and runs) and keeps the other
-backends' results; `ctest -L hard` runs the reference configurations
+backends' results; `bench/hard_cases --only two_balls,block_stack --merge` runs the two
+contact-between-bodies rows (30 runs, 259 s two at a time; `--only` takes
+comma-separated words); `ctest -L hard` runs the reference configurations
 of the cases without contact (13 tests, about 30 s on 2 cores).
 
 """

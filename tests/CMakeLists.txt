@@ -50,10 +50,10 @@ if(VBE_MPIEXEC)
     LABELS unit PROCESSORS 2 TIMEOUT 60
     ENVIRONMENT "${VBE_TEST_ENVIRONMENT}")
   # The contact surface gathered from cells on two ranks, and the contact
-  # term between its primitives evaluated on them.
+  # and friction terms between its primitives evaluated on them.
   add_test(NAME unit_contact_surface_np2
     COMMAND ${VBE_MPIEXEC} -np 2 $<TARGET_FILE:vbe_unit_tests>
-            --gtest_filter=ContactSurface.*:SurfaceContactTerm.*:ContactPotential.*:ConnectedBodies.*)
+            --gtest_filter=ContactSurface.*:SurfaceContactTerm.*:ContactPotential.*:ConnectedBodies.*:SurfaceFrictionTerm.*)
   set_tests_properties(unit_contact_surface_np2 PROPERTIES
     LABELS "unit;mpi" PROCESSORS 2 TIMEOUT 60
     ENVIRONMENT "${VBE_TEST_ENVIRONMENT}")

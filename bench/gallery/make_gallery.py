@@ -259,12 +259,21 @@ def obstacle_shapes(found, flat, points):
 
 
 def last_contact(out_dir):
-    """(min_distance, contact_force) of the last row of statistics.csv, or
-    None when the run has no contact term."""
+    """(min_distance, contact_force, body forces) of the last row of
+    statistics.csv, or None when the run has no contact term; the body
+    forces, with contact between bodies, are (body, the surface term's
+    resultant on it) of the last step of body_forces.csv, else []."""
     try:
         row = vt.read_rows(os.path.join(out_dir, "statistics.csv"))[-1]
         d = float(row["min_distance"])
-        return None if d < 0 else (d, float(row["contact_force"]))
+        bodies = []
+        path = os.path.join(out_dir, "body_forces.csv")
+        if os.path.exists(path):
+            rows = vt.read_rows(path)
+            bodies = [(r["body"], [float(r[k]) for k in ("fx", "fy", "fz")
+                                   if k in r])
+                      for r in rows if r["step"] == rows[-1]["step"]]
+        return None if d < 0 else (d, float(row["contact_force"]), bodies)
     except (OSError, KeyError, IndexError, ValueError):
         return None
 
@@ -530,8 +539,19 @@ def section(name, scene, rc, seconds, message, frame_time, title, max_u, length,
             for k, n in counts.items() if n) + "."
     if contact:
         force_unit = "N/m" if flat else "N"
-        text_lines[-1] += (f" Last step: min distance {contact[0]:.3g} {length}, contact force "
-                           f"{contact[1]:.3g} {force_unit} (statistics.csv, doc/contact.md).")
+        line = f" Last step: min distance {contact[0]:.3g} {length}"
+        if not contact[2]:
+            line += (f", contact force {contact[1]:.3g} {force_unit} "
+                     "(statistics.csv, doc/contact.md).")
+        else:
+            if found:
+                line += (f", contact force {contact[1]:.3g} {force_unit} from "
+                         "the obstacles (statistics.csv)")
+            line += ("; the contact force of the other bodies on each body "
+                     "(body_forces.csv): " + "; ".join(
+                         f"{b}: (" + ", ".join(f"{x:.4g}" for x in f) + f") {force_unit}"
+                         for b, f in contact[2]) + " (doc/contact.md).")
+        text_lines[-1] += line
     if rc != 0:
         text_lines += ["", f"**The run failed** (exit code {rc}): `{message}`"]
     text_lines += ["", f"Made by `{COMMAND} {rel}` (or without arguments, all scenes).", ""]

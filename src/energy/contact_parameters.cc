@@ -144,12 +144,17 @@ namespace vbe
       prm.declare_entry("Friction coefficient",
                         "0",
                         Patterns::Double(0),
-                        "Coulomb friction coefficient mu between body and "
-                        "obstacles (0: frictionless). IPC's lagged model: "
-                        "the normal force and the tangent plane of each "
-                        "node are taken from x_n, and the friction "
-                        "potential mu lambda f0(|u_t|) is smoothed below a "
-                        "slip of eps_v dt.");
+                        "Coulomb friction coefficient mu between the body "
+                        "and the obstacles, and with Between bodies or Self "
+                        "contact also between surface primitives (0: "
+                        "frictionless). IPC's lagged model: the normal "
+                        "force and the tangent plane of each contact node "
+                        "(obstacles) or each pair closer than d_hat "
+                        "(point-triangle, edge-edge; 2D: point-segment) "
+                        "are taken from x_n, and the friction potential "
+                        "mu lambda f0(|u_t|) of the slip u_t (of the pair's "
+                        "closest points) is smoothed below a slip of "
+                        "eps_v dt.");
       prm.declare_entry("Friction velocity",
                         "1e-3",
                         Patterns::Double(0),
@@ -182,12 +187,6 @@ namespace vbe
       self_contact         = prm.get_bool("Self contact");
       between_bodies       = prm.get_bool("Between bodies") || self_contact;
     });
-    if (friction_coefficient > 0 && between_bodies)
-      context.fail("Contact/Friction coefficient",
-                   "friction acts between a body and the obstacles only; "
-                   "friction between bodies is not available yet, so a "
-                   "scene with Between bodies or Self contact must keep "
-                   "Friction coefficient = 0");
     if (friction_coefficient > 0 && !(friction_velocity > 0))
       context.fail("Contact/Friction velocity",
                    "must be positive when there is friction");

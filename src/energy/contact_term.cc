@@ -384,6 +384,42 @@ namespace vbe
   }
 
   template <int dim>
+  std::vector<dealii::Tensor<1, dim>>
+  ContactTerm<dim>::body_forces(const VectorType                &u,
+                                const std::vector<unsigned int> &body_of_cell,
+                                const unsigned int               n_bodies) const
+  {
+    VectorType ghosted;
+    disc.reinit_ghosted_vector(ghosted);
+    ghosted = u;
+    dealii::Vector<double> local(disc.fe.n_dofs_per_cell());
+    std::vector<double>    force(n_bodies * dim, 0.0);
+    for (const auto &cell : disc.dof_handler.active_cell_iterators())
+      {
+        const auto &nodes = cell_nodes[cell->active_cell_index()];
+        if (nodes.empty())
+          continue;
+        cell->get_dof_values(ghosted, local);
+        const unsigned int body = body_of_cell[cell->active_cell_index()];
+        for (const Node &node : nodes)
+          for (unsigned int k = 0; k < parameters.obstacles.size(); ++k)
+            {
+              dealii::Tensor<1, dim> n;
+              const double d = distance(k, node.position(local), n, nullptr);
+              const double f = normal_force(d, node.weight);
+              for (unsigned int c = 0; c < dim; ++c)
+                force[body * dim + c] += f * n[c];
+            }
+      }
+    dealii::Utilities::MPI::sum(force, disc.communicator(), force);
+    std::vector<dealii::Tensor<1, dim>> out(n_bodies);
+    for (unsigned int b = 0; b < n_bodies; ++b)
+      for (unsigned int c = 0; c < dim; ++c)
+        out[b][c] = force[b * dim + c];
+    return out;
+  }
+
+  template <int dim>
   void
   ContactTerm<dim>::adapt_stiffness(const double min_distance)
   {

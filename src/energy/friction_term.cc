@@ -1,3 +1,4 @@
+#include <vbe/energy/friction_smoothing.h>
 #include <vbe/energy/friction_term.h>
 
 #include <cmath>
@@ -20,10 +21,8 @@ namespace vbe
   std::array<double, 2>
   FrictionTerm<dim>::smoothed_norm(const double y, const double eps)
   {
-    if (y >= eps)
-      return {{y, 1.0}};
-    return {{-y * y * y / (3 * eps * eps) + y * y / eps + eps / 3,
-             -y * y / (eps * eps) + 2 * y / eps}};
+    const SmoothedNorm f = vbe::smoothed_norm(y, eps);
+    return {{f.f0, f.f1}};
   }
 
   template <int dim>
@@ -81,21 +80,18 @@ namespace vbe
             slip[c] = nodes[i].X[c] + u(nodes[i].local_dofs[c]) - l.x_n[c];
           slip -= (slip * l.n) * l.n; // u_t = P (x - x_n)
           const double y = slip.norm();
-          const auto   f = smoothed_norm(y, eps);
-          const double s = mu * l.lambda;
-          out.value += s * f[0];
-          out.magnitude += std::abs(s * f[0]);
+          const SmoothedNorm f = vbe::smoothed_norm(y, eps);
+          const double       s = mu * l.lambda;
+          out.value += s * f.f0;
+          out.magnitude += std::abs(s * f.f0);
           if (level == EvaluationLevel::value)
             continue;
-          // f1(y) / y, finite at y = 0: 2/eps - y/eps^2 below eps.
-          const double g = y >= eps ? 1.0 / y : 2.0 / eps - y / (eps * eps);
+          const double g = f.f1_over_y;
           for (unsigned int c = 0; c < dim; ++c)
             out.gradient(nodes[i].local_dofs[c]) += s * g * slip[c];
           if (level != EvaluationLevel::hessian)
             continue;
-          // d(f1/y)/dy / y: -1/(eps^2 y) below eps, -1/y^3 above.
-          const double h =
-            y >= eps ? -1.0 / (y * y * y) : (y > 0 ? -1.0 / (eps * eps * y) : 0.0);
+          const double h = f.h;
           for (unsigned int a = 0; a < dim; ++a)
             for (unsigned int b = 0; b < dim; ++b)
               {

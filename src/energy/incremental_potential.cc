@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <atomic>
 #include <limits>
+#include <optional>
 
 namespace vbe
 {
@@ -47,6 +48,9 @@ namespace vbe
     MatrixType             *hessian,
     const HessianProjection projection) const
   {
+    std::optional<dealii::TimerOutput::Scope> scope;
+    if (global_timer != nullptr && !global_terms.empty())
+      scope.emplace(*global_timer, "surface contact");
     std::vector<GlobalContribution> contributions;
     for (const auto &term : global_terms)
       contributions.push_back(term->evaluate(u, level, projection));
@@ -449,9 +453,14 @@ namespace vbe
   {
     // The same terms on every rank: all return here, or none.
     double global_step = std::numeric_limits<double>::infinity();
-    for (const auto &term : global_terms)
-      global_step =
-        std::min(global_step, term->max_feasible_step(u, dx, limit));
+    {
+      std::optional<dealii::TimerOutput::Scope> scope;
+      if (global_timer != nullptr && !global_terms.empty())
+        scope.emplace(*global_timer, "surface contact");
+      for (const auto &term : global_terms)
+        global_step =
+          std::min(global_step, term->max_feasible_step(u, dx, limit));
+    }
     if (std::none_of(energy_terms.begin(), energy_terms.end(),
                      [](const auto &term) { return term->restricts_steps(); }))
       return global_step;

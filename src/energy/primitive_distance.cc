@@ -290,6 +290,101 @@ namespace vbe
               cases[static_cast<unsigned int>(pe)],
               (y - p) * (p_other - p) <= 0};
     }
+
+    // Each case's closest points handed to f: the one dispatch of the
+    // derivatives and of the weights.
+    template <int dim, typename F>
+    auto
+    visit_point_edge(const Tensor<1, dim> &p,
+                     const Tensor<1, dim> &e0,
+                     const Tensor<1, dim> &e1,
+                     const PointEdgeCase   closest,
+                     F                   &&f)
+    {
+      switch (closest)
+        {
+        case PointEdgeCase::vertex_0:
+          return f(point_point<dim>(p, e0, 0, 1));
+        case PointEdgeCase::vertex_1:
+          return f(point_point<dim>(p, e1, 0, 2));
+        default:
+          return f(point_line<dim>(p, e0, e1, {{0, 1, 2}}));
+        }
+    }
+
+    template <typename F>
+    auto
+    visit_point_triangle(const Tensor<1, 3>     &p,
+                         const Tensor<1, 3>     &t0,
+                         const Tensor<1, 3>     &t1,
+                         const Tensor<1, 3>     &t2,
+                         const PointTriangleCase closest,
+                         F                     &&f)
+    {
+      using C = PointTriangleCase;
+      switch (closest)
+        {
+        case C::vertex_0:
+          return f(point_point<3>(p, t0, 0, 1));
+        case C::vertex_1:
+          return f(point_point<3>(p, t1, 0, 2));
+        case C::vertex_2:
+          return f(point_point<3>(p, t2, 0, 3));
+        case C::edge_01:
+          return f(point_line<3>(p, t0, t1, {{0, 1, 2}}));
+        case C::edge_12:
+          return f(point_line<3>(p, t1, t2, {{0, 2, 3}}));
+        case C::edge_20:
+          return f(point_line<3>(p, t2, t0, {{0, 3, 1}}));
+        default:
+          return f(point_plane(p, t0, t1, t2));
+        }
+    }
+
+    template <typename F>
+    auto
+    visit_edge_edge(const Tensor<1, 3> &ea0,
+                    const Tensor<1, 3> &ea1,
+                    const Tensor<1, 3> &eb0,
+                    const Tensor<1, 3> &eb1,
+                    const EdgeEdgeCase  closest,
+                    F                 &&f)
+    {
+      using C = EdgeEdgeCase;
+      switch (closest)
+        {
+        case C::a0_b0:
+          return f(point_point<3>(ea0, eb0, 0, 2));
+        case C::a0_b1:
+          return f(point_point<3>(ea0, eb1, 0, 3));
+        case C::a1_b0:
+          return f(point_point<3>(ea1, eb0, 1, 2));
+        case C::a1_b1:
+          return f(point_point<3>(ea1, eb1, 1, 3));
+        case C::a0_edge_b:
+          return f(point_line<3>(ea0, eb0, eb1, {{0, 2, 3}}));
+        case C::a1_edge_b:
+          return f(point_line<3>(ea1, eb0, eb1, {{1, 2, 3}}));
+        case C::edge_a_b0:
+          return f(point_line<3>(eb0, ea0, ea1, {{2, 0, 1}}));
+        case C::edge_a_b1:
+          return f(point_line<3>(eb1, ea0, ea1, {{3, 0, 1}}));
+        default:
+          return f(line_line(ea0, ea1, eb0, eb1));
+        }
+    }
+
+    // The weights c_k of a case on all n vertices of the pair (zero for
+    // the vertices outside it).
+    template <int n, typename ClosestPointsType>
+    std::array<double, n>
+    weights_of(const ClosestPointsType &c)
+    {
+      std::array<double, n> w{};
+      for (unsigned int k = 0; k < c.vertex.size(); ++k)
+        w[c.vertex[k]] = c.weight[k];
+      return w;
+    }
   } // namespace
 
   template <int dim>
@@ -344,17 +439,9 @@ namespace vbe
                       const Tensor<1, dim> &e1,
                       const PointEdgeCase   closest)
   {
-    constexpr int n = 3 * dim;
-    switch (closest)
-      {
-      case PointEdgeCase::vertex_0:
-        return with_derivatives<n>(point_point<dim>(p, e0, 0, 1), closest);
-      case PointEdgeCase::vertex_1:
-        return with_derivatives<n>(point_point<dim>(p, e1, 0, 2), closest);
-      default:
-        return with_derivatives<n>(point_line<dim>(p, e0, e1, {{0, 1, 2}}),
-                                   closest);
-      }
+    return visit_point_edge<dim>(p, e0, e1, closest, [&](const auto &c) {
+      return with_derivatives<3 * dim>(c, closest);
+    });
   }
 
   template <int dim>
@@ -397,28 +484,9 @@ namespace vbe
                           const Tensor<1, 3>     &t2,
                           const PointTriangleCase closest)
   {
-    constexpr int n = 12;
-    using C         = PointTriangleCase;
-    switch (closest)
-      {
-      case C::vertex_0:
-        return with_derivatives<n>(point_point<3>(p, t0, 0, 1), closest);
-      case C::vertex_1:
-        return with_derivatives<n>(point_point<3>(p, t1, 0, 2), closest);
-      case C::vertex_2:
-        return with_derivatives<n>(point_point<3>(p, t2, 0, 3), closest);
-      case C::edge_01:
-        return with_derivatives<n>(point_line<3>(p, t0, t1, {{0, 1, 2}}),
-                                   closest);
-      case C::edge_12:
-        return with_derivatives<n>(point_line<3>(p, t1, t2, {{0, 2, 3}}),
-                                   closest);
-      case C::edge_20:
-        return with_derivatives<n>(point_line<3>(p, t2, t0, {{0, 3, 1}}),
-                                   closest);
-      default:
-        return with_derivatives<n>(point_plane(p, t0, t1, t2), closest);
-      }
+    return visit_point_triangle(p, t0, t1, t2, closest, [&](const auto &c) {
+      return with_derivatives<12>(c, closest);
+    });
   }
 
   PointTriangleDistance
@@ -438,24 +506,9 @@ namespace vbe
                                   const Tensor<1, 3>     &t2,
                                   const PointTriangleCase closest)
   {
-    using C = PointTriangleCase;
-    switch (closest)
-      {
-      case C::vertex_0:
-        return (p - t0).norm_square();
-      case C::vertex_1:
-        return (p - t1).norm_square();
-      case C::vertex_2:
-        return (p - t2).norm_square();
-      case C::edge_01:
-        return point_edge_squared_distance<3>(p, t0, t1, PointEdgeCase::edge);
-      case C::edge_12:
-        return point_edge_squared_distance<3>(p, t1, t2, PointEdgeCase::edge);
-      case C::edge_20:
-        return point_edge_squared_distance<3>(p, t2, t0, PointEdgeCase::edge);
-      default:
-        return point_plane(p, t0, t1, t2).difference.norm_square();
-      }
+    return visit_point_triangle(p, t0, t1, t2, closest, [](const auto &c) {
+      return c.difference.norm_square();
+    });
   }
 
   double
@@ -517,33 +570,9 @@ namespace vbe
                      const Tensor<1, 3> &eb1,
                      const EdgeEdgeCase  closest)
   {
-    constexpr int n = 12;
-    using C         = EdgeEdgeCase;
-    switch (closest)
-      {
-      case C::a0_b0:
-        return with_derivatives<n>(point_point<3>(ea0, eb0, 0, 2), closest);
-      case C::a0_b1:
-        return with_derivatives<n>(point_point<3>(ea0, eb1, 0, 3), closest);
-      case C::a1_b0:
-        return with_derivatives<n>(point_point<3>(ea1, eb0, 1, 2), closest);
-      case C::a1_b1:
-        return with_derivatives<n>(point_point<3>(ea1, eb1, 1, 3), closest);
-      case C::a0_edge_b:
-        return with_derivatives<n>(point_line<3>(ea0, eb0, eb1, {{0, 2, 3}}),
-                                   closest);
-      case C::a1_edge_b:
-        return with_derivatives<n>(point_line<3>(ea1, eb0, eb1, {{1, 2, 3}}),
-                                   closest);
-      case C::edge_a_b0:
-        return with_derivatives<n>(point_line<3>(eb0, ea0, ea1, {{2, 0, 1}}),
-                                   closest);
-      case C::edge_a_b1:
-        return with_derivatives<n>(point_line<3>(eb1, ea0, ea1, {{3, 0, 1}}),
-                                   closest);
-      default:
-        return with_derivatives<n>(line_line(ea0, ea1, eb0, eb1), closest);
-      }
+    return visit_edge_edge(ea0, ea1, eb0, eb1, closest, [&](const auto &c) {
+      return with_derivatives<12>(c, closest);
+    });
   }
 
   EdgeEdgeDistance
@@ -563,29 +592,9 @@ namespace vbe
                              const Tensor<1, 3> &eb1,
                              const EdgeEdgeCase  closest)
   {
-    using C = EdgeEdgeCase;
-    using P = PointEdgeCase;
-    switch (closest)
-      {
-      case C::a0_b0:
-        return (ea0 - eb0).norm_square();
-      case C::a0_b1:
-        return (ea0 - eb1).norm_square();
-      case C::a1_b0:
-        return (ea1 - eb0).norm_square();
-      case C::a1_b1:
-        return (ea1 - eb1).norm_square();
-      case C::a0_edge_b:
-        return point_edge_squared_distance<3>(ea0, eb0, eb1, P::edge);
-      case C::a1_edge_b:
-        return point_edge_squared_distance<3>(ea1, eb0, eb1, P::edge);
-      case C::edge_a_b0:
-        return point_edge_squared_distance<3>(eb0, ea0, ea1, P::edge);
-      case C::edge_a_b1:
-        return point_edge_squared_distance<3>(eb1, ea0, ea1, P::edge);
-      default:
-        return line_line(ea0, ea1, eb0, eb1).difference.norm_square();
-      }
+    return visit_edge_edge(ea0, ea1, eb0, eb1, closest, [](const auto &c) {
+      return c.difference.norm_square();
+    });
   }
 
   double
@@ -596,6 +605,42 @@ namespace vbe
   {
     return edge_edge_squared_distance(
         ea0, ea1, eb0, eb1, edge_edge_case(ea0, ea1, eb0, eb1));
+  }
+
+  template <int dim>
+  std::array<double, 3>
+  point_edge_weights(const Tensor<1, dim> &p,
+                     const Tensor<1, dim> &e0,
+                     const Tensor<1, dim> &e1,
+                     const PointEdgeCase   closest)
+  {
+    return visit_point_edge<dim>(p, e0, e1, closest, [](const auto &c) {
+      return weights_of<3>(c);
+    });
+  }
+
+  std::array<double, 4>
+  point_triangle_weights(const Tensor<1, 3>     &p,
+                         const Tensor<1, 3>     &t0,
+                         const Tensor<1, 3>     &t1,
+                         const Tensor<1, 3>     &t2,
+                         const PointTriangleCase closest)
+  {
+    return visit_point_triangle(p, t0, t1, t2, closest, [](const auto &c) {
+      return weights_of<4>(c);
+    });
+  }
+
+  std::array<double, 4>
+  edge_edge_weights(const Tensor<1, 3> &ea0,
+                    const Tensor<1, 3> &ea1,
+                    const Tensor<1, 3> &eb0,
+                    const Tensor<1, 3> &eb1,
+                    const EdgeEdgeCase  closest)
+  {
+    return visit_edge_edge(ea0, ea1, eb0, eb1, closest, [](const auto &c) {
+      return weights_of<4>(c);
+    });
   }
 
   double
@@ -711,4 +756,14 @@ namespace vbe
   point_edge_distance<3>(const Tensor<1, 3> &,
                          const Tensor<1, 3> &,
                          const Tensor<1, 3> &);
+  template std::array<double, 3>
+  point_edge_weights<2>(const Tensor<1, 2> &,
+                        const Tensor<1, 2> &,
+                        const Tensor<1, 2> &,
+                        PointEdgeCase);
+  template std::array<double, 3>
+  point_edge_weights<3>(const Tensor<1, 3> &,
+                        const Tensor<1, 3> &,
+                        const Tensor<1, 3> &,
+                        PointEdgeCase);
 } // namespace vbe

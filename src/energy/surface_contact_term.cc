@@ -137,17 +137,28 @@ namespace vbe
     result.feasible  = barrier.feasible;
     if (level == EvaluationLevel::value || !barrier.feasible)
       return result;
+    add_rows(barrier.gradient, barrier.hessian,
+             projection != HessianProjection::none, result);
+    return result;
+  }
+
+  template <int dim>
+  void
+  SurfaceContactTerm<dim>::add_rows(
+    const std::vector<dealii::Tensor<1, dim>>           &gradient,
+    const std::vector<typename PairBarrier<dim>::Block> &blocks,
+    const bool                                           project,
+    GlobalContribution                                  &result) const
+  {
     const auto &vertices = contact_surface.vertices;
     for (std::size_t k = 0; k < vertices.size(); ++k)
       for (unsigned int d = 0; d < dim; ++d)
-        if (barrier.gradient[k][d] != 0.0)
+        if (gradient[k][d] != 0.0)
           if (const auto dof = assembled(vertices[k].dofs[d], false);
               dof != dealii::numbers::invalid_dof_index)
-            result.gradient.emplace_back(dof, barrier.gradient[k][d]);
-    if (!with_hessian)
-      return result;
+            result.gradient.emplace_back(dof, gradient[k][d]);
     constexpr unsigned int n = PairBarrier<dim>::n_coordinates;
-    for (const auto &block : barrier.hessian)
+    for (const auto &block : blocks)
       {
         GlobalContribution::Block out;
         out.rows.resize(n);
@@ -166,11 +177,10 @@ namespace vbe
         for (unsigned int i = 0; i < n; ++i)
           for (unsigned int j = 0; j < n; ++j)
             out.values(i, j) = block.hessian[i][j];
-        if (projection != HessianProjection::none)
+        if (project)
           project_matrix_to_psd(out.values);
         result.hessian.push_back(std::move(out));
       }
-    return result;
   }
 
   template <int dim>
@@ -186,35 +196,182 @@ namespace vbe
   }
 
   template <int dim>
+  std::vector<dealii::Tensor<1, dim>>
+  SurfaceContactTerm<dim>::body_forces(const VectorType &u) const
+  {
+    const auto x = positions(u);
+    const auto candidates =
+      find_contact_candidates(contact_surface, x, x, d_hat, self_contact);
+    const auto barrier = evaluate_pair_barrier(contact_surface, weights,
+                                               candidates, x, d_hat,
+                                               kappa->value(), false);
+    std::vector<dealii::Tensor<1, dim>> forces(contact_surface.n_bodies);
+    for (std::size_t k = 0; k < x.size(); ++k)
+      forces[contact_surface.body[k]] -= barrier.gradient[k];
+    return forces;
+  }
+
+  template <int dim>
   std::vector<typename SurfaceContactTerm<dim>::Coupling>
   SurfaceContactTerm<dim>::couplings(const VectorType &u) const
   {
     const auto x = positions(u);
     const auto candidates =
       find_contact_candidates(contact_surface, x, x, 2 * d_hat, self_contact);
-    const auto           &vertices = contact_surface.vertices;
-    std::vector<Coupling> entries;
-    constexpr auto        invalid = dealii::numbers::invalid_dof_index;
+    constexpr unsigned int n = PairBarrier<dim>::n_vertices;
+    std::vector<std::array<unsigned int, n>> sets;
     for_each_pair<dim>(contact_surface, candidates,
-                       [&](const unsigned int *v, const unsigned int n, bool) {
-                         for (unsigned int a = 0; a < n * dim; ++a)
-                           {
-                             const auto row =
-                               assembled(vertices[v[a / dim]].dofs[a % dim], false);
-                             if (row == invalid)
-                               continue;
-                             for (unsigned int b = 0; b < n * dim; ++b)
-                               {
-                                 const auto column = assembled(
-                                   vertices[v[b / dim]].dofs[b % dim], true);
-                                 if (column != invalid)
-                                   entries.emplace_back(row, column);
-                               }
-                           }
+                       [&](const unsigned int *v, unsigned int, bool) {
+                         std::array<unsigned int, n> set;
+                         std::copy(v, v + n, set.begin());
+                         sets.push_back(set);
                        });
-    std::sort(entries.begin(), entries.end());
-    entries.erase(std::unique(entries.begin(), entries.end()), entries.end());
-    return entries;
+    return couplings_of(sets);
+  }
+
+  namespace
+  {
+    using Index = dealii::types::global_dof_index;
+
+    // Compressed rows: the values of row k are values[start[k], start[k+1]).
+    template <typename T>
+    struct CompressedRows
+    {
+      std::vector<std::size_t> start;
+      std::vector<T>           values;
+    };
+
+    // The vertices b that share a set with each row vertex a (with
+    // repeats), grouped by a with counting.
+    template <std::size_t n>
+    CompressedRows<unsigned int>
+    partners_of(const std::vector<std::array<unsigned int, n>> &sets,
+                const std::vector<bool>                        &has_row)
+    {
+      const std::size_t            n_vertices = has_row.size();
+      CompressedRows<unsigned int> p;
+      p.start.assign(n_vertices + 1, 0);
+      for (const auto &v : sets)
+        for (const unsigned int a : v)
+          if (has_row[a])
+            p.start[a + 1] += n;
+      for (std::size_t k = 0; k < n_vertices; ++k)
+        p.start[k + 1] += p.start[k];
+      p.values.resize(p.start[n_vertices]);
+      std::vector<std::size_t> next(p.start.begin(), p.start.end() - 1);
+      for (const auto &v : sets)
+        for (const unsigned int a : v)
+          if (has_row[a])
+            for (const unsigned int b : v)
+              p.values[next[a]++] = b;
+      return p;
+    }
+
+    // Each row vertex's assembled columns (dim per partner vertex),
+    // sorted and unique.
+    template <int dim>
+    CompressedRows<Index>
+    columns_of(CompressedRows<unsigned int> &partners,
+               const std::vector<Index>     &columns)
+    {
+      const std::size_t     n_vertices = partners.start.size() - 1;
+      CompressedRows<Index> c;
+      c.start.assign(n_vertices + 1, 0);
+      c.values.reserve(partners.values.size());
+      for (std::size_t a = 0; a < n_vertices; ++a)
+        {
+          const auto first = partners.values.begin() + partners.start[a];
+          const auto last  = partners.values.begin() + partners.start[a + 1];
+          std::sort(first, last);
+          const auto end       = std::unique(first, last);
+          const auto own_start = c.values.size();
+          for (auto b = first; b != end; ++b)
+            for (unsigned int d = 0; d < dim; ++d)
+              if (columns[*b * dim + d] != dealii::numbers::invalid_dof_index)
+                c.values.push_back(columns[*b * dim + d]);
+          std::sort(c.values.begin() + own_start, c.values.end());
+          c.values.erase(std::unique(c.values.begin() + own_start,
+                                     c.values.end()),
+                         c.values.end());
+          c.start[a + 1] = c.values.size();
+        }
+      return c;
+    }
+
+    // The rows in increasing order, each with its vertex's columns; a dof
+    // that two vertices share (not in a surface made of distinct mesh
+    // vertices) gets the union of both.
+    template <int dim>
+    std::vector<std::pair<Index, Index>>
+    entries_by_row(const std::vector<Index>    &rows,
+                   const CompressedRows<Index> &columns)
+    {
+      const std::size_t                         n_vertices = columns.start.size() - 1;
+      std::vector<std::pair<Index, unsigned int>> row_vertex;
+      for (std::size_t a = 0; a < n_vertices; ++a)
+        if (columns.start[a + 1] > columns.start[a])
+          for (unsigned int d = 0; d < dim; ++d)
+            if (rows[a * dim + d] != dealii::numbers::invalid_dof_index)
+              row_vertex.emplace_back(rows[a * dim + d], a);
+      std::sort(row_vertex.begin(), row_vertex.end());
+      std::size_t n_entries = 0;
+      for (const auto &[row, a] : row_vertex)
+        n_entries += columns.start[a + 1] - columns.start[a];
+      std::vector<std::pair<Index, Index>> entries;
+      entries.reserve(n_entries);
+      std::vector<Index> merged;
+      for (std::size_t i = 0; i < row_vertex.size();)
+        {
+          const Index row = row_vertex[i].first;
+          std::size_t j   = i + 1;
+          while (j < row_vertex.size() && row_vertex[j].first == row)
+            ++j;
+          merged.clear();
+          for (std::size_t k = i; k < j; ++k)
+            {
+              const unsigned int a = row_vertex[k].second;
+              merged.insert(merged.end(),
+                            columns.values.begin() + columns.start[a],
+                            columns.values.begin() + columns.start[a + 1]);
+            }
+          if (j > i + 1) // already sorted and unique for one vertex
+            {
+              std::sort(merged.begin(), merged.end());
+              merged.erase(std::unique(merged.begin(), merged.end()),
+                           merged.end());
+            }
+          for (const auto c : merged)
+            entries.emplace_back(row, c);
+          i = j;
+        }
+      return entries;
+    }
+  } // namespace
+
+  // The distinct vertex pairs (a, b) of the sets first (16 per 3D set,
+  // grouped by a with counting), then each row vertex's columns once:
+  // assembled() once per vertex dof, not 144 times per set, and no sort of
+  // every set's entries.
+  template <int dim>
+  std::vector<typename SurfaceContactTerm<dim>::Coupling>
+  SurfaceContactTerm<dim>::couplings_of(
+    const std::vector<std::array<unsigned int, PairBarrier<dim>::n_vertices>>
+      &sets) const
+  {
+    const auto       &vertices   = contact_surface.vertices;
+    const std::size_t n_vertices = vertices.size();
+    std::vector<Index> rows(n_vertices * dim), columns(n_vertices * dim);
+    std::vector<bool>  has_row(n_vertices, false);
+    for (std::size_t k = 0; k < n_vertices; ++k)
+      for (unsigned int d = 0; d < dim; ++d)
+        {
+          rows[k * dim + d]    = assembled(vertices[k].dofs[d], false);
+          columns[k * dim + d] = assembled(vertices[k].dofs[d], true);
+          if (rows[k * dim + d] != dealii::numbers::invalid_dof_index)
+            has_row[k] = true;
+        }
+    auto partners = partners_of(sets, has_row);
+    return entries_by_row<dim>(rows, columns_of<dim>(partners, columns));
   }
 
   template <int dim>
@@ -274,6 +431,14 @@ namespace vbe
     if (!std::isfinite(t))
       return std::isfinite(limit) ? t : length;
     return t * length;
+  }
+
+  template <int dim>
+  void
+  SurfaceContactTerm<dim>::begin_step(const VectorType &u_n, double)
+  {
+    if (guarded)
+      safe_positions = positions(u_n);
   }
 
   template <int dim>

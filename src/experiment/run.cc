@@ -70,6 +70,7 @@ namespace vbe
             dealii::TimerOutput::wall_times)
   {
     identity = make_identity();
+    sim.potential.time_global_terms(&timer); // "surface contact" in timings
     if (!options.resume_from.empty())
       load_checkpoint(); // checked whole before anything is touched
     prepare_output_directory(); // only now, with the scene known good
@@ -87,6 +88,8 @@ namespace vbe
       timed.push_back(sim.friction); // after the contact: same time
     if (sim.surface_contact)
       timed.push_back(sim.surface_contact); // the predictor's path
+    if (sim.surface_friction)
+      timed.push_back(sim.surface_friction); // lags from x_n, kappa
     integrator->follow_time(timed);
     if (resumed)
       integrator->restore_state(resumed->u, resumed->v,

@@ -116,6 +116,8 @@ namespace vbe
                        {base(probes), probes.size()}};
     if (!scene.nonlinear.iteration_log.empty())
       state.csv_bytes.emplace_back(base(iterations), iterations.size());
+    if (sim.surface_contact)
+      state.csv_bytes.emplace_back(base(body_forces), body_forces.size());
     if (sim.contact)
       save_barrier_stiffness(*sim.contact, "", state.term_state);
     if (sim.surface_contact)

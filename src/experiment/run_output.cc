@@ -7,7 +7,7 @@
 #include <filesystem>
 
 // What a run writes into its output folder: parameters.prm, the frames,
-// statistics.csv, probes.csv and the iteration log.
+// statistics.csv, probes.csv, body_forces.csv and the iteration log.
 
 namespace vbe
 {
@@ -98,6 +98,9 @@ namespace vbe
               (fresh || step_of(name, prefix) > after_step))
             fs::remove(entry.path());
       }
+    // A previous scene's per-body forces, which this scene may not write.
+    if (fresh)
+      fs::remove(fs::path(dir) / "body_forces.csv");
     const fs::path checkpoints = checkpoint_folder(dir);
     if (fresh)
       fs::remove_all(checkpoints);
@@ -139,6 +142,42 @@ namespace vbe
     probes     = open("probes.csv", probe_columns);
     if (!scene.nonlinear.iteration_log.empty())
       iterations = open(scene.nonlinear.iteration_log, iteration_columns);
+    if (sim.surface_contact)
+      {
+        std::vector<std::string> force_columns = {"step", "time", "body"};
+        for (unsigned int d = 0; d < dim; ++d)
+          force_columns.push_back(std::string("f") + "xyz"[d]);
+        for (unsigned int d = 0; sim.surface_friction && d < dim; ++d)
+          force_columns.push_back(std::string("friction_f") + "xyz"[d]);
+        for (unsigned int d = 0; sim.contact && d < dim; ++d)
+          force_columns.push_back(std::string("obstacle_f") + "xyz"[d]);
+        for (unsigned int d = 0; sim.inertia && d < dim; ++d)
+          force_columns.push_back(std::string("p") + "xyz"[d]);
+        body_forces = open("body_forces.csv", force_columns);
+      }
+  }
+
+  // Per body: the resultant from the other bodies (the surface term, and
+  // their friction) and from the obstacles, and its momentum.
+  template <int dim>
+  void
+  SceneRun<dim>::record_body_forces(const StepStatistics &row)
+  {
+    const auto forces =
+      sim.body_forces(integrator->displacement(), integrator->velocity());
+    for (std::size_t b = 0; b < forces.surface.size(); ++b)
+      {
+        std::vector<std::string> cells = {std::to_string(row.step),
+                                          CsvWriter::number(row.time),
+                                          std::to_string(b)};
+        for (const auto *values :
+             {&forces.surface, &forces.friction, &forces.obstacles,
+              &forces.momentum})
+          if (!values->empty())
+            for (unsigned int d = 0; d < dim; ++d)
+              cells.push_back(CsvWriter::number((*values)[b][d]));
+        body_forces.row(cells);
+      }
   }
 
   // The contact surface as the contact term sees it, next to each frame
@@ -192,6 +231,8 @@ namespace vbe
     last_probe_values = flat;
     if (options.keep_steps)
       result.probe_displacements.push_back(flat);
+    if (sim.surface_contact)
+      record_body_forces(row);
     check_outputs();
   }
 
@@ -240,7 +281,8 @@ namespace vbe
   SceneRun<dim>::check_outputs()
   {
     std::string failure;
-    for (const CsvWriter *csv : {&statistics, &probes, &iterations})
+    for (const CsvWriter *csv : {&statistics, &probes, &iterations,
+                                 &body_forces})
       if (!csv->good())
         failure = "cannot write " + csv->path() +
                   " (disk full or directory not writable)";
@@ -254,6 +296,7 @@ namespace vbe
   template void SceneRun<2>::remove_later_outputs(unsigned int, bool);
   template void SceneRun<2>::open_outputs();
   template void SceneRun<2>::record(const StepStatistics &);
+  template void SceneRun<2>::record_body_forces(const StepStatistics &);
   template void SceneRun<2>::record_initial_state();
   template void SceneRun<2>::log_iterations(const StepReport &);
   template void SceneRun<2>::check_outputs();
@@ -261,6 +304,7 @@ namespace vbe
   template void SceneRun<3>::remove_later_outputs(unsigned int, bool);
   template void SceneRun<3>::open_outputs();
   template void SceneRun<3>::record(const StepStatistics &);
+  template void SceneRun<3>::record_body_forces(const StepStatistics &);
   template void SceneRun<3>::record_initial_state();
   template void SceneRun<3>::log_iterations(const StepReport &);
   template void SceneRun<3>::check_outputs();

@@ -263,6 +263,7 @@ namespace vbe
     for (const auto &m : scene.materials)
       s.defined_material_ids.push_back(m.id);
     s.linear_solver = scene.linear.solver;
+    s.replicated_contact_surface = scene.contact.between_surfaces();
     return s;
   }
 

@@ -185,6 +185,75 @@ namespace vbe
       surface_contact->guard_evaluations(u0);
     potential.add_global_term(surface_contact);
     energies.add_global_term(surface_contact);
+    if (c.friction_coefficient > 0)
+      {
+        // Dissipation: in E_n, not among the stored energies.
+        surface_friction = std::make_shared<SurfaceFrictionTerm<dim>>(
+          surface_contact, c.friction_coefficient, c.friction_velocity);
+        potential.add_global_term(surface_friction);
+      }
+    find_bodies();
+  }
+
+  // Each cell's body from its first dof's (all its dofs are in one body),
+  // through a ghosted vector of the owned dofs' bodies.
+  template <int dim>
+  void
+  Simulation<dim>::find_bodies()
+  {
+    bodies = find_connected_bodies(disc.dof_handler);
+    if (!contact)
+      return;
+    VectorType owned;
+    disc.reinit_vector(owned);
+    for (const auto dof : bodies.owned_dofs)
+      owned[dof] = bodies.body_of(dof);
+    owned.compress(dealii::VectorOperation::insert);
+    VectorType labels;
+    disc.reinit_ghosted_vector(labels);
+    labels = owned;
+    body_of_cell.assign(disc.triangulation.n_active_cells(), 0);
+    std::vector<dealii::types::global_dof_index> dofs(disc.fe.n_dofs_per_cell());
+    for (const auto &cell : disc.dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          cell->get_dof_indices(dofs);
+          body_of_cell[cell->active_cell_index()] =
+            static_cast<unsigned int>(labels[dofs[0]]);
+        }
+  }
+
+  template <int dim>
+  typename Simulation<dim>::BodyForces
+  Simulation<dim>::body_forces(const VectorType &u, const VectorType &v) const
+  {
+    BodyForces f;
+    f.surface = surface_contact->body_forces(u);
+    if (surface_friction)
+      f.friction = surface_friction->body_forces(u);
+    if (contact)
+      f.obstacles = contact->body_forces(u, body_of_cell, bodies.n_bodies);
+    if (inertia)
+      {
+        VectorType Mv;
+        disc.reinit_vector(Mv);
+        mass_matrix.vmult(Mv, v);
+        std::vector<double> p(bodies.n_bodies * dim, 0.0);
+        std::size_t         n = 0;
+        for (const auto dof : bodies.owned_dofs)
+          {
+            for (unsigned int d = 0; d < dim; ++d)
+              if (translations[d][dof] != 0.0)
+                p[bodies.body_of_owned_dof[n] * dim + d] += Mv[dof];
+            ++n;
+          }
+        dealii::Utilities::MPI::sum(p, disc.communicator(), p);
+        f.momentum.resize(bodies.n_bodies);
+        for (unsigned int b = 0; b < bodies.n_bodies; ++b)
+          for (unsigned int d = 0; d < dim; ++d)
+            f.momentum[b][d] = p[b * dim + d];
+      }
+    return f;
   }
 
   template <int dim>

@@ -1,3 +1,4 @@
+#include <vbe/fem/connected_bodies.h>
 #include <vbe/fem/contact_surface.h>
 
 #include <deal.II/base/mpi.h>
@@ -156,6 +157,22 @@ namespace vbe
         }
       surface.n_components = number.size();
     }
+
+    // The body of each vertex: set by the rank owning its first dof (each
+    // dof has one owner), summed over the ranks.
+    template <int dim>
+    void
+    find_bodies(const Discretization<dim> &disc, ContactSurface<dim> &surface)
+    {
+      const ConnectedBodies<dim> bodies = find_connected_bodies(disc.dof_handler);
+      std::vector<unsigned int>  body(surface.vertices.size(), 0);
+      for (std::size_t v = 0; v < body.size(); ++v)
+        if (bodies.owned_dofs.is_element(surface.vertices[v].dofs[0]))
+          body[v] = bodies.body_of(surface.vertices[v].dofs[0]);
+      dealii::Utilities::MPI::sum(body, disc.communicator(), body);
+      surface.body     = std::move(body);
+      surface.n_bodies = bodies.n_bodies;
+    }
   } // namespace
 
   template <int dim>
@@ -220,6 +237,7 @@ namespace vbe
     surface.edges.erase(std::unique(surface.edges.begin(), surface.edges.end()),
                         surface.edges.end());
     find_components(surface);
+    find_bodies(disc, surface);
     return surface;
   }
 

@@ -19,10 +19,14 @@
 #include <deal.II/grid/tria_description.h>
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
 #include <deal.II/lac/sparsity_tools.h>
+#include <deal.II/lac/trilinos_index_access.h>
+
+#include <Epetra_CrsGraph.h>
 #include <deal.II/numerics/vector_tools.h>
 
 #include <algorithm>
 #include <iomanip>
+#include <iterator>
 #include <sstream>
 #include <limits>
 #include <map>
@@ -71,11 +75,16 @@ namespace vbe
     void
     check_memory(const DiscretizationSettings &settings,
                  const double       coarse_cells,
+                 const double       coarse_boundary_faces,
                  const bool         simplex,
                  MPI_Comm           comm)
     {
-      const MemoryEstimate need = estimate_memory(
-        settings, coarse_cells, simplex, dealii::Utilities::MPI::n_mpi_processes(comm));
+      const MemoryEstimate need =
+        estimate_memory(settings,
+                        coarse_cells,
+                        coarse_boundary_faces,
+                        simplex,
+                        dealii::Utilities::MPI::n_mpi_processes(comm));
       const double limit = memory_limit_bytes(settings, comm);
       if (need.bytes <= limit)
         return;
@@ -106,7 +115,12 @@ namespace vbe
       simplex = !coarse.all_reference_cells_are_hyper_cube();
       if (simplex)
         check_simplex_settings(settings);
-      check_memory(settings, coarse.n_active_cells(), simplex, comm);
+      unsigned int boundary_faces = 0;
+      for (const auto &cell : coarse.active_cell_iterators())
+        for (const auto &face : cell->face_iterators())
+          boundary_faces += face->at_boundary() ? 1 : 0;
+      check_memory(settings, coarse.n_active_cells(), boundary_faces, simplex,
+                   comm);
       if (!simplex)
         {
           auto t =
@@ -242,9 +256,10 @@ namespace vbe
     make_pattern({}, sparsity);
   }
 
-  // The cells' couplings and @p extra (owned rows) into @p pattern. Made
-  // from the cells each time: iterating a distributed Trilinos pattern row
-  // by row costs O(n) per row.
+  // The cells' couplings and @p extra (owned rows) into @p pattern, from
+  // the cells (reinit_matrix(m, extra) reads the kept pattern's Epetra
+  // graph instead: deal.II's row iterator over a distributed Trilinos
+  // pattern costs O(n) per row, the graph's local rows do not).
   template <int dim>
   void
   Discretization<dim>::make_pattern(
@@ -294,8 +309,60 @@ namespace vbe
     const std::vector<std::pair<dealii::types::global_dof_index,
                                 dealii::types::global_dof_index>> &extra) const
   {
+    // The kept cells' pattern's owned rows (the distributed pattern they
+    // were made from had the same owned rows) merged with @p extra's: the
+    // same entries as make_pattern(extra, ...) gives without going over
+    // the cells again, and the same Trilinos construction from them.
+    using Coupling = std::pair<dealii::types::global_dof_index,
+                               dealii::types::global_dof_index>;
+    std::vector<Coupling> sorted_copy;
+    const bool            sorted  = std::is_sorted(extra.begin(), extra.end());
+    if (!sorted)
+      {
+        sorted_copy = extra;
+        std::sort(sorted_copy.begin(), sorted_copy.end());
+      }
+    const auto &entries = sorted ? extra : sorted_copy;
+    auto        next    = entries.begin();
+    const Epetra_CrsGraph &cells   = sparsity.trilinos_sparsity_pattern();
+    const auto            &columns = cells.ColMap();
+    dealii::DynamicSparsityPattern dsp(relevant_dofs);
+    std::vector<dealii::types::global_dof_index> row_columns, extra_columns,
+      merged;
+    for (int local_row = 0; local_row < cells.NumMyRows(); ++local_row)
+      {
+        const dealii::types::global_dof_index row =
+          dealii::TrilinosWrappers::global_index(cells.RowMap(), local_row);
+        int  n       = 0;
+        int *indices = nullptr;
+        cells.ExtractMyRowView(local_row, n, indices);
+        row_columns.resize(n);
+        for (int k = 0; k < n; ++k)
+          row_columns[k] =
+            dealii::TrilinosWrappers::global_index(columns, indices[k]);
+        std::sort(row_columns.begin(), row_columns.end());
+        for (; next != entries.end() && next->first < row; ++next)
+          Assert(owned_dofs.is_element(next->first),
+                 dealii::ExcInternalError());
+        extra_columns.clear();
+        for (; next != entries.end() && next->first == row; ++next)
+          extra_columns.push_back(next->second);
+        const std::vector<dealii::types::global_dof_index> *all = &row_columns;
+        if (!extra_columns.empty())
+          {
+            merged.clear();
+            std::set_union(row_columns.begin(), row_columns.end(),
+                           extra_columns.begin(), extra_columns.end(),
+                           std::back_inserter(merged));
+            merged.erase(std::unique(merged.begin(), merged.end()),
+                         merged.end());
+            all = &merged;
+          }
+        dsp.add_entries(row, all->begin(), all->end(), true);
+      }
+    Assert(next == entries.end(), dealii::ExcInternalError());
     dealii::TrilinosWrappers::SparsityPattern pattern;
-    make_pattern(extra, pattern);
+    pattern.reinit(owned_dofs, owned_dofs, dsp, mpi_communicator);
     m.reinit(pattern);
   }
 

@@ -14,6 +14,7 @@ namespace vbe
   MemoryEstimate
   estimate_memory(const DiscretizationSettings &settings,
                   const double       coarse_cells,
+                  const double       coarse_boundary_faces,
                   const bool         simplex,
                   const unsigned int n_ranks)
   {
@@ -55,6 +56,16 @@ namespace vbe
                                                                        0.0;
     bytes += 12.0 * fill * std::pow(e.dofs, 4.0 / 3.0);
     e.bytes = 150e6 + bytes / n_ranks;
+    if (settings.replicated_contact_surface)
+      {
+        // Surface vertices: a face's nodes, p^(dim-1) per quadrilateral
+        // face (shared with the neighbours), about half that per triangle.
+        const double faces =
+          coarse_boundary_faces *
+          std::pow(2.0, double((dim - 1) * settings.mesh.global_refinements));
+        const double nodes = std::pow(p, dim - 1) * (simplex ? 0.5 : 1.0);
+        e.bytes += 3e3 * faces * nodes;
+      }
     return e;
   }
 

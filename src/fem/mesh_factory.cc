@@ -73,8 +73,26 @@ namespace vbe
         }
     }
 
-    // Mesh/Bodies: each body generated, of its material, shifted; then
-    // merged into one coarse mesh.
+    // rotate(degrees[, axis]) of a body, about the origin; empty: none.
+    template <int dim>
+    void
+    rotate(const std::vector<double> &rotation,
+           dealii::Triangulation<dim> &body)
+    {
+      if (rotation.empty())
+        return;
+      const double angle = rotation[0] * dealii::numbers::PI / 180.0;
+      if constexpr (dim == 2)
+        dealii::GridTools::rotate(angle, body);
+      else
+        {
+          const dealii::Tensor<1, 3> axis({rotation[1], rotation[2], rotation[3]});
+          dealii::GridTools::rotate(axis / axis.norm(), angle, body);
+        }
+    }
+
+    // Mesh/Bodies: each body generated, of its material, rotated, shifted;
+    // then merged into one coarse mesh.
     template <int dim>
     void
     generate_bodies(const DiscretizationSettings &settings,
@@ -95,6 +113,7 @@ namespace vbe
                          *made.back());
           for (const auto &cell : made.back()->active_cell_iterators())
             cell->set_material_id(bodies[b].material_id);
+          rotate(bodies[b].rotation, *made.back());
           dealii::Tensor<1, dim> shift; // no shift(...) given: none
           for (unsigned int d = 0; d < dim && d < bodies[b].shift.size(); ++d)
             shift[d] = bodies[b].shift[d];

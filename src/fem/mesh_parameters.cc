@@ -23,8 +23,9 @@ namespace vbe
         Patterns::Anything(),
         "Several generated bodies in one mesh (Source = generator), e.g. "
         "bodies that meet by contact: entries separated by ';', each "
-        "'generator(arguments) shift(x, y[, z]) material(id)', where shift "
-        "and material may be left out (no shift, material id 0). "
+        "'generator(arguments) rotate(degrees[, axis_x, axis_y, axis_z]) "
+        "shift(x, y[, z]) material(id)', where rotate, shift and material "
+        "may be left out (no rotation, no shift, material id 0). "
         "'generator(arguments)' is a deal.II GridGenerator name with the "
         "text that Generator arguments would hold for it: ':' between "
         "arguments, ',' inside points, every argument written, the optional "
@@ -32,7 +33,9 @@ namespace vbe
         "shift(-0.6, 0, 0) material(1); hyper_ball(0, 0, 0 : 0.5 : false) "
         "shift(0.6, 0, 0) material(2)'. Each body is generated, all its "
         "cells get its material id (listed in Materials/Material ids), it "
-        "is moved by its shift (one number per dimension) and the bodies "
+        "is rotated about the origin (2D: by the angle; 3D: about the "
+        "axis), then moved by its shift (one number per dimension), and the "
+        "bodies "
         "are merged into one mesh that keeps each body's boundary ids (with "
         "colorize every body has the same face ids). Bodies must not touch: "
         "two bodies that share a vertex are an error naming both by their "
@@ -194,8 +197,33 @@ namespace vbe
       return calls;
     }
 
-    // shift(...) and material(...) of a body into @p body; "" or the
-    // reason they are wrong.
+    // The numbers of @p call, finite and @p count of them; "" or why not.
+    std::string
+    parse_numbers(const Call          &call,
+                  const std::size_t    count,
+                  const std::string   &what,
+                  std::vector<double> &numbers)
+    {
+      const std::string written = call.name + "(" + call.inside + ")";
+      try
+        {
+          numbers = parse_doubles(call.inside);
+        }
+      catch (const std::exception &)
+        {
+          return written + " is not " + what;
+        }
+      for (const double x : numbers)
+        if (!std::isfinite(x))
+          return written + " is not " + what + " (finite)";
+      if (numbers.size() != count)
+        return written + " has " + std::to_string(numbers.size()) +
+               " numbers, not " + what;
+      return "";
+    }
+
+    // shift(...), rotate(...) and material(...) of a body into @p body; ""
+    // or the reason they are wrong.
     std::string
     parse_body_options(const std::vector<Call> &calls,
                        const ParseContext      &context,
@@ -207,28 +235,36 @@ namespace vbe
         {
           const Call       &call    = calls[c];
           const std::string written = call.name + "(" + call.inside + ")";
-          if (call.name != "shift" && call.name != "material")
-            return "'" + written + "' is neither shift(...) nor material(...)";
+          if (call.name != "shift" && call.name != "material" &&
+              call.name != "rotate")
+            return "'" + written +
+                   "' is none of rotate(...), shift(...), material(...)";
           if (!seen.insert(call.name).second)
             return call.name + "(...) is given twice";
           if (call.name == "shift")
             {
-              std::vector<double> shift;
-              try
-                {
-                  shift = parse_doubles(call.inside);
-                }
-              catch (const std::exception &)
-                {
-                  return written + " is not " + dimension + " numbers";
-                }
-              for (const double x : shift)
-                if (!std::isfinite(x))
-                  return written + " is not " + dimension + " finite numbers";
-              if (shift.size() != context.dimension)
-                return written + " has " + std::to_string(shift.size()) +
-                       " numbers for " + dimension + " dimensions";
-              body.shift = shift;
+              const std::string why =
+                parse_numbers(call,
+                              context.dimension,
+                              dimension + " numbers",
+                              body.shift);
+              if (!why.empty())
+                return why;
+            }
+          else if (call.name == "rotate")
+            {
+              const bool        plane = context.dimension == 2;
+              const std::string why   = parse_numbers(
+                call,
+                plane ? 1 : 4,
+                plane ? "one angle in degrees" :
+                        "an angle in degrees and an axis (4 numbers)",
+                body.rotation);
+              if (!why.empty())
+                return why;
+              if (!plane && body.rotation[1] == 0 && body.rotation[2] == 0 &&
+                  body.rotation[3] == 0)
+                return written + " has a zero axis";
             }
           else
             {
@@ -261,14 +297,18 @@ namespace vbe
       if (text.empty())
         why = "is empty";
       else if (why.empty() &&
-               (calls[0].name == "shift" || calls[0].name == "material"))
+               (calls[0].name == "shift" || calls[0].name == "material" ||
+                calls[0].name == "rotate"))
         why = "starts with " + calls[0].name + "(...), not with a generator";
       if (why.empty())
         why = parse_body_options(calls, context, body);
       if (!why.empty())
         context.fail("Mesh/Bodies",
                      "body " + std::to_string(index) + " '" + text + "': " +
-                         why + " (a body is 'generator(arguments) [shift(" +
+                         why + " (a body is 'generator(arguments) [rotate(" +
+                         (context.dimension == 2 ? "degrees" :
+                                                   "degrees, ax, ay, az") +
+                         ")] [shift(" +
                          (context.dimension == 2 ? "x, y" : "x, y, z") +
                          ")] [material(id)]')");
       body.generator_name      = calls[0].name;

@@ -23,7 +23,9 @@ namespace vbe
         << (dim == 2 ? n_cells : 0) << "\">\n"
         << "<PointData Scalars=\"body\">\n"
         << "<DataArray type=\"Int32\" Name=\"body\" format=\"ascii\">\n";
-    for (const auto c : surface.component)
+    // The body as connected_bodies numbers it (Mesh/Bodies' order), as in
+    // body_forces.csv; a surface made by hand may only have components.
+    for (const auto c : surface.body.empty() ? surface.component : surface.body)
       out << c << '\n';
     out << "</DataArray>\n</PointData>\n<Points>\n"
         << "<DataArray type=\"Float64\" NumberOfComponents=\"3\" "

@@ -164,6 +164,12 @@ if(VBE_MPIEXEC)
     LABELS scene
     TIMEOUT 300
     ARGS --scene ${VBE_DEFAULT_SCENE} --errors --mpiexec ${VBE_MPIEXEC})
+  vbe_python_test(NAME contact_bodies_resume_after_kill SCRIPT check_resume.py
+    LABELS scene contact
+    TIMEOUT 300
+    ARGS --scene ${CMAKE_SOURCE_DIR}/parameters/contact_two_balls.prm
+         --mpiexec ${VBE_MPIEXEC} --solver mumps --end-time 0.15
+         --kill-steps 15,17,21 --name contact_bodies_resume_after_kill)
   vbe_python_test(NAME resume_after_kill_amg_np2 SCRIPT check_resume.py
     LABELS mpi scene
     PROCESSORS 2
@@ -217,8 +223,88 @@ vbe_python_test(NAME contact_bodies_two_balls SCRIPT check_contact_bodies.py
   ARGS --scene ${CMAKE_SOURCE_DIR}/parameters/contact_two_balls.prm
        --case two_balls
        --surface-check $<TARGET_FILE:check_surface_intersections>)
-# contact_bodies_two_balls_np2 (check_contact_bodies.py --case
-# two_balls_np2) is not registered yet: at the first contact step the
-# 2-rank run misses the 50-iteration budget and halves dt where the 1-rank
-# run converges in 36, so their time steps and answers differ; issue 24
-# continues.
+# The stack of three blocks on a floor and the stiff ball on a soft plate
+# (issue 24): each free body's momentum against its contact resultants in
+# body_forces.csv at every step, the weights carried at rest, CGAL on every
+# step's surface, energy.
+foreach(case block_stack stiff_ball)
+  vbe_python_test(NAME contact_bodies_${case} SCRIPT check_contact_bodies.py
+    LABELS scene contact
+    TIMEOUT 300
+    ARGS --scene ${CMAKE_SOURCE_DIR}/parameters/contact_${case}.prm
+         --case ${case}
+         --surface-check $<TARGET_FILE:check_surface_intersections>)
+endforeach()
+# Self contact (issue 24): the mat twisted until it folds onto itself
+# (10 x 10 x 2 cells instead of 20 x 20 x 2, every surface written) and the
+# rod twisted until it loops (25 cells instead of 50, dt doubled, to 5 s):
+# touching, positive distances, CGAL clean, the oracle sees a fold-through.
+vbe_python_test(NAME contact_bodies_mat_twist SCRIPT check_contact_bodies.py
+  LABELS scene contact
+  TIMEOUT 300
+  ARGS --scene ${CMAKE_SOURCE_DIR}/parameters/contact_mat_twist.prm
+       --case mat_twist
+       "--set=Mesh/Generator arguments=10, 10, 2 : -0.5, -0.5, -0.01 : 0.5, 0.5, 0.01 : true"
+       --set=Output/Interval=1
+       --surface-check $<TARGET_FILE:check_surface_intersections>)
+vbe_python_test(NAME contact_bodies_rod_twist SCRIPT check_contact_bodies.py
+  LABELS scene contact
+  TIMEOUT 300
+  ARGS --scene ${CMAKE_SOURCE_DIR}/parameters/contact_rod_twist.prm
+       --case rod_twist
+       "--set=Mesh/Generator arguments=25, 2, 2 : 0, -0.01, -0.01 : 1, 0.01, 0.01 : true"
+       "--set=Time/Time step=0.02" "--set=Time/End time=5"
+       --set=Output/Interval=2
+       --surface-check $<TARGET_FILE:check_surface_intersections>)
+vbe_python_test(NAME contact_bodies_two_balls_backends
+  SCRIPT check_contact_bodies.py
+  LABELS scene contact
+  TIMEOUT 300
+  ARGS --scene ${CMAKE_SOURCE_DIR}/parameters/contact_two_balls.prm
+       --case two_balls_backends
+       --surface-check $<TARGET_FILE:check_surface_intersections>)
+if(VBE_MPIEXEC)
+  # The stack and the stiff ball on 2 ranks (3 ranks: the two balls; 3
+  # oversubscribed ranks take the stack 60-100 s).
+  foreach(scene block_stack stiff_ball)
+    vbe_python_test(NAME contact_bodies_${scene}_np2
+      SCRIPT check_contact_bodies.py
+      LABELS scene contact mpi
+      PROCESSORS 2
+      TIMEOUT 300
+      ARGS --scene ${CMAKE_SOURCE_DIR}/parameters/contact_${scene}.prm
+           --case ${scene}_np2 --mpiexec ${VBE_MPIEXEC}
+           --surface-check $<TARGET_FILE:check_surface_intersections>)
+  endforeach()
+  foreach(ranks 2 3)
+    vbe_python_test(NAME contact_bodies_two_balls_np${ranks}
+      SCRIPT check_contact_bodies.py
+      LABELS scene contact mpi
+      PROCESSORS 2
+      TIMEOUT 300
+      ARGS --scene ${CMAKE_SOURCE_DIR}/parameters/contact_two_balls.prm
+           --case two_balls_np${ranks} --mpiexec ${VBE_MPIEXEC}
+           --surface-check $<TARGET_FILE:check_surface_intersections>)
+
+  endforeach()
+endif()
+
+# Friction between bodies (issue 24): a block sliding to rest on a clamped
+# slab decelerates at backward Euler's mu g and stops where it says (2D and
+# 3D); on a 30 degree incline it slides with g (sin - mu cos) or sticks; a
+# resume mid-slide is exact; 1, 2 and 3 ranks agree.
+foreach(case slide incline resume slide_3d)
+  vbe_python_test(NAME contact_bodies_friction_${case}
+    SCRIPT check_contact_bodies_friction.py
+    LABELS scene contact
+    TIMEOUT 120
+    ARGS --case ${case})
+endforeach()
+if(VBE_MPIEXEC)
+  vbe_python_test(NAME contact_bodies_friction_ranks
+    SCRIPT check_contact_bodies_friction.py
+    LABELS scene contact mpi
+    PROCESSORS 2
+    TIMEOUT 120
+    ARGS --case ranks --mpiexec ${VBE_MPIEXEC})
+endif()

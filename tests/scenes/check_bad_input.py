@@ -157,7 +157,7 @@ CASES = {
                               setter("Mesh", "Bodies", BAR_HALF + "; " +
                                      BAR_HALF + " shift(0.6, 0)"), [],
                               ["Mesh/Bodies", "body 2", "shift(0.6, 0)",
-                               "3 dimensions"]),
+                               "not 3 numbers"]),
     "mesh_bodies_touching": ("validate",
                              setter("Mesh", "Bodies", BAR_HALF + "; " +
                                     BAR_HALF + " shift(0.5, 0, 0)"), [],

@@ -13,6 +13,12 @@ its checkpoints gives the uninterrupted run's answer.
    solution.pvd naming the same frames (all present), the newest two
    checkpoints kept, no partial checkpoint or temporary file left.
 
+contact_bodies_resume_after_kill: the same with the two balls
+(parameters/contact_two_balls.prm, MUMPS), killed in contact steps; it
+also compares body_forces.csv. Checkpoints drop the widened contact
+pattern of the Hessian too (a resumed run starts from the cells' pattern,
+and the pattern decides a direct solver's ordering, so round-off).
+
 Checkpoints drop the lagged AMG hierarchy, so the solver path of a resumed
 run is the uninterrupted one's also with CG + AMG (--solver cg).
 
@@ -61,12 +67,13 @@ class Runner:
         self.mpiexec = args.mpiexec
         self.ranks = args.ranks
         self.solver = args.solver
+        self.end_time = args.end_time
         self.work = work
 
     def command(self, folder, extra=(), ranks=None):
         """extra: more arguments (--resume DIR, --set ...)."""
         sets = sc.output_sets(folder, interval=None) + [
-            "Time/End time=" + END_TIME,
+            "Time/End time=" + self.end_time,
             "Output/Checkpoint interval=%d" % INTERVAL,
             "Linear solver/Solver=" + self.solver]
         return sc.on_ranks(sc.vbe_command(self.vbe, "run", self.scene, sets, extra),
@@ -149,6 +156,8 @@ def check_kills(c, runner, reference, args):
     planned = sc.count_rows(os.path.join(reference, "statistics.csv")) - 1
     generator = random.Random(args.seed)
     kill_steps = sorted(generator.sample(range(INTERVAL + 1, planned - 1), args.kills))
+    if args.kill_steps:
+        kill_steps = [int(k) for k in args.kill_steps.split(",")]
     print("kills after steps %s of %d" % (kill_steps, planned), flush=True)
     reached = runner.run_and_kill(killed, kill_steps[0])
     survived = 0
@@ -165,6 +174,8 @@ def check_kills(c, runner, reference, args):
     print("kills survived: %d" % survived, flush=True)
     compare_csv(c, reference, killed, "statistics.csv")
     compare_csv(c, reference, killed, "probes.csv")
+    if os.path.exists(os.path.join(reference, "body_forces.csv")):
+        compare_csv(c, reference, killed, "body_forces.csv")
     frames = final_frame_files(reference)
     for name in frames:
         with open(os.path.join(reference, name), "rb") as f:
@@ -243,8 +254,13 @@ def main():
     parser.add_argument("--kills", type=int, default=3)
     parser.add_argument("--seed", type=int, default=12)
     parser.add_argument("--errors", action="store_true")
+    parser.add_argument("--end-time", default=END_TIME)
+    parser.add_argument("--kill-steps", default="",
+                        help="steps to kill after, e.g. 15,17,20 (default: "
+                             "--kills seeded random ones)")
+    parser.add_argument("--name", default="resume_after_kill")
     args = sc.parse(parser)
-    c, work = sc.begin("resume_after_kill", args)
+    c, work = sc.begin(args.name, args)
     runner = Runner(args, work)
     reference = os.path.join(work, "uninterrupted")
     sc.require_success(c, runner.run(reference), "the uninterrupted run")

@@ -160,6 +160,43 @@ TEST(MeshBodies, TwoShiftedBoxesKeepTheirIds)
   check_two_boxes(tria, 1);
 }
 
+TEST(MeshBodies, RotatedBeforeShifted)
+{
+  // The unit box turned by 90 degrees about z maps (x, y) to (-y, x), so
+  // it fills [-1, 0] x [0, 1] before its shift by (3, 0, 0); 2D likewise.
+  const auto mesh = parse_mesh(
+    "set Bodies = subdivided_hyper_rectangle(1, 1, 1 : 0, 0, 0 : 1, 1, 1 : "
+    "true); subdivided_hyper_rectangle(1, 1, 1 : 0, 0, 0 : 1, 1, 1 : true) "
+    "shift(3, 0, 0) rotate(90, 0, 0, 2)");
+  EXPECT_EQ(mesh.bodies[1].rotation, (std::vector<double>{90, 0, 0, 2}));
+  dealii::Triangulation<3> tria;
+  create_coarse_mesh(settings_of(mesh), tria);
+  ASSERT_EQ(tria.n_active_cells(), 2u);
+  const auto corners = dealii::GridTools::compute_bounding_box(tria)
+                         .get_boundary_points();
+  EXPECT_NEAR(corners.first[0], 0.0, 1e-14);
+  EXPECT_NEAR(corners.second[0], 3.0, 1e-14);
+  for (const auto &cell : tria.active_cell_iterators())
+    if (cell->center()[0] > 1.5)
+      for (const unsigned int v : cell->vertex_indices())
+        {
+          EXPECT_NEAR(cell->vertex(v)[0], cell->vertex(v)[0] < 2.5 ? 2.0 : 3.0,
+                      1e-14);
+          EXPECT_GT(cell->vertex(v)[1], -1e-14);
+          EXPECT_LT(cell->vertex(v)[1], 1.0 + 1e-14);
+        }
+  const auto plane = parse_mesh(
+    "set Bodies = hyper_cube(0 : 1 : false) rotate(-90) shift(0, 3)", 2);
+  dealii::Triangulation<2> square;
+  create_coarse_mesh(settings_of(plane, 2), square);
+  const auto box = dealii::GridTools::compute_bounding_box(square)
+                     .get_boundary_points();
+  // (x, y) -> (y, -x), then up by 3: [0, 1] x [2, 3].
+  EXPECT_NEAR(box.first[0], 0.0, 1e-14);
+  EXPECT_NEAR(box.first[1], 2.0, 1e-14);
+  EXPECT_NEAR(box.second[1], 3.0, 1e-14);
+}
+
 TEST(MeshBodies, SimplexCellsSplitTheMergedMesh)
 {
   const auto mesh = parse_mesh(two_boxes + "\nset Cell type = simplex");
@@ -246,7 +283,7 @@ TEST(MeshBodies, BadBodiesNameTheEntryAndTheBody)
   // Errors of the syntax, found while parsing.
   expect_input_error(mesh_of(box + "; " + box + " shift(2, 0)"),
                      {"Mesh/Bodies", "body 2", "shift(2, 0)",
-                      "for 3 dimensions"});
+                      "not 3 numbers"});
   expect_input_error(mesh_of(box + " shift(2, 0, x)"),
                      {"Mesh/Bodies", "body 1", "not 3 numbers"});
   expect_input_error(mesh_of(box + " material(300)"),
@@ -254,6 +291,12 @@ TEST(MeshBodies, BadBodiesNameTheEntryAndTheBody)
   expect_input_error(mesh_of(box + " material(one)"),
                      {"Mesh/Bodies", "body 1", "material id"});
   expect_input_error(mesh_of(box + " shift(2, 0, 0) shift(3, 0, 0)"),
+                     {"Mesh/Bodies", "body 1", "twice"});
+  expect_input_error(mesh_of(box + " rotate(90)"),
+                     {"Mesh/Bodies", "body 1", "an angle in degrees and an axis"});
+  expect_input_error(mesh_of(box + " rotate(90, 0, 0, 0)"),
+                     {"Mesh/Bodies", "body 1", "zero axis"});
+  expect_input_error(mesh_of(box + " rotate(90, 0, 0, 1) rotate(9, 1, 0, 0)"),
                      {"Mesh/Bodies", "body 1", "twice"});
   expect_input_error(mesh_of(box + " spin(90)"),
                      {"Mesh/Bodies", "body 1", "spin(90)"});

@@ -99,6 +99,14 @@ namespace vbe
     ContactMeasure
     measure(const VectorType &u) const;
 
+    /** The resultant force of all obstacles on each of @p n_bodies bodies
+     * at @p u, @p body_of_cell giving the body of each locally owned cell
+     * by its active cell index (the same on every rank; collective). */
+    std::vector<dealii::Tensor<1, dim>>
+    body_forces(const VectorType                &u,
+                const std::vector<unsigned int> &body_of_cell,
+                unsigned int                     n_bodies) const;
+
     /** IPC's stiffness update after an accepted step with @p min_distance. */
     void
     adapt_stiffness(double min_distance);

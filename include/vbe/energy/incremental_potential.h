@@ -5,6 +5,8 @@
 #include <vbe/energy/local_assembly_indices.h>
 #include <vbe/fem/discretization.h>
 
+#include <deal.II/base/timer.h>
+
 #include <limits>
 #include <memory>
 #include <vector>
@@ -50,6 +52,17 @@ namespace vbe
     terms() const
     {
       return energy_terms;
+    }
+
+    /** Times the global terms (their evaluations, the Hessian's widened
+     * pattern, their part of max_feasible_step: broad phase, narrow phase,
+     * CCD, pair assembly) in the section "surface contact" of @p timer,
+     * nested in the minimizer's "assembly" and "line search"; nullptr: not
+     * timed. */
+    void
+    time_global_terms(dealii::TimerOutput *timer)
+    {
+      global_timer = timer;
     }
 
     /** How often evaluate() gave a Hessian a wider pattern. */
@@ -115,6 +128,7 @@ namespace vbe
     std::vector<std::shared_ptr<const EnergyTerm<dim>>>  energy_terms;
     std::vector<std::shared_ptr<const GlobalEnergyTerm<dim>>> global_terms;
     mutable unsigned int                                 n_pattern_rebuilds = 0;
+    dealii::TimerOutput                                 *global_timer = nullptr;
     mutable VectorType                                   ghosted_u;
     mutable VectorType                                   ghosted_dx;
     mutable LocalAssemblyIndices<dim>                    local_indices;

@@ -2,6 +2,8 @@
 
 #include <deal.II/base/tensor.h>
 
+#include <array>
+
 /**
  * @file
  * Squared distances between surface primitives, with exact gradients and
@@ -214,6 +216,40 @@ namespace vbe
                      const dealii::Tensor<1, 3> &ea1,
                      const dealii::Tensor<1, 3> &eb0,
                      const dealii::Tensor<1, 3> &eb1);
+
+  /**
+   * @name Closest-point weights
+   * The weights c_k of case @p closest, one per vertex of the pair in
+   * argument order: the vector between the closest points is
+   * q = sum_k c_k x_k (first feature's point minus the second's), and the
+   * squared distance's gradient is 2 c_k q at vertex k. For the point
+   * cases c_p = 1 and the feature's barycentric coordinates with a minus
+   * (face: 1, b1 + b2 - 1, -b1, -b2); for edge-edge (1 - s, s, t - 1, -t);
+   * vertices outside the case get 0. IPC's friction lags them at x_n: the
+   * relative slip of the closest points is sum_k c_k (x_k - x_k^n).
+   */
+  ///@{
+  template <int dim>
+  std::array<double, 3>
+  point_edge_weights(const dealii::Tensor<1, dim> &p,
+                     const dealii::Tensor<1, dim> &e0,
+                     const dealii::Tensor<1, dim> &e1,
+                     PointEdgeCase                 closest);
+
+  std::array<double, 4>
+  point_triangle_weights(const dealii::Tensor<1, 3> &p,
+                         const dealii::Tensor<1, 3> &t0,
+                         const dealii::Tensor<1, 3> &t1,
+                         const dealii::Tensor<1, 3> &t2,
+                         PointTriangleCase           closest);
+
+  std::array<double, 4>
+  edge_edge_weights(const dealii::Tensor<1, 3> &ea0,
+                    const dealii::Tensor<1, 3> &ea1,
+                    const dealii::Tensor<1, 3> &eb0,
+                    const dealii::Tensor<1, 3> &eb1,
+                    EdgeEdgeCase                closest);
+  ///@}
 
   /** IPC's edge-edge mollifier with its derivatives in (ea0, ea1, eb0,
    * eb1). */

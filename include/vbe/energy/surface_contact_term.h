@@ -74,6 +74,13 @@ namespace vbe
     set_time(double) override
     {}
 
+    /** With guarded evaluations, x_n = X + @p u_n (the accepted state)
+     * becomes the safe state: an attempt, also the retry of one that
+     * failed, is judged by its paths from x_n, not from an evaluation of
+     * the failed attempt (collective). */
+    void
+    begin_step(const VectorType &u_n, double dt) override;
+
     /** True if no pair meets on the straight path to @p guess. */
     bool
     admits_guess(const VectorType &start, const VectorType &guess) const override;
@@ -98,6 +105,14 @@ namespace vbe
      * pair is within d_hat); collective. */
     double
     min_distance(const VectorType &u) const;
+
+    /** The resultant contact force on each body at @p u (ContactSurface::
+     * body): minus the barrier's gradient summed over the body's surface
+     * vertices, constrained ones included, the force the other bodies (and
+     * with self contact, the body itself) exert on it. The same on every
+     * rank; collective. */
+    std::vector<dealii::Tensor<1, dim>>
+    body_forces(const VectorType &u) const;
 
     /** IPC's stiffness update after an accepted step. */
     void
@@ -132,6 +147,36 @@ namespace vbe
     {
       return d_hat;
     }
+    /** The barrier's weights of the surface (pair_barrier.h). */
+    const SurfaceWeights<dim> &
+    quadrature_weights() const
+    {
+      return weights;
+    }
+    /** Whether pairs within one body count (Self contact). */
+    bool
+    self_contact_pairs() const
+    {
+      return self_contact;
+    }
+
+    /** A function of the surface positions as this rank's rows of a
+     * GlobalContribution: @p gradient per surface vertex into
+     * out.gradient, the pair @p blocks into out.hessian (made positive
+     * semi-definite if @p project); owned, unconstrained rows only. Shared
+     * with the friction between surfaces. */
+    void
+    add_rows(const std::vector<dealii::Tensor<1, dim>>         &gradient,
+             const std::vector<typename PairBarrier<dim>::Block> &blocks,
+             bool                                                 project,
+             GlobalContribution                                  &out) const;
+
+    /** The (owned row, column) entries among the coordinates of each set
+     * of surface vertices, sorted and unique. */
+    std::vector<Coupling>
+    couplings_of(
+      const std::vector<std::array<unsigned int, PairBarrier<dim>::n_vertices>>
+        &vertex_sets) const;
 
   private:
     /** The values of @p v at the surface vertices' dofs, on every rank. */

@@ -76,6 +76,7 @@ namespace vbe
     std::unique_ptr<TimeIntegrator<dim>>  integrator;
     std::unique_ptr<SolutionWriter<dim>>  writer;
     CsvWriter                             statistics, probes, iterations;
+    CsvWriter                             body_forces; // between bodies
     RunResult                             result;
     unsigned int                          step         = 0;
     unsigned int                          last_written = 0;
@@ -145,9 +146,14 @@ namespace vbe
     void
     open_outputs();
 
-    /** One row of statistics.csv and of probes.csv per accepted state. */
+    /** One row of statistics.csv and of probes.csv per accepted state
+     * (and of body_forces.csv per body). */
     void
     record(const StepStatistics &row);
+
+    /** The rows of body_forces.csv of the accepted state @p row. */
+    void
+    record_body_forces(const StepStatistics &row);
 
     /** contact_surface-<step>.vtp: the contact surface at this state. */
     void

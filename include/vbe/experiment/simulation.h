@@ -8,8 +8,10 @@
 #include <vbe/energy/incremental_potential.h>
 #include <vbe/energy/inertia_term.h>
 #include <vbe/energy/surface_contact_term.h>
+#include <vbe/energy/surface_friction_term.h>
 #include <vbe/experiment/run.h>
 #include <vbe/experiment/scene.h>
+#include <vbe/fem/connected_bodies.h>
 #include <vbe/fem/discretization.h>
 #include <vbe/io/exact_error.h>
 #include <vbe/io/probes.h>
@@ -42,6 +44,25 @@ namespace vbe
     void
     measure(const VectorType &u, const VectorType &v, StepStatistics &row);
 
+    /** The resultant contact forces on each body (ContactSurface::body):
+     * from the other bodies through the surface term, and from the rigid
+     * obstacles (empty without obstacles); and each body's momentum, M v
+     * summed over its dofs (empty without inertia). Backward Euler makes
+     * the change of a free body's momentum over a step dt times the sum of
+     * these forces and its weight, to the solver's tolerance. */
+    struct BodyForces
+    {
+      std::vector<dealii::Tensor<1, dim>> surface, friction, obstacles,
+        momentum; // friction: between bodies, if the scene has it
+    };
+
+    /** The forces on each body at @p u and the momenta at @p v; with
+     * contact between surfaces only. The surface forces are the same on
+     * every rank, the others sums over the ranks (the same to round-off);
+     * collective. */
+    BodyForces
+    body_forces(const VectorType &u, const VectorType &v) const;
+
     /** u at t = 0: Initial conditions/Displacement with the boundary
      * values (an owned vector). */
     VectorType
@@ -62,6 +83,13 @@ namespace vbe
     std::shared_ptr<FrictionTerm<dim>>     friction; // if mu > 0
     /** Between bodies and within one, if the scene asks for it. */
     std::shared_ptr<SurfaceContactTerm<dim>> surface_contact;
+    /** Friction between surfaces, if mu > 0 with surface contact. */
+    std::shared_ptr<SurfaceFrictionTerm<dim>> surface_friction;
+
+    /** With contact between surfaces: the mesh's bodies, and with
+     * obstacles the body of each locally owned cell by active cell index. */
+    ConnectedBodies<dim>                   bodies;
+    std::vector<unsigned int>              body_of_cell;
 
     ConvergenceTest                        convergence;
     MatrixType                             mass_matrix;
@@ -86,6 +114,10 @@ namespace vbe
      * surfaces start crossing or touching. */
     void
     add_surface_contact();
+
+    /** bodies and body_of_cell. */
+    void
+    find_bodies();
 
     /** 1/2 v^T M v and its Hessian, the mass matrix. */
     void

@@ -46,6 +46,12 @@ namespace vbe
     /** The connected component of the surface each vertex belongs to. */
     std::vector<unsigned int> component;
     unsigned int              n_components = 0;
+    /** The body (connected_bodies.h: the mesh's connected part, numbered
+     * as Mesh/Bodies lists them) of each vertex. A body's surface is one
+     * component or, with a cavity or some of its boundary ids left out,
+     * several. */
+    std::vector<unsigned int> body;
+    unsigned int              n_bodies = 0;
   };
 
   /**

@@ -39,5 +39,9 @@ namespace vbe
     /** The linear solver's name: a direct solver's fill counts in the
      * memory estimate ("klu", "mumps", "auto" below 1000 dofs). */
     std::string linear_solver = "auto";
+    /** Contact between surfaces (Contact/Between bodies, Self contact):
+     * its surface is replicated on every rank, which the memory estimate
+     * counts per rank. */
+    bool replicated_contact_surface = false;
   };
 } // namespace vbe

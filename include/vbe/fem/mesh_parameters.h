@@ -33,6 +33,9 @@ namespace vbe
       std::string         generator_name;
       std::string         generator_arguments;
       std::vector<double> shift; // one number per dimension; empty: none
+      /** rotate(...): the angle in degrees, then (3D) the axis; empty:
+       * none. Applied about the origin, before the shift. */
+      std::vector<double> rotation;
       unsigned int        material_id = 0;
     };
     /** Mesh/Bodies; empty: the one body of Generator and its arguments. */

@@ -36,10 +36,13 @@ namespace vbe
              VectorType                      &u,
              double                           time_step) override;
 
+    /** Forgets the lagged preconditioner and the widened Hessian
+     * pattern (see NewtonMinimizer::forget_reused_state). */
     void
     forget_reused_state() override
     {
       linear_solver.forget_preconditioner();
+      hessian_ready = false;
     }
 
   private:

@@ -37,10 +37,14 @@ namespace vbe
              VectorType                      &u,
              double                           time_step) override;
 
+    /** Forgets the lagged preconditioner and the Hessian's pattern as
+     * contact widened it (a resumed run starts from the cells' pattern,
+     * and the pattern decides a direct solver's ordering). */
     void
     forget_reused_state() override
     {
       linear_solver.forget_preconditioner();
+      matrices_ready = false;
     }
 
   private:

@@ -42,11 +42,14 @@ namespace vbe
              VectorType                      &u,
              double                           time_step) override;
 
-    /** Forgets the lagged preconditioner. */
+    /** Forgets the lagged preconditioner and the widened matrix
+     * patterns (see NewtonMinimizer::forget_reused_state). */
     void
     forget_reused_state() override
     {
       linear_solver.forget_preconditioner();
+      matrices_ready      = false;
+      solver_matrix_ready = false;
     }
 
   private:
