@@ -81,6 +81,22 @@
     of the weight); contact made, never a zero distance; CGAL clean on
     every step's surface; the total energy never rising by more than 1e-6
     of its scale.
+--case friction_incline: parameters/contact_friction_incline.prm (Q2: a
+    soft block sliding down a clamped deformable ramp at 25 degrees with
+    friction mu = 0.3 between the bodies). The block's momentum balance of
+    block_stack with the friction column (body_forces.csv friction_f*) at
+    every step; positive distances; friction on the ramp minus the
+    block's (1e-9 of the weight: Newton's third law, pair by pair); after
+    it has bounced off the barrier and settled (SETTLE_STEPS), the
+    friction's magnitude is mu times the lagged normal force (the
+    barrier's resultant of the step before, whose x_n the friction takes
+    its normals from) to 1e-3 (sliding far faster than eps_v, f0' = 1;
+    what is left is the tilt of the pairs' normals on the sagging ramp,
+    second order), and its mean acceleration along the slope is Coulomb's
+    g (sin 25 - mu cos 25) to ACCELERATION_TOLERANCE (the barrier's own
+    force along the slope, the block's front ploughing the ramp's sag, is
+    1e-3 of m a: printed); CGAL clean. friction_incline_np2, mat_twist_np2,
+    rod_twist_np3: those scenes on 2 (3) ranks, as two_balls_np2.
 """
 
 import glob
@@ -166,9 +182,11 @@ def two_balls(checker, args, work):
 
 
 def same_on_ranks(checker, args, work, ranks):
-    one, _ = sc.run_scene(checker, args.vbe, args.scene, work, "np1")
+    one, _ = sc.run_scene(checker, args.vbe, args.scene, work, "np1",
+                          sets=args.set)
     many, _ = sc.run_scene(checker, args.vbe, args.scene, work,
-                           "np%d" % ranks, ranks=ranks, mpiexec=args.mpiexec)
+                           "np%d" % ranks, sets=args.set, ranks=ranks,
+                           mpiexec=args.mpiexec)
     sa, sb = sc.statistics(one), sc.statistics(many)
     # A step whose last iterate lands at the tolerance may stop one
     # iteration later on other ranks (round-off in |g|).
@@ -397,6 +415,11 @@ def twisted_self_contact(checker, args, work):
 
 GRAVITY = 9.81
 DENSITY = 1000.0
+# friction_incline: steps for the block to bounce off the barrier, land and
+# settle (measured: 10), and the tolerance of its mean acceleration after
+# (of Coulomb's; see the module's doc)
+SETTLE_STEPS = 15
+ACCELERATION_TOLERANCE = 3e-3
 
 
 def body_rows(out):
@@ -426,7 +449,8 @@ def momentum_balance(checker, stats, bodies, masses, nodes):
             dt = row["time"] - prev["time"]
             bound = math.sqrt(nodes) * st["gradient_norm"] + 1e-10 * weight
             for k in "xyz":
-                force = row["f" + k] + row.get("obstacle_f" + k, 0.0) - \
+                force = row["f" + k] + row.get("obstacle_f" + k, 0.0) + \
+                    row.get("friction_f" + k, 0.0) - \
                     (m * GRAVITY if k == "z" else 0.0)
                 residual = (row["p" + k] - prev["p" + k]) / dt - force
                 worst = max(worst, abs(residual) / bound)
@@ -575,6 +599,68 @@ def stiff_ball(checker, args, work):
     surfaces_clean(checker, args.surface_check, out, work)
 
 
+def friction_incline(checker, args, work):
+    """parameters/contact_friction_incline.prm: the block (body 1) on the
+    ramp (body 0) turned by THETA about y; slope s = (cos, 0, -sin), normal
+    n = (sin, 0, cos). See the module's doc."""
+    theta = math.radians(25)
+    mu, mass = 0.3, DENSITY * 0.1 * 0.1 * 0.05
+    s = (math.cos(theta), 0.0, -math.sin(theta))
+    n = (math.sin(theta), 0.0, math.cos(theta))
+    a_coulomb = GRAVITY * (math.sin(theta) - mu * math.cos(theta))
+    out, result = sc.run_scene(checker, args.vbe, args.scene, work, "np1",
+                               sets=["Output/Interval=5"] + args.set)
+    stats = sc.statistics(out)
+    bodies = body_rows(out)
+    nodes = n_nodes(result)
+    report_run(stats)
+    if not checker.check(sorted(bodies) == [0, 1],
+                         "bodies %s" % sorted(bodies)):
+        return
+    momentum_balance(checker, stats, bodies, {1: mass}, nodes)
+    checker.check(all(r["min_distance"] > 0 for r in stats[1:]),
+                  "a step without a pair within d_hat or at distance <= 0")
+    dot = (lambda row, key, v:
+           sum(row[key + k] * c for k, c in zip("xyz", v)))
+    block, ramp = bodies[1], bodies[0]
+    settled = block[SETTLE_STEPS:]
+    time = settled[-1]["time"] - settled[0]["time"]
+    a_mean = (dot(settled[-1], "p", s) - dot(settled[0], "p", s)) / \
+        (mass * time)
+    ploughing = sum(dot(r, "f", s) for r in settled[1:]) / \
+        (len(settled) - 1)
+    # The lagged friction of step k has the normal forces of x_n, the
+    # barrier's resultant of step k - 1; sliding far faster than eps_v, its
+    # magnitude is mu times their sum.
+    worst_mu = max(abs(math.sqrt(sum(row["friction_f" + k] ** 2
+                                     for k in "xyz")) /
+                       dot(prev, "f", n) - mu)
+                   for prev, row in zip(settled, settled[1:]))
+    worst_third = max(abs(b["friction_f" + k] + r["friction_f" + k])
+                      for b, r in zip(block, ramp) for k in "xyz")
+    print("from step %d on: mean acceleration along the slope %.6g m/s^2, "
+          "Coulomb's g (sin - mu cos) %.6g (%+.2e of it); the barrier's "
+          "mean force along the slope %.3g N (%+.2e of m a); |friction| / "
+          "lagged normal force off mu by %.3g; friction on ramp and block "
+          "sums to %.3g N at most"
+          % (SETTLE_STEPS, a_mean, a_coulomb, a_mean / a_coulomb - 1,
+             ploughing, ploughing / (mass * a_coulomb), worst_mu,
+             worst_third))
+    checker.check(abs(a_mean - a_coulomb) <=
+                  ACCELERATION_TOLERANCE * a_coulomb,
+                  "the block slides at %.6g m/s^2, Coulomb's %.6g"
+                  % (a_mean, a_coulomb))
+    checker.check(worst_mu <= 1e-3, "the friction force is %.3g off mu "
+                  "times the lagged normal force" % worst_mu)
+    checker.check(worst_third <= 1e-9 * mass * GRAVITY,
+                  "friction on the ramp is not minus the block's")
+    scale = sc.energy_scale(stats)
+    print("energy: largest rise %.3e of its scale"
+          % (max(r["total_energy"] - p["total_energy"]
+                 for p, r in zip(stats, stats[1:])) / scale))
+    surfaces_clean(checker, args.surface_check, out, work)
+
+
 def two_balls_backends(checker, args, work):
     newton, _ = sc.run_scene(checker, args.vbe, args.scene, work, "newton")
     reference = sc.probes(newton)
@@ -609,7 +695,9 @@ def main():
                    choices=["two_balls", "two_balls_np2", "two_balls_np3",
                             "mat_twist", "rod_twist", "block_stack",
                             "stiff_ball", "two_balls_backends",
-                            "block_stack_np2", "stiff_ball_np2"])
+                            "block_stack_np2", "stiff_ball_np2",
+                            "friction_incline", "friction_incline_np2",
+                            "mat_twist_np2", "rod_twist_np3"])
     p.add_argument("--surface-check", required=True)
     p.add_argument("--mpiexec", default="mpirun")
     p.add_argument("--set", action="append", default=[],
@@ -628,6 +716,10 @@ def main():
      "rod_twist": twisted_self_contact,
      "block_stack": block_stack,
      "stiff_ball": stiff_ball,
+     "friction_incline": friction_incline,
+     "friction_incline_np2": lambda *a: same_on_ranks(*a, ranks=2),
+     "mat_twist_np2": lambda *a: same_on_ranks(*a, ranks=2),
+     "rod_twist_np3": lambda *a: same_on_ranks(*a, ranks=3),
      }[args.case](checker, args, work)
     checker.finish()
 
