@@ -37,7 +37,12 @@ find_path(METIS_INCLUDE_DIR metis.h REQUIRED)
 find_library(METIS_LIBRARY metis REQUIRED)
 target_include_directories(vbe_core SYSTEM PUBLIC ${MUMPS_INCLUDE_DIR}
                                                   ${METIS_INCLUDE_DIR})
-target_link_libraries(vbe_core Eigen3::Eigen ${DMUMPS_LIBRARY} ${METIS_LIBRARY})
+# Anasazi's LOBPCG certifies minima (src/solvers/linear/smallest_eigenpairs.cc);
+# deal.II does not link it.
+find_library(ANASAZI_LIBRARY trilinos_anasazi REQUIRED)
+find_library(ANASAZI_EPETRA_LIBRARY trilinos_anasaziepetra REQUIRED)
+target_link_libraries(vbe_core Eigen3::Eigen ${DMUMPS_LIBRARY} ${METIS_LIBRARY}
+                      ${ANASAZI_EPETRA_LIBRARY} ${ANASAZI_LIBRARY})
 # vbe compare and vbe sweep call scripts/plot_*.py from the source tree.
 # (only those files, so that ccache hits for the rest across checkouts)
 set_source_files_properties(${CMAKE_SOURCE_DIR}/src/experiment/compare.cc

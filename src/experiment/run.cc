@@ -4,6 +4,7 @@
 #include <vbe/fem/linear_coarse_level.h>
 #include <vbe/io/output_error.h>
 #include <vbe/solvers/linear/linear_solver.h>
+#include <vbe/solvers/nonlinear/certified_minimizer.h>
 #include <vbe/solvers/nonlinear/kinsol_minimizer.h>
 #include <vbe/solvers/nonlinear/newton.h>
 #include <vbe/solvers/nonlinear/rol_minimizer.h>
@@ -191,15 +192,40 @@ namespace vbe
       multigrid.rigid_body_modes = sim.disc.rigid_body_modes();
     if (linear.preconditioner == "pmg" && size.degree >= 2)
       multigrid.coarse_level = make_linear_coarse_level(sim.disc);
+    std::unique_ptr<Minimizer<dim>> backend;
     if (scene.nonlinear.backend == "kinsol")
-      return std::make_unique<KinsolMinimizer<dim>>(
+      backend = std::make_unique<KinsolMinimizer<dim>>(
         scene.nonlinear, linear, sim.convergence, multigrid, &timer);
-    if (scene.nonlinear.backend == "rol")
-      return std::make_unique<RolMinimizer<dim>>(
+    else if (scene.nonlinear.backend == "rol")
+      backend = std::make_unique<RolMinimizer<dim>>(
         scene.nonlinear, linear, sim.convergence, multigrid, &timer);
-    return std::make_unique<NewtonMinimizer<dim>>(
-      scene.nonlinear, linear, sim.convergence, multigrid,
-      &sim.mass_matrix, &timer);
+    else
+      {
+        auto newton = std::make_unique<NewtonMinimizer<dim>>(
+          scene.nonlinear, linear, sim.convergence, multigrid,
+          &sim.mass_matrix, &timer);
+        newton->count_inertia_each_iteration(
+          scene.nonlinear.certificate.check == "every_iteration");
+        backend = std::move(newton);
+      }
+    CertificateParameters certificate = scene.nonlinear.certificate;
+    if (certificate.check == "never")
+      return backend;
+    // 'auto': free where Newton factorizes the exact Hessian with MUMPS
+    // (its inertia), else one MUMPS factorization per step (measured in
+    // doc/stability.md; the eigensolver costs more at every size measured).
+    if (certificate.method == "auto")
+      certificate.method = scene.nonlinear.backend == "newton" &&
+                               linear.solver == "mumps" &&
+                               scene.nonlinear.hessian_projection == "none" ?
+                             "newton" :
+                             "inertia";
+    return std::make_unique<CertifiedMinimizer<dim>>(
+      std::move(backend),
+      std::make_unique<MinimumCertifier<dim>>(certificate, linear, multigrid,
+                                              sim.mass_matrix, &timer),
+      certificate, sim.convergence.length_scale,
+      scene.nonlinear.max_backtracking_steps);
   }
 
   template <int dim>
@@ -309,6 +335,9 @@ namespace vbe
     row.potential_start     = report.potential_start;
     row.potential_predictor = report.potential_predictor;
     row.potential_final     = report.minimizer.final_energy;
+    row.negative_eigenvalues = report.minimizer.negative_eigenvalues;
+    row.smallest_eigenvalue  = report.minimizer.smallest_eigenvalue;
+    row.saddle_escapes       = report.minimizer.saddle_escapes;
     return row;
   }
 

@@ -3,6 +3,7 @@
 #include <vbe/io/contact_surface_writer.h>
 #include <vbe/io/output_error.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 
@@ -25,7 +26,8 @@ namespace vbe
               "hessian_evaluations", "projected_fallbacks",
               "regularized_fallbacks", "gradient_fallbacks",
               "feasibility_cuts", "wall_seconds", "momentum_x",
-              "momentum_y", "momentum_z"};
+              "momentum_y", "momentum_z", "negative_eigenvalues",
+              "smallest_eigenvalue", "saddle_escapes"};
     }
 
     std::vector<std::string>
@@ -50,7 +52,12 @@ namespace vbe
               std::to_string(s.gradient_fallbacks),
               std::to_string(s.feasibility_cuts), N::number(s.wall_seconds),
               N::number(s.momentum[0]), N::number(s.momentum[1]),
-              N::number(s.momentum[2])};
+              N::number(s.momentum[2]), std::to_string(s.negative_eigenvalues),
+              // 0 where not computed (every cell stays a number)
+              N::number(std::isnan(s.smallest_eigenvalue) ?
+                          0.0 :
+                          s.smallest_eigenvalue),
+              std::to_string(s.saddle_escapes)};
     }
   } // namespace
 
@@ -126,7 +133,7 @@ namespace vbe
     const std::vector<std::string> iteration_columns = {
       "step", "attempt", "iteration", "energy", "gradient_norm",
       "step_length", "max_step", "linear_iterations", "direction",
-      "energy_noise"};
+      "energy_noise", "negative_pivots"};
     // A resumed run continues each file after its checkpoint's rows.
     const auto open = [&](const std::string              &name,
                           const std::vector<std::string> &columns) {
@@ -268,7 +275,8 @@ namespace vbe
            CsvWriter::number(it.step_length),
            CsvWriter::number(it.max_step),
            std::to_string(it.linear_iterations), it.direction,
-           CsvWriter::number(it.energy_noise)});
+           CsvWriter::number(it.energy_noise),
+           std::to_string(it.negative_pivots)});
     };
     for (unsigned int k = 0; k < report.failed_attempts.size(); ++k)
       log_attempt(report.failed_attempts[k], k);

@@ -227,7 +227,7 @@ vbe_python_test(NAME contact_bodies_two_balls SCRIPT check_contact_bodies.py
 # (issue 24): each free body's momentum against its contact resultants in
 # body_forces.csv at every step, the weights carried at rest, CGAL on every
 # step's surface, energy.
-foreach(case block_stack stiff_ball friction_incline)
+foreach(case block_stack stiff_ball friction_ramp)
   vbe_python_test(NAME contact_bodies_${case} SCRIPT check_contact_bodies.py
     LABELS scene contact
     TIMEOUT 300
@@ -266,7 +266,7 @@ vbe_python_test(NAME contact_bodies_two_balls_backends
 if(VBE_MPIEXEC)
   # The stack and the stiff ball on 2 ranks (3 ranks: the two balls; 3
   # oversubscribed ranks take the stack 60-100 s).
-  foreach(scene block_stack stiff_ball friction_incline)
+  foreach(scene block_stack stiff_ball friction_ramp)
     vbe_python_test(NAME contact_bodies_${scene}_np2
       SCRIPT check_contact_bodies.py
       LABELS scene contact mpi
@@ -276,29 +276,10 @@ if(VBE_MPIEXEC)
            --case ${scene}_np2 --mpiexec ${VBE_MPIEXEC}
            --surface-check $<TARGET_FILE:check_surface_intersections>)
   endforeach()
-  # The twisted mat on 2 ranks and the rod on 3, at the sizes of their
-  # one-rank ctests: self contact between primitives of different ranks.
-  vbe_python_test(NAME contact_bodies_mat_twist_np2
-    SCRIPT check_contact_bodies.py
-    LABELS scene contact mpi
-    PROCESSORS 2
-    TIMEOUT 300
-    ARGS --scene ${CMAKE_SOURCE_DIR}/parameters/contact_mat_twist.prm
-         --case mat_twist_np2 --mpiexec ${VBE_MPIEXEC}
-         "--set=Mesh/Generator arguments=10, 10, 2 : -0.5, -0.5, -0.01 : 0.5, 0.5, 0.01 : true"
-         --set=Output/Interval=1
-         --surface-check $<TARGET_FILE:check_surface_intersections>)
-  vbe_python_test(NAME contact_bodies_rod_twist_np3
-    SCRIPT check_contact_bodies.py
-    LABELS scene contact mpi
-    PROCESSORS 2
-    TIMEOUT 300
-    ARGS --scene ${CMAKE_SOURCE_DIR}/parameters/contact_rod_twist.prm
-         --case rod_twist_np3 --mpiexec ${VBE_MPIEXEC}
-         "--set=Mesh/Generator arguments=25, 2, 2 : 0, -0.01, -0.01 : 1, 0.01, 0.01 : true"
-         "--set=Time/Time step=0.02" "--set=Time/End time=5"
-         --set=Output/Interval=2
-         --surface-check $<TARGET_FILE:check_surface_intersections>)
+  # Not the twisted mat and rod: both pass through a bifurcation (the mat
+  # leaves its plane at step 42 of the ctest's run, the rod coils at step
+  # 21) whose branch round-off picks, so 1 and 2 ranks part there by 1e-7
+  # to 1e-6 m and then follow it (doc/contact.md, "Self contact").
   foreach(ranks 2 3)
     vbe_python_test(NAME contact_bodies_two_balls_np${ranks}
       SCRIPT check_contact_bodies.py
@@ -331,3 +312,17 @@ if(VBE_MPIEXEC)
     TIMEOUT 120
     ARGS --case ranks --mpiexec ${VBE_MPIEXEC})
 endif()
+
+# Certified minima (issue 25): the perfect column stays straight past its
+# critical load without escape (each saddle flagged, inertia and LOBPCG
+# agreeing) and buckles at the FE critical load with it; Cook's slab ends
+# at one minimum with CG + AMG, KLU and MUMPS.
+vbe_python_test(NAME stability_euler SCRIPT check_stability.py
+  LABELS scene
+  TIMEOUT 300
+  ARGS --scene ${CMAKE_SOURCE_DIR}/parameters/euler_buckling.prm --case euler)
+vbe_python_test(NAME stability_cooks_slab SCRIPT check_stability.py
+  LABELS scene
+  TIMEOUT 300
+  ARGS --scene ${CMAKE_SOURCE_DIR}/parameters/cooks_membrane_slab.prm
+       --case cooks_slab)

@@ -81,7 +81,7 @@
     of the weight); contact made, never a zero distance; CGAL clean on
     every step's surface; the total energy never rising by more than 1e-6
     of its scale.
---case friction_incline: parameters/contact_friction_incline.prm (Q2: a
+--case friction_ramp: parameters/contact_friction_ramp.prm (Q2: a
     soft block sliding down a clamped deformable ramp at 25 degrees with
     friction mu = 0.3 between the bodies). The block's momentum balance of
     block_stack with the friction column (body_forces.csv friction_f*) at
@@ -95,8 +95,8 @@
     second order), and its mean acceleration along the slope is Coulomb's
     g (sin 25 - mu cos 25) to ACCELERATION_TOLERANCE (the barrier's own
     force along the slope, the block's front ploughing the ramp's sag, is
-    1e-3 of m a: printed); CGAL clean. friction_incline_np2, mat_twist_np2,
-    rod_twist_np3: those scenes on 2 (3) ranks, as two_balls_np2.
+    1e-3 of m a: printed); CGAL clean. friction_ramp_np2: on 2 ranks, as
+    two_balls_np2.
 """
 
 import glob
@@ -415,7 +415,7 @@ def twisted_self_contact(checker, args, work):
 
 GRAVITY = 9.81
 DENSITY = 1000.0
-# friction_incline: steps for the block to bounce off the barrier, land and
+# friction_ramp: steps for the block to bounce off the barrier, land and
 # settle (measured: 10), and the tolerance of its mean acceleration after
 # (of Coulomb's; see the module's doc)
 SETTLE_STEPS = 15
@@ -599,8 +599,8 @@ def stiff_ball(checker, args, work):
     surfaces_clean(checker, args.surface_check, out, work)
 
 
-def friction_incline(checker, args, work):
-    """parameters/contact_friction_incline.prm: the block (body 1) on the
+def friction_ramp(checker, args, work):
+    """parameters/contact_friction_ramp.prm: the block (body 1) on the
     ramp (body 0) turned by THETA about y; slope s = (cos, 0, -sin), normal
     n = (sin, 0, cos). See the module's doc."""
     theta = math.radians(25)
@@ -696,8 +696,7 @@ def main():
                             "mat_twist", "rod_twist", "block_stack",
                             "stiff_ball", "two_balls_backends",
                             "block_stack_np2", "stiff_ball_np2",
-                            "friction_incline", "friction_incline_np2",
-                            "mat_twist_np2", "rod_twist_np3"])
+                            "friction_ramp", "friction_ramp_np2"])
     p.add_argument("--surface-check", required=True)
     p.add_argument("--mpiexec", default="mpirun")
     p.add_argument("--set", action="append", default=[],
@@ -716,10 +715,8 @@ def main():
      "rod_twist": twisted_self_contact,
      "block_stack": block_stack,
      "stiff_ball": stiff_ball,
-     "friction_incline": friction_incline,
-     "friction_incline_np2": lambda *a: same_on_ranks(*a, ranks=2),
-     "mat_twist_np2": lambda *a: same_on_ranks(*a, ranks=2),
-     "rod_twist_np3": lambda *a: same_on_ranks(*a, ranks=3),
+     "friction_ramp": friction_ramp,
+     "friction_ramp_np2": lambda *a: same_on_ranks(*a, ranks=2),
      }[args.case](checker, args, work)
     checker.finish()
 

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <limits>
+
 #include <vbe/experiment/scene.h>
 
 #include <mpi.h>
@@ -49,6 +51,11 @@ namespace vbe
     double       exact_l2_error    = -1.0; // -1: the scene gives no exact u
     bool         converged         = true;
     double       wall_seconds      = 0.0;
+    /** The step's minimum certificate (MinimizerReport): -1 / NaN where
+     * not checked. */
+    int          negative_eigenvalues = -1;
+    double       smallest_eigenvalue  = std::numeric_limits<double>::quiet_NaN();
+    unsigned int saddle_escapes       = 0;
   };
 
   /** Extra measurements a comparison asks of a run. */

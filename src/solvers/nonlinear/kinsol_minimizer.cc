@@ -442,7 +442,8 @@ namespace vbe
     MinimizerReport report;
     VectorType      gradient;
     disc.reinit_vector(gradient);
-    if (!evaluate_start(potential, u, convergence, timer, gradient, report))
+    if (!evaluate_start(potential, u, convergence, timer, gradient, report,
+                        this->gradient_reference))
       return report;
 
     KinsolRun<dim> kinsol_run(potential, parameters, convergence, hessian,

@@ -1,5 +1,7 @@
 #include <vbe/solvers/nonlinear/minimizer.h>
 
+#include <algorithm>
+
 #include <cmath>
 
 namespace vbe
@@ -50,7 +52,8 @@ namespace vbe
                  const ConvergenceTest           &convergence,
                  dealii::TimerOutput             *timer,
                  VectorType                      &gradient,
-                 MinimizerReport                 &report)
+                 MinimizerReport                 &report,
+                 const double                     gradient_reference)
   {
     PotentialValue start;
     {
@@ -67,10 +70,11 @@ namespace vbe
         return std::nullopt;
       }
     report.initial_energy        = start.value;
-    report.initial_gradient_norm = gradient.l2_norm();
-    report.gradient_norm         = report.initial_gradient_norm;
-    report.history.push_back({0, start.value, report.initial_gradient_norm});
-    if (convergence.gradient_converged(report.initial_gradient_norm,
+    report.gradient_norm         = gradient.l2_norm();
+    report.initial_gradient_norm =
+      std::max(report.gradient_norm, gradient_reference);
+    report.history.push_back({0, start.value, report.gradient_norm});
+    if (convergence.gradient_converged(report.gradient_norm,
                                        report.initial_gradient_norm))
       {
         report.converged = true;
@@ -83,11 +87,11 @@ namespace vbe
   template std::optional<PotentialValue>
   evaluate_start(const IncrementalPotential<2> &, const VectorType &,
                  const ConvergenceTest &, dealii::TimerOutput *, VectorType &,
-                 MinimizerReport &);
+                 MinimizerReport &, double);
   template std::optional<PotentialValue>
   evaluate_start(const IncrementalPotential<3> &, const VectorType &,
                  const ConvergenceTest &, dealii::TimerOutput *, VectorType &,
-                 MinimizerReport &);
+                 MinimizerReport &, double);
 
   std::optional<dealii::TimerOutput::Scope>
   time_section(dealii::TimerOutput *timer, const std::string &name)

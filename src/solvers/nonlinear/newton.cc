@@ -1,5 +1,6 @@
 #include <vbe/solvers/nonlinear/newton.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -32,7 +33,8 @@ namespace vbe
                                       const VectorType &gradient,
                                       const double      tolerance,
                                       VectorType       &direction,
-                                      IterationRecord  &record)
+                                      IterationRecord  &record,
+                                      const bool        newton_matrix)
   {
     LinearSolveReport solve;
     {
@@ -40,6 +42,19 @@ namespace vbe
       auto scope = time_section(timer, "linear setup");
       solve      = linear_solver.setup(matrix);
     }
+    if (newton_matrix)
+      record.negative_pivots = solve.negative_pivots;
+    if (newton_matrix && count_inertia && record.negative_pivots < 0)
+      {
+        if (!inertia_solver)
+          {
+            LinearSolverParameters mumps = linear_parameters;
+            mumps.solver                 = "mumps";
+            inertia_solver               = std::make_unique<LinearSolver>(
+              mumps, MultigridData{}, SymmetricMatrixKind::indefinite);
+          }
+        record.negative_pivots = inertia_solver->setup(matrix).negative_pivots;
+      }
     if (solve.success)
       {
         auto scope = time_section(timer, "linear solve");
@@ -153,8 +168,11 @@ namespace vbe
           return false;
         }
       report.initial_energy        = current.value;
-      report.initial_gradient_norm = gradient.l2_norm();
-      previous_gradient_norm       = report.initial_gradient_norm;
+      // The relative test's |g_0|: the start's, or the step's when this
+      // minimization continues it (set_gradient_reference).
+      report.initial_gradient_norm =
+        std::max(gradient.l2_norm(), newton.gradient_reference);
+      previous_gradient_norm = gradient.l2_norm();
       return true;
     }
 
@@ -267,10 +285,15 @@ namespace vbe
                    IterationRecord &record)
     {
       bool found = newton.try_direction(newton.hessian, gradient, tolerance,
-                                        direction, record);
+                                        direction, record, true);
+      const bool shifted =
+        newton.curvature_shift > 0 && newton.mass_matrix != nullptr;
+      if (!found && shifted)
+        found = try_regularized_hessian(tolerance, record,
+                                        newton.curvature_shift);
       if (!found && newton.projection == HessianProjection::none)
         found = try_projected_hessian(tolerance, record);
-      if (!found && newton.mass_matrix != nullptr)
+      if (!found && newton.mass_matrix != nullptr && !shifted)
         found = try_regularized_hessian(tolerance, record);
       if (!found)
         {
@@ -303,16 +326,19 @@ namespace vbe
       return found;
     }
 
-    /** The second fallback: H + w M, w growing tenfold from 1e-3 |H|/|M|. */
+    /** The second fallback: H + w M, w growing tenfold from @p first_w
+     * (0: 1e-3 |H|/|M|). */
     bool
-    try_regularized_hessian(const double tolerance, IterationRecord &record)
+    try_regularized_hessian(const double     tolerance,
+                            IterationRecord &record,
+                            const double     first_w = 0)
     {
       const MatrixType &hessian     = newton.hessian;
       const MatrixType &mass_matrix = *newton.mass_matrix;
       MatrixType       &regularized = newton.regularized;
       const double      scale =
         hessian.linfty_norm() / std::max(mass_matrix.linfty_norm(), 1e-300);
-      double w     = 1e-3 * scale;
+      double w     = first_w > 0 ? first_w : 1e-3 * scale;
       bool   found = false;
       for (unsigned int k = 0;
            !found && k < parameters.regularization_attempts;

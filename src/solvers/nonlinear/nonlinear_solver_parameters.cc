@@ -109,6 +109,7 @@ namespace vbe
                         "subsection).");
       KinsolParameters::declare_parameters(prm);
       RolParameters::declare_parameters(prm);
+      CertificateParameters::declare_parameters(prm);
       declare_common_entries(prm);
       declare_newton_entries(prm);
     });
@@ -134,7 +135,12 @@ namespace vbe
       iteration_budget        = prm.get_integer("Iteration budget");
       kinsol.parse_parameters(prm, context);
       rol.parse_parameters(prm, context);
+      certificate.parse_parameters(prm, context);
     });
+    if (certificate.check == "every_iteration" && backend != "newton")
+      context.fail("Nonlinear solver/Minimum certificate/Check",
+                   "'every_iteration' logs Newton's factorizations "
+                   "(Backend = " + backend + ")");
     if (iteration_budget > 0 && backend != "newton")
       context.fail("Nonlinear solver/Iteration budget",
                    "is a Newton option (Backend = " + backend + ")");

@@ -402,7 +402,8 @@ namespace vbe
     VectorType      gradient;
     disc.reinit_vector(gradient);
     const std::optional<PotentialValue> start_value =
-      evaluate_start(potential, u, convergence, timer, gradient, report);
+      evaluate_start(potential, u, convergence, timer, gradient, report,
+                     this->gradient_reference);
     if (!report.history.empty())
       report.history.back().direction = method_name(parameters.rol);
     if (!start_value)

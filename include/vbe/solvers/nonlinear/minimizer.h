@@ -7,6 +7,8 @@
 
 #include <deal.II/base/timer.h>
 
+#include <limits>
+
 #include <optional>
 #include <string>
 #include <vector>
@@ -24,6 +26,11 @@ namespace vbe
     unsigned int linear_iterations = 0;
     std::string  direction         = "newton"; // or the fallback used
     double       energy_noise      = 0.0; // round-off band of E accepted
+    /** Negative eigenvalues of this iteration's Newton matrix (the one at
+     * the previous row's iterate, before any fallback): the negative
+     * pivots of its MUMPS LDL^T factorization (Newton's own, or one for
+     * the count with 'every_iteration'); -1: not factorized so. */
+    int          negative_pivots   = -1;
   };
 
   /**
@@ -51,6 +58,14 @@ namespace vbe
     double       initial_gradient_norm = 0.0;
     double       gradient_norm        = 0.0;
     double       max_step_over_dt     = 0.0; // of the last iteration
+    /** The minimum certificate of the accepted iterate
+     * (CertifiedMinimizer): negative eigenvalues of the Hessian on the free
+     * dofs (-1: not checked or undecided), the smallest eigenvalue of
+     * H v = lambda M v (NaN: not computed), the moves along negative
+     * curvature the step took. */
+    int          negative_eigenvalues = -1;
+    double       smallest_eigenvalue  = std::numeric_limits<double>::quiet_NaN();
+    unsigned int saddle_escapes       = 0;
     std::vector<IterationRecord> history;
   };
 
@@ -93,7 +108,8 @@ namespace vbe
    * at @p u (into @p gradient), counted, with the initial energy, |g_0|
    * and the first history row in @p report. Returns E at u, or nothing
    * when @p report is already complete: an infeasible start, or one that
-   * meets the convergence test.
+   * meets the convergence test. The relative test's |g_0| is the larger
+   * of |g(u)| and @p gradient_reference (Minimizer::set_gradient_reference).
    */
   template <int dim>
   std::optional<PotentialValue>
@@ -102,7 +118,8 @@ namespace vbe
                  const ConvergenceTest           &convergence,
                  dealii::TimerOutput             *timer,
                  VectorType                      &gradient,
-                 MinimizerReport                 &report);
+                 MinimizerReport                 &report,
+                 double                           gradient_reference = 0);
 
   /** @brief A nonlinear backend: minimizes E over u (constraints kept). */
   template <int dim>
@@ -127,5 +144,34 @@ namespace vbe
      */
     virtual void
     forget_reused_state() = 0;
+
+    /**
+     * The |g_0| of the relative gradient test of the following minimize()
+     * calls, where it is larger than the initial guess's: a minimization
+     * that continues a step (after an escape from a saddle, whose start
+     * has a small gradient) is judged against the step's start. 0: the
+     * initial guess's, as usual.
+     */
+    void
+    set_gradient_reference(const double gradient_norm)
+    {
+      gradient_reference = gradient_norm;
+    }
+
+    /**
+     * A shift w > -lambda_min of the pencil (H, M) known from a minimum
+     * certificate, for the following minimize() calls (0: none). A
+     * backend that regularizes indefinite Hessians may start from H + w M,
+     * which is positive definite near where lambda_min was measured; the
+     * others ignore it.
+     */
+    virtual void
+    set_curvature_shift(const double shift)
+    {
+      (void)shift;
+    }
+
+  protected:
+    double gradient_reference = 0.0;
   };
 } // namespace vbe

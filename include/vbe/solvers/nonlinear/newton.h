@@ -3,6 +3,8 @@
 #include <vbe/solvers/linear/linear_solver.h>
 #include <vbe/solvers/nonlinear/minimizer.h>
 
+#include <memory>
+
 namespace vbe
 {
   /**
@@ -44,7 +46,29 @@ namespace vbe
     forget_reused_state() override
     {
       linear_solver.forget_preconditioner();
+      inertia_solver.reset();
       matrices_ready = false;
+    }
+
+    /** While set, an iteration whose Newton matrix gives no descent
+     * tries H + w M with w = @p shift first (growing tenfold), before the
+     * projected Hessian: off a saddle, the shift of the measured smallest
+     * eigenvalue keeps the step along the negative curvature long, where
+     * the projected Hessian creeps. */
+    void
+    set_curvature_shift(const double shift) override
+    {
+      curvature_shift = shift;
+    }
+
+    /** Counts the negative eigenvalues of every Newton matrix (MUMPS'
+     * inertia; an extra factorization unless the solver is MUMPS) into
+     * IterationRecord::negative_pivots: a diagnosis of where the iteration
+     * met indefinite Hessians. */
+    void
+    count_inertia_each_iteration(const bool count)
+    {
+      count_inertia = count;
     }
 
   private:
@@ -55,13 +79,16 @@ namespace vbe
      */
     class Solve;
 
-    /** Solves @p matrix dx = -g; true if dx is a finite descent direction. */
+    /** Solves @p matrix dx = -g; true if dx is a finite descent direction.
+     * @p newton_matrix: the iteration's first matrix, whose inertia goes
+     * into the record. */
     bool
     try_direction(const MatrixType &matrix,
                   const VectorType &gradient,
                   double            tolerance,
                   VectorType       &direction,
-                  IterationRecord  &record);
+                  IterationRecord  &record,
+                  bool              newton_matrix = false);
 
     NonlinearSolverParameters parameters;
     LinearSolverParameters    linear_parameters;
@@ -75,5 +102,8 @@ namespace vbe
     dealii::TimerOutput      *timer;
     HessianProjection         projection;
     bool                      matrices_ready = false;
+    bool                      count_inertia  = false;
+    double                    curvature_shift = 0.0;
+    std::unique_ptr<LinearSolver> inertia_solver; // when not MUMPS itself
   };
 } // namespace vbe

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <vbe/base/parameter_tools.h>
+#include <vbe/solvers/nonlinear/certificate_parameters.h>
 #include <vbe/solvers/nonlinear/kinsol_parameters.h>
 #include <vbe/solvers/nonlinear/rol_parameters.h>
 
@@ -28,8 +29,9 @@ namespace vbe
     /** Newton only: accept the iterate after this many iterations even if
      * unconverged (0: off), as interactive codes do. */
     unsigned int iteration_budget        = 0;
-    KinsolParameters kinsol;
-    RolParameters    rol;
+    KinsolParameters      kinsol;
+    RolParameters         rol;
+    CertificateParameters certificate;
 
     static void
     declare_parameters(dealii::ParameterHandler &prm);

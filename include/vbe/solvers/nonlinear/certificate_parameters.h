@@ -1,0 +1,39 @@
+#pragma once
+
+#include <vbe/base/parameter_tools.h>
+
+#include <string>
+
+namespace vbe
+{
+  /**
+   * Subsection "Nonlinear solver / Minimum certificate": whether a
+   * converged step is a minimum of E_n (the Hessian positive definite on
+   * the free dofs) or a saddle, and what to do about a saddle.
+   */
+  struct CertificateParameters
+  {
+    /** 'never', 'final' (the accepted iterate of each step) or
+     * 'every_iteration' (also each Newton iterate, for diagnosis). */
+    std::string  check  = "never";
+    /** 'auto', 'newton' (the inertia of Newton's last MUMPS
+     * factorization), 'inertia' (MUMPS' count of negative pivots of LDL^T
+     * at the accepted iterate) or 'eigensolver' (LOBPCG for the smallest
+     * eigenvalues). */
+    std::string  method = "auto";
+    /** Moves along negative curvature per step before the saddle is
+     * accepted as it is (0: certify only). */
+    unsigned int escape_budget = 10;
+    /** Eigenpairs LOBPCG computes (the block size). */
+    unsigned int eigenvalues = 2;
+    /** LOBPCG's residual tolerance, relative to the eigenvalue. */
+    double       eigensolver_tolerance = 1e-4;
+    unsigned int eigensolver_iterations = 300;
+
+    /** Declares subsection "Minimum certificate" in the current one. */
+    static void
+    declare_parameters(dealii::ParameterHandler &prm);
+    void
+    parse_parameters(dealii::ParameterHandler &prm, const ParseContext &context);
+  };
+} // namespace vbe

@@ -1,0 +1,197 @@
+#!/usr/bin/python3
+"""stability_*: every step ends at a certified minimum (issue 25).
+
+--case euler: parameters/euler_buckling.prm, a perfect Neo-Hookean column
+    (1 m, 5 x 8 cm, E = 1e7 Pa, clamped foot, free top) under an axial
+    dead load ramped from 0.96 to 1.02 of Euler's
+    P_cr = pi^2 E I / (4 L^2) in 0.3% steps, quasi-static.
+    1. Without escape (Escape budget = 0), twice: the certificate by
+       inertia (MUMPS' exact count) and by LOBPCG (the smallest eigenvalue
+       lambda of H v = lambda M v at each load). The column stays straight
+       (lateral tip displacement below 1e-9 m: the straight state is a
+       stationary point at every load and Newton converges to it); lambda
+       falls with the load and changes sign once; the two methods agree
+       step by step (inertia 0 where lambda > 0, 1 where lambda < 0: two
+       independent decisions); above the crossing every step is flagged
+       (negative_eigenvalues = 1). The FE critical load P_fe is where
+       lambda crosses zero (linear interpolation between the bracketing
+       loads); it lies within 1% of P_cr (the mesh, the shear flexibility
+       P_cr / (kappa G A) = 1.6e-3 and the pre-buckling shortening 5e-4
+       make up the difference; measured and printed).
+    2. With escape (the defaults): the column buckles in the first step
+       whose load lies above P_fe, not before (the step before is
+       straight) and every step is a certified minimum
+       (negative_eigenvalues = 0) with one escape in the buckling step
+       only; from the buckling step on its energy lies below that of the
+       straight column at the same load (run 1); buckled means the tip
+       moved sideways by more than 1e-6 of the length (the straight column
+       stays within 1e-13 m).
+--case cooks_slab: parameters/cooks_membrane_slab.prm (N = 16, Q1) with
+    Check = final and Solver = auto (CG + AMG here), klu and mumps: the same final state
+    (probe displacements to 1e-6 mm, total energy to 1e-9 of it), each
+    step certified; and with Escape budget = 0 and mumps, the flat state
+    of the published tables, flagged as a saddle (negative_eigenvalues >
+    0 at the end) with a higher energy.
+"""
+
+import math
+import os
+import sys
+
+sys.dont_write_bytecode = True
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import scene_common as sc  # noqa: E402
+
+E, L, H, B = 1e7, 1.0, 0.05, 0.08
+P_CR = math.pi ** 2 * E * (B * H ** 3 / 12) / (4 * L ** 2)
+ESCAPE = "Nonlinear solver/Minimum certificate/Escape budget"
+CHECK = "Nonlinear solver/Minimum certificate/Check=final"
+METHOD = "Nonlinear solver/Minimum certificate/Method"
+
+
+def load_of(t):
+    """The scene's load: (0.96 + 0.06 t) P_cr."""
+    return (0.96 + 0.06 * t) * P_CR
+
+
+def lateral(probes):
+    """The tip's sideways displacement at steps 1, 2, ... (as the
+    statistics rows after row 0)."""
+    return [math.hypot(r["ux"], r["uy"]) for r in probes if r["step"] >= 1]
+
+
+def straight_column(checker, args, work):
+    runs = {}
+    for method in ("inertia", "eigensolver"):
+        out, _ = sc.run_scene(checker, args.vbe, args.scene, work,
+                              "saddle_" + method,
+                              [ESCAPE + "=0", METHOD + "=" + method])
+        runs[method] = (sc.statistics(out)[1:], sc.probes(out))
+    inertia, probes = runs["inertia"]
+    stats = runs["eigensolver"][0]
+    side = max(lateral(probes))
+    print("without escape: largest lateral tip displacement %.3g m" % side)
+    checker.check(side < 1e-9, "the straight column moved sideways by "
+                  "%.3g m" % side)
+    lam = [r["smallest_eigenvalue"] for r in stats]
+    loads = [load_of(r["time"]) for r in stats]
+    for p, l, a, b in zip(loads, lam, inertia, stats):
+        print("  P / P_cr = %.4f: lambda_min = %+.6g (LOBPCG), negative "
+              "eigenvalues %d (inertia), %d (LOBPCG)"
+              % (p / P_CR, l, a["negative_eigenvalues"],
+                 b["negative_eigenvalues"]))
+    checker.check(all(l != 0 for l in lam),
+                  "a step without an eigenvalue")
+    checker.check(all(x > y for x, y in zip(lam, lam[1:])),
+                  "lambda_min does not fall with the load")
+    crossings = [k for k in range(1, len(lam)) if lam[k - 1] > 0 >= lam[k]]
+    if not checker.check(len(crossings) == 1 and lam[0] > 0,
+                         "lambda_min does not cross zero once"):
+        return None, stats
+    for a, b, l in zip(inertia, stats, lam):
+        expected = 1 if l < 0 else 0
+        checker.check(a["negative_eigenvalues"] == expected and
+                      b["negative_eigenvalues"] == expected,
+                      "step %d: lambda %.3g, inertia %d, LOBPCG %d"
+                      % (a["step"], l, a["negative_eigenvalues"],
+                         b["negative_eigenvalues"]))
+    k = crossings[0]
+    p_fe = loads[k - 1] + (loads[k] - loads[k - 1]) * lam[k - 1] / \
+        (lam[k - 1] - lam[k])
+    print("FE critical load P_fe = %.6g N = %.5f P_cr (P_cr = %.6g N)"
+          % (p_fe, p_fe / P_CR, P_CR))
+    checker.check(abs(p_fe / P_CR - 1) < 0.01,
+                  "P_fe / P_cr = %.5f" % (p_fe / P_CR))
+    return p_fe, inertia
+
+
+def euler(checker, args, work):
+    p_fe, straight = straight_column(checker, args, work)
+    if p_fe is None:
+        return
+    out, _ = sc.run_scene(checker, args.vbe, args.scene, work, "escape")
+    stats = sc.statistics(out)[1:]
+    side = lateral(sc.probes(out))
+    loads = [load_of(r["time"]) for r in stats]
+    # straight: 1e-13 m of round-off; buckled: millimetres and more
+    buckled = [k for k, s in enumerate(side) if s > 1e-6 * L]
+    if not checker.check(buckled, "the column never buckled"):
+        return
+    first = buckled[0]
+    print("buckles at step %d, P / P_cr = %.4f (P_fe / P_cr = %.4f, the "
+          "step before at %.4f); tip sideways %.4g m then, %.4g m at the "
+          "end" % (stats[first]["step"], loads[first] / P_CR, p_fe / P_CR,
+                   loads[first - 1] / P_CR, side[first], side[-1]))
+    checker.check(loads[first] >= p_fe and loads[first - 1] < p_fe,
+                  "buckled at %.5f P_cr, P_fe = %.5f P_cr"
+                  % (loads[first] / P_CR, p_fe / P_CR))
+    checker.check(all(s < 1e-9 for s in side[:first]),
+                  "sideways before the critical load")
+    checker.check(all(r["negative_eigenvalues"] == 0 for r in stats),
+                  "a step not certified: %s" %
+                  [(r["step"], r["negative_eigenvalues"]) for r in stats
+                   if r["negative_eigenvalues"] != 0])
+    escapes = [int(r["saddle_escapes"]) for r in stats]
+    checker.check(escapes[first] >= 1 and sum(escapes) == escapes[first],
+                  "escapes per step %s" % escapes)
+    for r, s in zip(stats[first:], straight[first:]):
+        checker.check(r["potential_final"] < s["potential_final"],
+                      "step %d: buckled E %.12g not below the straight "
+                      "column's %.12g" % (r["step"], r["potential_final"],
+                                           s["potential_final"]))
+    print("energy at the end: buckled %.10g J, straight %.10g J"
+          % (stats[-1]["potential_final"], straight[-1]["potential_final"]))
+
+
+def cooks_slab(checker, args, work):
+    ends = {}
+    for solver in ("auto", "klu", "mumps"):
+        out, result = sc.run_scene(checker, args.vbe, args.scene, work,
+                                   solver, ["Linear solver/Solver=" + solver,
+                                            CHECK])
+        stats = sc.statistics(out)[1:]
+        ends[solver] = (sc.probes(out)[-2:], stats[-1])
+        checker.check(all(r["negative_eigenvalues"] == 0 for r in stats),
+                      "%s: a step not certified" % solver)
+        print("%s: end %s, E = %.12g, escapes %d"
+              % (solver, [(p["ux"], p["uy"], p["uz"]) for p in ends[solver][0]],
+                 stats[-1]["potential_final"],
+                 sum(int(r["saddle_escapes"]) for r in stats)))
+    reference, last = ends["mumps"]
+    for solver in ("auto", "klu"):
+        probes, row = ends[solver]
+        for a, b in zip(reference, probes):
+            for c in ("ux", "uy", "uz"):
+                checker.check(abs(a[c] - b[c]) <= 1e-6,
+                              "%s probe %d %s: %.10g, mumps %.10g"
+                              % (solver, b["probe"], c, b[c], a[c]))
+        checker.check(abs(row["potential_final"] - last["potential_final"])
+                      <= 1e-9 * abs(last["potential_final"]),
+                      "%s: E %.12g, mumps %.12g"
+                      % (solver, row["potential_final"],
+                         last["potential_final"]))
+    out, _ = sc.run_scene(checker, args.vbe, args.scene, work, "flat",
+                          ["Linear solver/Solver=mumps", ESCAPE + "=0",
+                           CHECK])
+    flat = sc.statistics(out)[-1]
+    uz = sc.probes(out)[-2]["uz"]
+    print("without escape: u_z at the probe %.3g mm, E = %.12g, negative "
+          "eigenvalues %d" % (uz, flat["potential_final"],
+                              flat["negative_eigenvalues"]))
+    checker.check(flat["negative_eigenvalues"] > 0,
+                  "the flat state is not flagged as a saddle")
+    checker.check(flat["potential_final"] > last["potential_final"],
+                  "the flat state's energy is not above the minimum's")
+
+
+def main():
+    p = sc.parser(__doc__, scene=True)
+    p.add_argument("--case", required=True, choices=["euler", "cooks_slab"])
+    args = sc.parse(p)
+    checker, work = sc.begin("stability_" + args.case, args)
+    {"euler": euler, "cooks_slab": cooks_slab}[args.case](checker, args, work)
+    checker.finish()
+
+
+if __name__ == "__main__":
+    main()
