@@ -208,18 +208,13 @@ namespace vbe
           scene.nonlinear.certificate.check == "every_iteration");
         backend = std::move(newton);
       }
-    CertificateParameters certificate = scene.nonlinear.certificate;
+    const CertificateParameters certificate =
+      resolve_certificate(scene.nonlinear.certificate,
+                          scene.nonlinear.backend,
+                          linear.solver,
+                          scene.nonlinear.hessian_projection);
     if (certificate.check == "never")
       return backend;
-    // 'auto': free where Newton factorizes the exact Hessian with MUMPS
-    // (its inertia), else one MUMPS factorization per step (measured in
-    // doc/stability.md; the eigensolver costs more at every size measured).
-    if (certificate.method == "auto")
-      certificate.method = scene.nonlinear.backend == "newton" &&
-                               linear.solver == "mumps" &&
-                               scene.nonlinear.hessian_projection == "none" ?
-                             "newton" :
-                             "inertia";
     return std::make_unique<CertifiedMinimizer<dim>>(
       std::move(backend),
       std::make_unique<MinimumCertifier<dim>>(certificate, linear, multigrid,

@@ -26,12 +26,14 @@
        straight column at the same load (run 1); buckled means the tip
        moved sideways by more than 1e-6 of the length (the straight column
        stays within 1e-13 m).
---case cooks_slab: parameters/cooks_membrane_slab.prm (N = 16, Q1) with
-    Check = final and Solver = auto (CG + AMG here), klu and mumps: the same final state
-    (probe displacements to 1e-6 mm, total energy to 1e-9 of it), each
-    step certified; and with Escape budget = 0 and mumps, the flat state
-    of the published tables, flagged as a saddle (negative_eigenvalues >
-    0 at the end) with a higher energy.
+--case cooks_slab: parameters/cooks_membrane_slab.prm as it ships (N = 16,
+    Q1; the scene certifies every step) with Solver = auto (CG + AMG
+    here), klu and mumps, and at Q2 on N = 8 with CG + pmg and mumps: the
+    same final state for each element (probe displacements to 1e-6 mm,
+    total energy to 1e-9 of it), each step certified; and with Escape
+    budget = 0 and mumps, the flat state of the published tables, flagged
+    as a saddle (negative_eigenvalues > 0 at the end) with a higher
+    energy.
 """
 
 import math
@@ -45,7 +47,6 @@ import scene_common as sc  # noqa: E402
 E, L, H, B = 1e7, 1.0, 0.05, 0.08
 P_CR = math.pi ** 2 * E * (B * H ** 3 / 12) / (4 * L ** 2)
 ESCAPE = "Nonlinear solver/Minimum certificate/Escape budget"
-CHECK = "Nonlinear solver/Minimum certificate/Check=final"
 METHOD = "Nonlinear solver/Minimum certificate/Method"
 
 
@@ -143,36 +144,56 @@ def euler(checker, args, work):
           % (stats[-1]["potential_final"], straight[-1]["potential_final"]))
 
 
-def cooks_slab(checker, args, work):
-    ends = {}
-    for solver in ("auto", "klu", "mumps"):
-        out, result = sc.run_scene(checker, args.vbe, args.scene, work,
-                                   solver, ["Linear solver/Solver=" + solver,
-                                            CHECK])
-        stats = sc.statistics(out)[1:]
-        ends[solver] = (sc.probes(out)[-2:], stats[-1])
-        checker.check(all(r["negative_eigenvalues"] == 0 for r in stats),
-                      "%s: a step not certified" % solver)
-        print("%s: end %s, E = %.12g, escapes %d"
-              % (solver, [(p["ux"], p["uy"], p["uz"]) for p in ends[solver][0]],
-                 stats[-1]["potential_final"],
-                 sum(int(r["saddle_escapes"]) for r in stats)))
-    reference, last = ends["mumps"]
-    for solver in ("auto", "klu"):
-        probes, row = ends[solver]
-        for a, b in zip(reference, probes):
+def same_end(checker, ends, reference):
+    """Every run of ends ends where ends[reference] does."""
+    probes_ref, last = ends[reference]
+    for label, (probes, row) in ends.items():
+        for a, b in zip(probes_ref, probes):
             for c in ("ux", "uy", "uz"):
                 checker.check(abs(a[c] - b[c]) <= 1e-6,
-                              "%s probe %d %s: %.10g, mumps %.10g"
-                              % (solver, b["probe"], c, b[c], a[c]))
+                              "%s probe %d %s: %.10g, %s %.10g"
+                              % (label, b["probe"], c, b[c], reference, a[c]))
         checker.check(abs(row["potential_final"] - last["potential_final"])
                       <= 1e-9 * abs(last["potential_final"]),
-                      "%s: E %.12g, mumps %.12g"
-                      % (solver, row["potential_final"],
+                      "%s: E %.12g, %s %.12g"
+                      % (label, row["potential_final"], reference,
                          last["potential_final"]))
+
+
+def slab_runs(checker, args, work, solvers, sets=(), tag=""):
+    """The shipped slab with each (solver, preconditioner): label ->
+    (the last two probe rows, the last statistics row)."""
+    ends = {}
+    for solver, preconditioner in solvers:
+        label = solver + "_" + preconditioner + tag
+        out, result = sc.run_scene(
+            checker, args.vbe, args.scene, work, label,
+            ["Linear solver/Solver=" + solver,
+             "Linear solver/Preconditioner=" + preconditioner] + list(sets))
+        stats = sc.statistics(out)[1:]
+        ends[label] = (sc.probes(out)[-2:], stats[-1])
+        checker.check(all(r["negative_eigenvalues"] == 0 for r in stats),
+                      "%s: a step not certified" % label)
+        print("%s: end %s, E = %.12g, escapes %d"
+              % (label, [(p["ux"], p["uy"], p["uz"]) for p in ends[label][0]],
+                 stats[-1]["potential_final"],
+                 sum(int(r["saddle_escapes"]) for r in stats)))
+    return ends
+
+
+def cooks_slab(checker, args, work):
+    ends = slab_runs(checker, args, work,
+                     [("auto", "amg"), ("klu", "amg"), ("mumps", "amg")])
+    same_end(checker, ends, "mumps_amg")
+    last = ends["mumps_amg"][1]
+    meshes = os.path.join(os.path.dirname(args.scene), "..", "meshes")
+    q2 = ["Discretization/Finite element degree=2",
+          "Mesh/File=" + os.path.join(meshes, "cooks_membrane_slab_8.msh")]
+    same_end(checker, slab_runs(checker, args, work,
+                                [("mumps", "amg"), ("cg", "pmg")], q2, "_q2"),
+             "mumps_amg_q2")
     out, _ = sc.run_scene(checker, args.vbe, args.scene, work, "flat",
-                          ["Linear solver/Solver=mumps", ESCAPE + "=0",
-                           CHECK])
+                          ["Linear solver/Solver=mumps", ESCAPE + "=0"])
     flat = sc.statistics(out)[-1]
     uz = sc.probes(out)[-2]["uz"]
     print("without escape: u_z at the probe %.3g mm, E = %.12g, negative "

@@ -10,13 +10,15 @@ namespace vbe
     in_subsection(prm, "Minimum certificate", [&]() {
       prm.declare_entry(
         "Check",
-        "never",
-        Patterns::Selection("never|final|every_iteration"),
+        "auto",
+        Patterns::Selection("auto|never|final|every_iteration"),
         "Whether the converged iterate of each step is a minimum of E_n "
         "(its exact Hessian positive definite on the free dofs) or a "
-        "saddle: 'never' (the default until every shipped scene's answer "
-        "with it is settled, doc/stability.md); 'final' (each accepted "
-        "step; statistics.csv "
+        "saddle: 'auto' ('final' where it costs nothing: Newton with "
+        "Solver = mumps and no Hessian projection, whose own last "
+        "factorization gives the inertia; 'never' elsewhere, where it "
+        "costs 40-190% of a step, doc/stability.md); 'never'; "
+        "'final' (each accepted step; statistics.csv "
         "columns negative_eigenvalues, smallest_eigenvalue, "
         "saddle_escapes); 'every_iteration' (also the inertia of the "
         "matrix of every Newton iteration in the iteration log's "
@@ -38,7 +40,7 @@ namespace vbe
         "by the scene's linear solver on the projected Hessian (no "
         "factorization: for sizes MUMPS cannot take); 'auto': 'newton' "
         "where it applies, else 'inertia'. A saddle's direction always "
-        "comes from LOBPCG.");
+        "comes from LOBPCG. Under Check = auto only 'newton' runs.");
       prm.declare_entry(
         "Escape budget",
         "10",
@@ -77,5 +79,27 @@ namespace vbe
       eigensolver_tolerance  = prm.get_double("Eigensolver tolerance");
       eigensolver_iterations = prm.get_integer("Eigensolver iterations");
     });
+  }
+
+  CertificateParameters
+  resolve_certificate(const CertificateParameters &parameters,
+                      const std::string           &backend,
+                      const std::string           &linear_solver,
+                      const std::string           &hessian_projection)
+  {
+    CertificateParameters resolved = parameters;
+    const bool free = backend == "newton" && linear_solver == "mumps" &&
+                      hessian_projection == "none";
+    if (resolved.check == "auto")
+      {
+        resolved.check  = free ? "final" : "never";
+        resolved.method    = "newton";
+        resolved.free_only = true;
+      }
+    else if (resolved.method == "auto")
+      resolved.method = free ? "newton" : "inertia";
+    else if (resolved.method == "newton" && !free)
+      resolved.method = "inertia";
+    return resolved;
   }
 } // namespace vbe

@@ -76,6 +76,8 @@ namespace vbe
               std::numeric_limits<double>::quiet_NaN();
             break;
           }
+        if (parameters.free_only && last_pivots < 0)
+          break; // undecided: no factorization of this step to count
         MinimumCertificate certificate =
           certifier->certify(potential, u, may_escape);
         report.negative_eigenvalues = certificate.negative_eigenvalues;
