@@ -11,7 +11,14 @@ KEEP = ("step", "time", "dt", "newton_iterations", "linear_iterations",
         "wall_seconds", "projected_fallbacks", "regularized_fallbacks",
         "gradient_fallbacks", "feasibility_cuts", "barrier_energy",
         "min_distance", "contact_force", "momentum_x", "momentum_y",
-        "momentum_z")
+        "momentum_z", "negative_eigenvalues", "saddle_escapes")
+
+# Every run is certified as a diagnosis that never changes it: MUMPS'
+# inertia of the exact Hessian at each accepted step, no escape
+# (doc/stability.md). The matrix's certified-minima column counts them.
+CERTIFY = ["Nonlinear solver/Minimum certificate/Check=final",
+           "Nonlinear solver/Minimum certificate/Method=inertia",
+           "Nonlinear solver/Minimum certificate/Escape budget=0"]
 
 PROJ = "Nonlinear solver/Hessian projection=quadrature_point"
 BACKENDS = {
@@ -101,6 +108,22 @@ CASES.update({
                             "kind": "contact_stack",
                             "sets": ["Time/Minimum time step=1.5e-4"]},
 })
+# The other shipped scenes of issue 24, at the sizes of their ctests (the
+# twisted scenes coarsened, tests/scenes/CMakeLists.txt), with the scenes'
+# own material (neo_hookean) only: the question is each backend's
+# iterations and dt halvings.
+TWIST_MAT = ("Mesh/Generator arguments=10, 10, 2 : -0.5, -0.5, -0.01 : "
+             "0.5, 0.5, 0.01 : true")
+TWIST_ROD = ("Mesh/Generator arguments=25, 2, 2 : 0, -0.01, -0.01 : "
+             "1, 0.01, 0.01 : true")
+for name, sets in (("stiff_ball", []), ("friction_ramp", []),
+                   ("mat_twist", [TWIST_MAT]),
+                   ("rod_twist", [TWIST_ROD, "Time/Time step=0.02",
+                                  "Time/End time=5"])):
+    CASES["contact_" + name] = {
+        "dir": "parameters", "scene": "contact_%s.prm" % name,
+        "kind": "contact_bodies", "materials": ["neo_hookean"],
+        "timeout": 400, "sets": sets}
 STACK_WEIGHT = 31.7844   # N: (m1 + m2 + m3) g of contact_block_stack.prm
 INVERTED_START = ("inversion_mirror", "inversion_flat", "inversion_point",
                   "random_start")
@@ -129,6 +152,10 @@ CRITERIA = {
                      "initial m v (3.0792 kg m/s) to 1e-6 at every step, "
                      "and both probes' end displacements within 1% (of "
                      "their norm) of newton's with the same material",
+    "contact_bodies": "exit 0, every step converged, the surfaces come "
+                      "within d_hat (some min_distance >= 0) and "
+                      "min_distance > 0 at every step in contact; the "
+                      "scenes' own material only",
     "contact_stack": "exit 0, every step converged, min_distance > 0 at "
                      "every step (floor and between the blocks), and the "
                      "floor's force at t = 1 s (body_forces.csv, obstacle_fz "
@@ -215,7 +242,7 @@ def judge(r):
         if ref is not None and abs(F - ref) > 1e-2 * abs(ref):
             return False, "F_end %.4g vs newton's %.4g" % (F, ref)
         return True, "min d %.2g, F %.4g" % (d, F)
-    if kind in ("contact_balls", "contact_stack"):
+    if kind in ("contact_balls", "contact_stack", "contact_bodies"):
         touching = [s["min_distance"] for s in stats
                     if s["min_distance"] >= 0]
         if not touching:
@@ -241,6 +268,8 @@ def judge(r):
                 return False, "probes %.3g m from newton's (%.2g%%)" % (
                     err, 100 * err / size)
         return True, "min d %.2g, u_x %.4g / %.4g" % (d, P[0][0], P[1][0])
+    if kind == "contact_bodies":
+        return True, "min d %.2g" % d
     if kind == "contact_stack":
         F = r.get("floor_force")
         if F is None:
@@ -251,16 +280,49 @@ def judge(r):
     return False, "unknown case kind"
 
 
+def certified(r):
+    """(certified minima, saddles, accepted steps) of a run; None where
+    the run has no certificate columns."""
+    steps = r["stats"][1:]
+    if not steps or "negative_eigenvalues" not in steps[0]:
+        return None
+    n = [int(s["negative_eigenvalues"]) for s in steps]
+    return sum(1 for k in n if k == 0), sum(1 for k in n if k > 0), len(n)
+
+
 def cell(r):
     ok, why = judge(r)
     steps = r["stats"][1:]
     it = sum(int(s["newton_iterations"]) for s in steps)
+    halvings = sum(int(s["retries"]) for s in steps)
     # a failed run's statistics stop before the failed step: use the
     # process time (includes start-up, ~2 s) for it
     wall = (r["stats"][-1]["wall_seconds"] if r["stats"] and
             r["returncode"] == 0 else r["elapsed"])
-    return "%s<br>%d it, %.1f s<br>%s" % ("pass" if ok else "**FAIL**", it,
-                                          wall, why)
+    c = certified(r)
+    minima = "" if c is None else "<br>minima %d/%d" % (c[0], c[2])
+    return "%s<br>%d it, %d halv., %.1f s<br>%s%s" % (
+        "pass" if ok else "**FAIL**", it, halvings, wall, why, minima)
+
+
+def certified_table(results):
+    """Markdown lines: per backend, the accepted steps that were certified
+    minima, and the runs with saddles."""
+    L = ["| backend | accepted steps | certified minima | saddles "
+         "(flagged) | undecided | runs with a saddle |", "|---|---|---|---|---|---|"]
+    for b in BACKENDS:
+        runs = [r for r in results if r["backend"] == b and certified(r)]
+        total = [certified(r) for r in runs]
+        n = sum(c[2] for c in total)
+        minima = sum(c[0] for c in total)
+        saddles = sum(c[1] for c in total)
+        which = ["%s / %s (%d of %d)" % (r["case"], r["material"],
+                                         certified(r)[1], certified(r)[2])
+                 for r in runs if certified(r)[1]]
+        L.append("| %s | %d | %d (%.1f%%) | %d | %d | %s |" % (
+            b, n, minima, 100.0 * minima / max(n, 1), saddles,
+            n - minima - saddles, "; ".join(which) or "none"))
+    return L
 
 
 # Why each failure happened, written after reading the failure reports and
@@ -645,11 +707,13 @@ def write(results, root, directory, vbe):
              "(the ROL defaults of `Nonlinear solver / ROL`). The matrix "
              "lowers "
              "`Minimum time step` so that at most about 6 halvings are tried"
-             " per failed step, and stops a run after %d s.\n" % 60)
+             " per failed step, and stops a run after %d s (the contact "
+             "scenes of issue 24: 400 s).\n" % 60)
     L.append("Cell: pass/FAIL, Newton (or KINSOL, or ROL) iterations summed "
              "over the accepted steps (a run that fails in its first step "
-             "shows 0), the run's wall time from statistics.csv, and the "
-             "deciding measurement. Wall times are those of a shared "
+             "shows 0), dt halvings (retries), the run's wall time from "
+             "statistics.csv, the deciding measurement, and the accepted "
+             "steps certified minima (below). Wall times are those of a shared "
              "2-core machine: the rol-tr and rol-ls columns ran one at a "
              "time while other sessions built and ran vbe (load average 4 "
              "to 5), the other columns two at a time (finding 10); they "
@@ -674,6 +738,14 @@ def write(results, root, directory, vbe):
     n = len(results)
     npass = sum(1 for r in results if judge(r)[0])
     L.append("**%d of %d runs pass.**\n" % (npass, n))
+    L.append("## Certified minima per backend\n")
+    L.append("Every run certifies each accepted step as a diagnosis that "
+             "does not change it (`Minimum certificate`: Check = final, "
+             "Method = inertia, Escape budget = 0: MUMPS' count of "
+             "negative eigenvalues of the exact Hessian, doc/stability.md). "
+             "Undecided: a step whose certificate failed (none expected).\n")
+    L.extend(certified_table(results))
+    L.append("")
     old_png = os.path.join(directory, "energy.png")
     if png or os.path.exists(old_png):
         L.append("![total energy per step](results/robustness/energy.png)\n")

@@ -321,6 +321,10 @@ vbe_python_test(NAME stability_euler SCRIPT check_stability.py
   LABELS scene
   TIMEOUT 300
   ARGS --scene ${CMAKE_SOURCE_DIR}/parameters/euler_buckling.prm --case euler)
+vbe_python_test(NAME stability_arch SCRIPT check_stability.py
+  LABELS scene
+  TIMEOUT 300
+  ARGS --scene ${CMAKE_SOURCE_DIR}/parameters/shallow_arch.prm --case arch)
 vbe_python_test(NAME stability_cooks_slab SCRIPT check_stability.py
   LABELS scene
   TIMEOUT 300

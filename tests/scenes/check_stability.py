@@ -34,6 +34,29 @@
     budget = 0 and mumps, the flat state of the published tables, flagged
     as a saddle (negative_eigenvalues > 0 at the end) with a higher
     energy.
+--case arch: parameters/shallow_arch.prm, a shallow clamped arch (plane
+    strain, rise 6 r) under a downward dead load ramped from 4.9 to 6.0
+    N/m in 0.2% steps, against the shallow-arch theory of
+    tests/scenes/arch_theory.py (limit point q* = 5.43626 N/m, no
+    asymmetric bifurcation before it). The FE mesh's sections are
+    vertical, so its bending stiffness is smaller than the theory's by
+    about cos^3 of the slope (-0.24% on average) and its load per
+    horizontal length larger by the top face's arc length (+0.08%): the
+    FE limit lies about 0.3% below q*; tolerance 1%.
+    1. Quasi-static with the certificate by LOBPCG: every step certified;
+       the crown jumps once from above the theory's limit-point
+       deflection to below the chord (the inverted branch), at the first
+       step whose load lies above the FE limit load q_fe; q_fe is where
+       lambda_min^2 (lambda_min ~ sqrt(q_fe - q) near a limit point)
+       extrapolated linearly from the last two steps before the jump
+       vanishes, and lies within 1% of q*; lambda_min falls with the
+       load up to the jump; the inverted branch is symmetric (quarter
+       points to 1e-9 m).
+    2. With inertia (dt = 0.02 s, the load ramped over 5 s, then held for
+       5 s): held at 0.95 q* the arch stays on its upper branch (the crown
+       never deflects as far as the limit point's deflection); held at
+       1.03 q* it snaps through and stays below the chord for the last 3
+       s; every step certified.
 """
 
 import math
@@ -43,6 +66,7 @@ import sys
 sys.dont_write_bytecode = True
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import scene_common as sc  # noqa: E402
+import arch_theory  # noqa: E402
 
 E, L, H, B = 1e7, 1.0, 0.05, 0.08
 P_CR = math.pi ** 2 * E * (B * H ** 3 / 12) / (4 * L ** 2)
@@ -205,12 +229,98 @@ def cooks_slab(checker, args, work):
                   "the flat state's energy is not above the minimum's")
 
 
+ARCH_RISE = 6 * 0.01 / math.sqrt(12)
+
+
+def arch_load(t):
+    """parameters/shallow_arch.prm's quasi-static load, N/m."""
+    return 4.9 + 1.1 * t
+
+
+def crowns(out):
+    """Crown (probe 0) vertical displacement per step from 1 on."""
+    return [r["uy"] for r in sc.probes(out) if r["probe"] == 0 and
+            r["step"] >= 1]
+
+
+def arch_quasi_static(checker, args, work, q_star, d_star):
+    out, _ = sc.run_scene(checker, args.vbe, args.scene, work, "arch",
+                          [METHOD + "=eigensolver", "Output/Interval=0"])
+    stats = sc.statistics(out)[1:]
+    crown = crowns(out)
+    loads = [arch_load(r["time"]) for r in stats]
+    lam = [r["smallest_eigenvalue"] for r in stats]
+    checker.check(all(r["negative_eigenvalues"] == 0 for r in stats),
+                  "a step not certified")
+    upper = [k for k, u in enumerate(crown) if u > -d_star]
+    inverted = [k for k, u in enumerate(crown) if u < -ARCH_RISE]
+    if not checker.check(upper and inverted and
+                         upper == list(range(len(upper))) and
+                         inverted == list(range(len(upper), len(crown))),
+                         "the crown does not jump once from the upper to "
+                         "the inverted branch: %s" % crown):
+        return
+    k = len(upper)  # the first step on the inverted branch
+    for i in range(k - 3, k):
+        print("  q = %.4f N/m: lambda_min = %.6g, crown %.6g m"
+              % (loads[i], lam[i], crown[i]))
+    checker.check(all(a > b > 0 for a, b in zip(lam[:k], lam[1:k])),
+                  "lambda_min does not fall with the load before the jump")
+    a, b = lam[k - 2] ** 2, lam[k - 1] ** 2
+    q_fe = loads[k - 1] + (loads[k - 1] - loads[k - 2]) * b / (a - b)
+    print("jump at step %d (q = %.4f N/m, the step before at %.4f); FE "
+          "limit load q_fe = %.5f N/m = %.5f q* (q* = %.5f N/m)"
+          % (stats[k]["step"], loads[k], loads[k - 1], q_fe, q_fe / q_star,
+             q_star))
+    checker.check(loads[k - 1] < q_fe <= loads[k],
+                  "the jump is not at the first step above q_fe")
+    checker.check(abs(q_fe / q_star - 1) < 0.01,
+                  "q_fe / q* = %.5f" % (q_fe / q_star))
+    quarter = [r for r in sc.probes(out) if r["step"] == stats[-1]["step"]
+               and r["probe"] in (1, 2)]
+    checker.check(abs(quarter[0]["uy"] - quarter[1]["uy"]) < 1e-9 and
+                  abs(quarter[0]["ux"] + quarter[1]["ux"]) < 1e-9,
+                  "the inverted branch is not symmetric: %s" % quarter)
+
+
+def arch_dynamic(checker, args, work, q_star, d_star):
+    for fraction in (0.95, 1.03):
+        q = fraction * q_star
+        out, _ = sc.run_scene(
+            checker, args.vbe, args.scene, work, "dynamic_%g" % fraction,
+            ["Time/Quasi-static=false", "Time/Time step=0.02",
+             "Time/End time=10", "Output/Interval=0",
+             "Loads/Traction/Traction=0; -%.10g*min(t/5, 1)" % q])
+        stats = sc.statistics(out)[1:]
+        crown = crowns(out)
+        checker.check(all(r["negative_eigenvalues"] == 0 for r in stats),
+                      "%g q*: a step not certified" % fraction)
+        last = [u for r, u in zip(stats, crown) if r["time"] >= 7 - 1e-9]
+        print("held at %.2f q*: crown between %.5g and %.5g m, in the last "
+              "3 s between %.5g and %.5g m (limit point at %.5g, chord at "
+              "%.5g)" % (fraction, min(crown), max(crown), min(last),
+                         max(last), -d_star, -ARCH_RISE))
+        if fraction < 1:
+            checker.check(min(crown) > -d_star, "snapped below q*")
+        else:
+            checker.check(max(last) < -ARCH_RISE, "no snap-through above q*")
+
+
+def arch(checker, args, work):
+    q_star, d_star, _, _ = arch_theory.scene_arch().limit_point()
+    print("shallow-arch theory: q* = %.6f N/m, crown deflection %.6f m"
+          % (q_star, d_star))
+    arch_quasi_static(checker, args, work, q_star, d_star)
+    arch_dynamic(checker, args, work, q_star, d_star)
+
+
 def main():
     p = sc.parser(__doc__, scene=True)
-    p.add_argument("--case", required=True, choices=["euler", "cooks_slab"])
+    p.add_argument("--case", required=True, choices=["euler", "cooks_slab", "arch"])
     args = sc.parse(p)
     checker, work = sc.begin("stability_" + args.case, args)
-    {"euler": euler, "cooks_slab": cooks_slab}[args.case](checker, args, work)
+    {"euler": euler, "cooks_slab": cooks_slab,
+     "arch": arch}[args.case](checker, args, work)
     checker.finish()
 
 
