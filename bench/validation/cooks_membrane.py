@@ -105,6 +105,8 @@ GALLERY_CITATION = ("J-P. V. Pelteret and A. McBride, *The deal.II code gallery:
 # traction added on x = 48 (1.6e-3 of the shear traction).
 STABILITY_N = 8
 STABILITY_TRACTION = "0; 0.0625*t; 1e-4*t"
+SLAB_SADDLE = ["Nonlinear solver/Minimum certificate/Check=final",
+               "Nonlinear solver/Minimum certificate/Escape budget=0"]
 # The lowest eigenvalues of the Hessian (clamped dofs removed) at the
 # in-plane equilibrium at t = 1, N = 8, from
 # bench/validation/fenicsx_cooks.py --case slab --sizes 8 --stability.
@@ -167,7 +169,10 @@ STUDIES = [
         "elements": SLAB_ELEMENTS,
         "dim": 3,
         "title": "3D slab (the code gallery's setting)",
-        "overrides": [],
+        # The gallery's values are those of the flat, mirror-symmetric
+        # branch, a saddle at the full load: certified (flagged) but not
+        # left, so that the table reproduces them (doc/stability.md).
+        "overrides": SLAB_SADDLE,
         "probe": 0,
         "point": "(48, 60, 0.5)",
         "same_mesh": SAME_MESH_SLAB,
@@ -235,7 +240,8 @@ def run_one(scene, mesh, degree, overrides, out, probe):
     sums = totals(rows)
     return {"uy": uy if ok else None, "ux": ux, "uz": uz, "rc": rc, "time": t,
             "newton": sums["newton"], "retries": sums["retries"],
-            "wall": wall, "potential": float(rows[-1]["total_energy"])}
+            "wall": wall, "potential": float(rows[-1]["total_energy"]),
+            "negative": int(rows[-1].get("negative_eigenvalues", -1))}
 
 
 LOAD = []  # the 1-minute load average after each run
@@ -293,6 +299,9 @@ def table(study, results, sizes):
         head += ["code gallery" if compare else "code gallery (3D slab)"]
     if compare:
         head += ["vbe vs gallery", "same to 2 decimals"]
+    certified = study["overrides"] is SLAB_SADDLE
+    if certified:
+        head += ["negative eigenvalues at t = 1"]
     lines = ["| " + " | ".join(head) + " |",
              "|" + "---|" * len(head)]
     for element in study["elements"]:
@@ -318,6 +327,8 @@ def table(study, results, sizes):
                         cells += [f"{100 * rel(r['uy'], pub):+.3f} %",
                                   "yes" if abs(r["uy"] - pub) <= 0.005 + 1e-12
                                   else "no"]
+            if certified:
+                cells.append(str(r.get("negative", -1)))
             lines.append("| " + " | ".join(cells) + " |")
     return lines
 
@@ -354,7 +365,15 @@ def stability_lines(rows):
                          f"{r['newton']} | {r['retries']} |")
     lines += ["", "So the gallery's numbers, which vbe and FEniCSx reproduce, "
               "are those of the symmetric branch: a well-defined discrete "
-              "solution, but not the state a real 1 mm slab would take. A mesh "
+              "solution, but not the state a real 1 mm slab would take. "
+              "The slab table's last column is vbe's own verdict on each "
+              "of them: the minimum certificate (MUMPS' count of negative "
+              "eigenvalues of the exact Hessian at t = 1, run with `Escape "
+              "budget = 0` so that the run stays on the published branch; "
+              "doc/stability.md): a published value with a nonzero count "
+              "is a saddle. The shipped scene escapes it: "
+              "`parameters/cooks_membrane_slab.prm` as it is ends on the "
+              "buckled minimum with every linear solver. A mesh "
               "that is not mirror-symmetric breaks the symmetry in the same "
               "way: with one layer of tetrahedra (each prism of the extruded "
               "triangulation cut into three) P2 at N = 8 ends at u = (-32.3, "

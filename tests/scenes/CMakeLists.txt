@@ -276,10 +276,33 @@ if(VBE_MPIEXEC)
            --case ${scene}_np2 --mpiexec ${VBE_MPIEXEC}
            --surface-check $<TARGET_FILE:check_surface_intersections>)
   endforeach()
-  # Not the twisted mat and rod: both pass through a bifurcation (the mat
-  # leaves its plane at step 42 of the ctest's run, the rod coils at step
-  # 21) whose branch round-off picks, so 1 and 2 ranks part there by 1e-7
-  # to 1e-6 m and then follow it (doc/contact.md, "Self contact").
+  # The twisted mat (2 and 3 ranks) and rod (2 ranks) at their ctest
+  # sizes: they buckle from their scenes' seed velocity, not from
+  # round-off, so the ranks agree through the buckling and the folds
+  # (doc/contact.md, "On several ranks").
+  foreach(ranks 2 3)
+    vbe_python_test(NAME contact_bodies_mat_twist_np${ranks}
+      SCRIPT check_contact_bodies.py
+      LABELS scene contact mpi
+      PROCESSORS 2
+      TIMEOUT 400
+      ARGS --scene ${CMAKE_SOURCE_DIR}/parameters/contact_mat_twist.prm
+           --case mat_twist_np${ranks} --mpiexec ${VBE_MPIEXEC}
+           "--set=Mesh/Generator arguments=10, 10, 2 : -0.5, -0.5, -0.01 : 0.5, 0.5, 0.01 : true"
+           --set=Output/Interval=8
+           --surface-check $<TARGET_FILE:check_surface_intersections>)
+  endforeach()
+  vbe_python_test(NAME contact_bodies_rod_twist_np2
+    SCRIPT check_contact_bodies.py
+    LABELS scene contact mpi
+    PROCESSORS 2
+    TIMEOUT 400
+    ARGS --scene ${CMAKE_SOURCE_DIR}/parameters/contact_rod_twist.prm
+         --case rod_twist_np2 --mpiexec ${VBE_MPIEXEC}
+         "--set=Mesh/Generator arguments=25, 2, 2 : 0, -0.01, -0.01 : 1, 0.01, 0.01 : true"
+         "--set=Time/Time step=0.02" "--set=Time/End time=5"
+         --set=Output/Interval=10
+         --surface-check $<TARGET_FILE:check_surface_intersections>)
   foreach(ranks 2 3)
     vbe_python_test(NAME contact_bodies_two_balls_np${ranks}
       SCRIPT check_contact_bodies.py
@@ -325,6 +348,10 @@ vbe_python_test(NAME stability_arch SCRIPT check_stability.py
   LABELS scene
   TIMEOUT 300
   ARGS --scene ${CMAKE_SOURCE_DIR}/parameters/shallow_arch.prm --case arch)
+vbe_python_test(NAME stability_balanced_disc SCRIPT check_stability.py
+  LABELS scene
+  TIMEOUT 300
+  ARGS --scene ${CMAKE_SOURCE_DIR}/parameters/contact_impact.prm --case vertex)
 vbe_python_test(NAME stability_cooks_slab SCRIPT check_stability.py
   LABELS scene
   TIMEOUT 300

@@ -14,9 +14,11 @@
     distance code) finds no intersection in any written surface. The
     oracle itself must see one: the last surface with the left ball moved
     0.05 m into the right one is reported intersecting.
---case two_balls_np2, two_balls_np3 (block_stack_np2, stiff_ball_np2
-    likewise, with those scenes): the same scene on 2 (3, oversubscribed)
-    ranks, with pairs across ranks: the same Newton iterations in every
+--case two_balls_np2, two_balls_np3 (block_stack_np2, stiff_ball_np2,
+    mat_twist_np2, mat_twist_np3, rod_twist_np2 likewise, with those
+    scenes; the twisted ones buckle from their scenes' seed velocity, so
+    round-off does not pick the branch): the same scene on 2 (3,
+    oversubscribed) ranks, with pairs across ranks: the same Newton iterations in every
     step (one more or less where the last iterate lands at the tolerance), and the same probe displacements (all components, every step)
     and momentum as on one rank, to 1e-6 of the motion (Newton stops at a
     relative gradient of 1e-8; the iterates on several ranks differ by
@@ -696,7 +698,9 @@ def main():
                             "mat_twist", "rod_twist", "block_stack",
                             "stiff_ball", "two_balls_backends",
                             "block_stack_np2", "stiff_ball_np2",
-                            "friction_ramp", "friction_ramp_np2"])
+                            "friction_ramp", "friction_ramp_np2",
+                            "mat_twist_np2", "mat_twist_np3",
+                            "rod_twist_np2"])
     p.add_argument("--surface-check", required=True)
     p.add_argument("--mpiexec", default="mpirun")
     p.add_argument("--set", action="append", default=[],
@@ -717,6 +721,9 @@ def main():
      "stiff_ball": stiff_ball,
      "friction_ramp": friction_ramp,
      "friction_ramp_np2": lambda *a: same_on_ranks(*a, ranks=2),
+     "mat_twist_np2": lambda *a: same_on_ranks(*a, ranks=2),
+     "mat_twist_np3": lambda *a: same_on_ranks(*a, ranks=3),
+     "rod_twist_np2": lambda *a: same_on_ranks(*a, ranks=2),
      }[args.case](checker, args, work)
     checker.finish()
 

@@ -57,6 +57,24 @@
        never deflects as far as the limit point's deflection); held at
        1.03 q* it snaps through and stays below the chord for the last 3
        s; every step certified.
+--case vertex: parameters/contact_impact.prm, the disc (a 16-gon of
+    circumradius r = 0.1 m) come to rest on its bottom vertex on the
+    frictionless floor, certified by LOBPCG without escape at dt = 0.1 s
+    and 0.05 s. Turning the disc about its centre by theta (the vertex
+    sliding on the floor) lowers E_n by m g r theta^2 / 2 (the barrier
+    force m g does work as the vertex rises relative to the centre) and
+    costs I theta^2 / (2 dt^2) of inertia, so the rotation's Rayleigh
+    quotient bounds the smallest eigenvalue of (H, M) from above:
+    lambda_min <= 1/dt^2 - m g r / I, m r^2 / I = 6 / (2 + cos(2 pi / 16))
+    for the polygon. At dt = 0.1 s the bound is negative: every resting
+    step is flagged (one negative eigenvalue), and the balanced disc is a
+    saddle of E_n (it tips over when allowed); at dt = 0.05 s it is
+    positive and every resting step is a certified minimum. The rest state
+    does not depend on dt, nor does mu = lambda_min - 1/dt^2 (H = K +
+    M / dt^2): the two runs' mu agree to 1e-3 (LOBPCG's tolerance is 1e-4
+    of lambda), and mu lies below the bound's -m g r / I by less than 5%
+    (the contact's elastic compliance lets the true mode do a little
+    better than a rigid turn).
 """
 
 import math
@@ -314,13 +332,48 @@ def arch(checker, args, work):
     arch_dynamic(checker, args, work, q_star, d_star)
 
 
+def vertex(checker, args, work):
+    g, r, n = 9.81, 0.1, 16
+    bound = g * r * 6 / (r * r * (2 + math.cos(2 * math.pi / n)))
+    mu = {}
+    for dt, end in ((0.1, 1.0), (0.05, 1.0)):
+        out, _ = sc.run_scene(
+            checker, args.vbe, args.scene, work, "dt_%g" % dt,
+            ["Time/Time step=%g" % dt, "Time/End time=%g" % end,
+             "Output/Interval=0", ESCAPE + "=0",
+             "Nonlinear solver/Minimum certificate/Check=final",
+             METHOD + "=eigensolver"])
+        stats = sc.statistics(out)[1:]
+        rest = [x for x in stats if x["time"] >= 0.5 - 1e-9]
+        lam = [x["smallest_eigenvalue"] for x in rest]
+        expected = 1 if dt > 0.07 else 0
+        checker.check(all(x["negative_eigenvalues"] == expected
+                          for x in rest),
+                      "dt %g: negative eigenvalues at rest %s, expected %d"
+                      % (dt, [x["negative_eigenvalues"] for x in rest],
+                         expected))
+        mu[dt] = lam[-1] - 1 / dt ** 2
+        print("dt = %g s: lambda_min at rest %s; bound 1/dt^2 - m g r / I "
+              "= %.6g; mu = %.6g" % (dt, ["%.5g" % x for x in lam],
+                                       1 / dt ** 2 - bound, mu[dt]))
+        checker.check(all(x <= 1 / dt ** 2 - bound for x in lam),
+                      "dt %g: lambda_min above the rigid turn's Rayleigh "
+                      "quotient" % dt)
+    checker.check(sc.close(mu[0.1], mu[0.05], 1e-3, 0),
+                  "mu differs between the time steps: %.6g, %.6g"
+                  % (mu[0.1], mu[0.05]))
+    checker.check(-1.05 * bound <= mu[0.05] <= -bound,
+                  "mu = %.6g against -m g r / I = %.6g" % (mu[0.05], -bound))
+
+
 def main():
     p = sc.parser(__doc__, scene=True)
-    p.add_argument("--case", required=True, choices=["euler", "cooks_slab", "arch"])
+    p.add_argument("--case", required=True, choices=["euler", "cooks_slab", "arch",
+                                            "vertex"])
     args = sc.parse(p)
     checker, work = sc.begin("stability_" + args.case, args)
     {"euler": euler, "cooks_slab": cooks_slab,
-     "arch": arch}[args.case](checker, args, work)
+     "arch": arch, "vertex": vertex}[args.case](checker, args, work)
     checker.finish()
 
 

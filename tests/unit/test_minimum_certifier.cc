@@ -171,4 +171,49 @@ namespace
           EXPECT_NEAR(c.smallest_eigenvalue, oracle[0], 1e-6 * oracle[0]);
       }
   }
+
+  // Check = auto certifies exactly where it is free; 'auto' methods are
+  // decided once, for the run's backend, solver and projection.
+  TEST(MinimumCertifier, AutoCertifiesWhereItIsFreeOnly)
+  {
+    struct Case
+    {
+      std::string check, method, backend, solver, projection;
+      std::string resolved_check, resolved_method;
+      bool        free_only;
+    };
+    const std::vector<Case> cases = {
+      {"auto", "auto", "newton", "mumps", "none", "final", "newton", true},
+      {"auto", "eigensolver", "newton", "mumps", "none", "final", "newton",
+       true},
+      {"auto", "auto", "newton", "klu", "none", "never", "newton", true},
+      {"auto", "auto", "newton", "cg", "none", "never", "newton", true},
+      {"auto", "auto", "newton", "mumps", "quadrature_point", "never",
+       "newton", true},
+      {"auto", "auto", "kinsol", "mumps", "none", "never", "newton", true},
+      {"final", "auto", "newton", "mumps", "none", "final", "newton", false},
+      {"final", "auto", "newton", "cg", "none", "final", "inertia", false},
+      {"final", "auto", "rol", "mumps", "none", "final", "inertia", false},
+      {"final", "newton", "kinsol", "mumps", "none", "final", "inertia",
+       false},
+      {"final", "eigensolver", "newton", "cg", "none", "final",
+       "eigensolver", false},
+      {"never", "auto", "newton", "mumps", "none", "never", "newton", false},
+    };
+    for (const Case &c : cases)
+      {
+        CertificateParameters p;
+        p.check  = c.check;
+        p.method = c.method;
+        const CertificateParameters r =
+          resolve_certificate(p, c.backend, c.solver, c.projection);
+        const std::string what = c.check + "/" + c.method + " with " +
+                                 c.backend + ", " + c.solver + ", " +
+                                 c.projection;
+        EXPECT_EQ(r.check, c.resolved_check) << what;
+        if (r.check != "never")
+          EXPECT_EQ(r.method, c.resolved_method) << what;
+        EXPECT_EQ(r.free_only, c.free_only) << what;
+      }
+  }
 } // namespace
