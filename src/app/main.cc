@@ -1,6 +1,7 @@
 // The `vbe` command line: parse the arguments, dispatch, turn every error
 // into a one-line message and an exit code. No physics lives here.
 
+#include <vbe/experiment/buckling.h>
 #include <vbe/experiment/compare.h>
 #include <vbe/experiment/run.h>
 #include <vbe/experiment/sweep.h>
@@ -12,9 +13,11 @@
 #include <deal.II/base/exceptions.h>
 #include <deal.II/base/mpi.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <exception>
 #include <stdexcept>
+#include <iomanip>
 #include <iostream>
 #include <string>
 #include <thread>
@@ -43,6 +46,11 @@ usage:
                             run every combination of the scene's Sweep axes
                             and a finer reference; write sweep.csv/.md/.png
                             (work-precision, orders, error split)
+  vbe buckling FILE.prm [--set ...]
+                            the linear buckling load of a quasi-static
+                            scene: the multiple of its loads at the end
+                            time at which its stiffness at the reference
+                            state first becomes singular (doc/stability.md)
   vbe parameters [--markdown]
                             every scene entry with its default and meaning
   vbe --help                this text
@@ -94,7 +102,7 @@ Relative paths in a scene are relative to its folder (Output, Mesh/File).
   is_scene_command(const std::string &command)
   {
     return command == "run" || command == "validate" || command == "compare" ||
-           command == "sweep";
+           command == "sweep" || command == "buckling";
   }
 
   // FILE.prm and the options after it of a command that runs a scene.
@@ -197,6 +205,25 @@ Relative paths in a scene are relative to its folder (Output, Mesh/File).
     if (line.command == "sweep")
       {
         vbe::sweep_scene(line.file, line.overrides, comm);
+        return 0;
+      }
+    if (line.command == "buckling")
+      {
+        const vbe::BucklingLoad b = vbe::linear_buckling_load(
+          vbe::Scene::from_file(line.file, line.overrides), comm);
+        if (root)
+          {
+            std::cout << std::setprecision(10);
+            if (std::isinf(b.load_factor))
+              std::cout << "vbe: linear buckling: none below 1e6 times the "
+                           "loads at t = "
+                        << b.end_time << '\n';
+            else
+              std::cout << "vbe: linear buckling: load factor "
+                        << b.load_factor << " of the loads at t = "
+                        << b.end_time << " (multiplicity " << b.multiplicity
+                        << ", " << b.factorizations << " factorizations)\n";
+          }
         return 0;
       }
     if (line.command == "compare")

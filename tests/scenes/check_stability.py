@@ -18,6 +18,12 @@
        loads); it lies within 1% of P_cr (the mesh, the shear flexibility
        P_cr / (kappa G A) = 1.6e-3 and the pre-buckling shortening 5e-4
        make up the difference; measured and printed).
+    0. `vbe buckling` on the scene: the FE linear buckling load P_lin
+       (the eigenproblem K_0 + lambda K_1 at the reference state, by
+       Sturm bisection) lies within 1% of P_cr, and P_fe (below) within
+       2% of P_lin (the issue's bound; measured 0.02%: the pre-buckling
+       shortening is all that separates them). A dynamic scene is refused
+       in one line (exit 2).
     2. With escape (the defaults): the column buckles in the first step
        whose load lies above P_fe, not before (the step before is
        straight) and every step is a certified minimum
@@ -79,6 +85,7 @@
 
 import math
 import os
+import re
 import sys
 
 sys.dont_write_bytecode = True
@@ -148,10 +155,37 @@ def straight_column(checker, args, work):
     return p_fe, inertia
 
 
+def linear_buckling(checker, args, work):
+    """P_lin from `vbe buckling` (the FE linear buckling eigenproblem at the
+    reference state); and the command refuses a dynamic scene in one line."""
+    result = sc.run(sc.vbe_command(args.vbe, "buckling", args.scene, []),
+                    work)
+    sc.require_success(checker, result, "vbe buckling")
+    factor = float(re.search(r"load factor ([0-9.eE+-]+)",
+                             result.stdout).group(1))
+    p_lin = factor * load_of(1.0)
+    print("FE linear buckling load P_lin = %.6g N = %.5f P_cr"
+          % (p_lin, p_lin / P_CR))
+    refused = sc.run(sc.vbe_command(args.vbe, "buckling", args.scene,
+                                    ["Time/Quasi-static=false"]), work)
+    lines = refused.stderr.strip().splitlines()
+    checker.check(refused.returncode == 2 and len(lines) == 1 and
+                  "Time/Quasi-static" in lines[0],
+                  "a dynamic scene is not refused in one line: exit %d, %s"
+                  % (refused.returncode, refused.stderr))
+    return p_lin
+
+
 def euler(checker, args, work):
+    p_lin = linear_buckling(checker, args, work)
+    checker.check(abs(p_lin / P_CR - 1) < 0.01,
+                  "P_lin / P_cr = %.5f" % (p_lin / P_CR))
     p_fe, straight = straight_column(checker, args, work)
     if p_fe is None:
         return
+    checker.check(abs(p_fe / p_lin - 1) < 0.02,
+                  "P_fe / P_lin = %.5f" % (p_fe / p_lin))
+    print("P_fe / P_lin = %.6f" % (p_fe / p_lin))
     out, _ = sc.run_scene(checker, args.vbe, args.scene, work, "escape")
     stats = sc.statistics(out)[1:]
     side = lateral(sc.probes(out))
