@@ -610,6 +610,46 @@ EXPLANATIONS[:0] = [
          "wrong answer (against the weight, 300.33 N, it is 0.6%).")),
 ]
 
+# The contact scenes of issue 24 (the scenes' own material only).
+ROD_PROJECTED = (
+    "The quadrature-point projection on the twisted rod. With the exact "
+    "Hessian (the scene as shipped, its ctest's size) Newton runs it in "
+    "1210 iterations with 4 dt halvings in 33 s; with the projection the "
+    "matrix's runs fail every step from t = 0.91 s on at dt = 0.02 s "
+    "(50 iterations without convergence) and pass at dt/2 in 26 to 33, "
+    "so they reach t = 4.4 s (newton: 18657 iterations, 446 halvings) "
+    "when the 400 s limit stops them. From t = 0.9 s the rod is bent, "
+    "compressed and twisted: the geometric stiffness of its torsion and "
+    "compression is negative at the quadrature points, the projection "
+    "clamps it, and the projected Newton model is poor along the coiling "
+    "mode, as on the squeezed bar (finding 12). KINSOL passes here (its "
+    "matrix is the same projection, but its line search accepts what "
+    "the energy's Armijo test refuses).")
+EXPLANATIONS += [
+    (("contact_rod_twist", "newton", None), ROD_PROJECTED),
+    (("contact_rod_twist", "rol-tr", None), ROD_PROJECTED),
+    (("contact_rod_twist", "rol-ls", None), ROD_PROJECTED),
+    (("contact_stiff_ball", "kinsol-ls", None),
+     "The round-off floor of finding 3: from step 17 the ball rests on the "
+     "plate, the target 1e-8 |g_0| = 1.6e-10 N (|g_0| = 0.016 N) lies at "
+     "the gradient's round-off with the 1e3 stiffness contrast, and every "
+     "attempt's iterations end at |g| = 2.0e-10 to 2.2e-10 N, down to the "
+     "minimum time step. Newton's iterates land below the floor here "
+     "(476 iterations, no halving)."),
+    (("contact_stiff_ball", "kinsol-fp-aa", None),
+     "Step 66, the ball at rest: the chord iteration with Anderson "
+     "acceleration stalls at |g| = 1.27e-8 to 3.76e-8 N in every attempt "
+     "(2 to 3 iterations, then no decrease), far above the target "
+     "1e-8 |g_0| = 3.2e-11 N; the chord matrix, the Hessian of the step's "
+     "start, no longer contracts the barrier's stiff residual."),
+    (("contact_friction_ramp", "kinsol-fp-aa", None),
+     "Step 1, the block's landing on the ramp: the chord iteration uses "
+     "the Hessian of the step's start, where the block is beyond d_hat, "
+     "so it has none of the barrier's stiffness; |g| falls only from "
+     "48483 to 4 N in 20 iterations and the attempts end unconverged down "
+     "to the minimum time step (as contact_block_stack / kinsol-fp-aa)."),
+]
+
 
 def explanation(r):
     if r["case"].startswith("incompressible") and r["backend"] == "kinsol-ls":
