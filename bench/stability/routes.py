@@ -48,11 +48,12 @@ SCENES = {
     # buckled: the top's centre (probe 0) off the axis by more than 1e-6 m
     "euler_buckling": ("euler_buckling.prm", [],
                        lambda p: math.hypot(p["ux"], p["uy"]) > 1e-6),
-    # buckled: the loaded corner (probe 0) out of the plane by > 1e-3 mm
+    # buckled: the loaded corner (probe 0) out of the plane by > 0.1 mm
+    # (the flat state's Poisson contraction there: 0.0067 mm)
     "cooks_slab": ("cooks_membrane_slab.prm",
                    ["Mesh/File=" + os.path.join(ROOT, "meshes",
                                                 "cooks_membrane_slab_16.msh")],
-                   lambda p: abs(p["uz"]) > 1e-3),
+                   lambda p: abs(p["uz"]) > 0.1),
 }
 
 
@@ -68,6 +69,7 @@ def run_case(scene, backend, budget, work):
     steps = rows[1:]
     return {"rc": rc, "steps": len(steps),
             "buckled": bool(end) and buckled(end[-1]),
+            "probe_end": end[-1] if end else None,
             "minima": sum(1 for r in steps
                           if int(r["negative_eigenvalues"]) == 0),
             "saddles": sum(1 for r in steps
