@@ -38,6 +38,19 @@ def keep_faster(best, key, result):
         best[key] = result
 
 
+def replace_marked(doc, begin, end, lines):
+    """Replaces the text of doc from the line begin through the line end
+    with lines (which hold both markers); a doc without them stops the
+    bench, so that no table is lost silently."""
+    text = open(doc).read()
+    if begin not in text or end not in text:
+        sys.exit("%s has no '%s' ... '%s' markers" % (doc, begin, end))
+    before, rest = text.split(begin, 1)
+    after = rest.split(end, 1)[1]
+    with open(doc, "w") as f:
+        f.write(before + "\n".join(lines) + after)
+
+
 def machine_note():
     cpu = "unknown CPU"
     try:

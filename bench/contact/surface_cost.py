@@ -252,14 +252,7 @@ def write_doc(results):
               ", ".join("%.3g" % r["time_of_impact"] for r in rows),
               ", ".join("%.3g" % r["min_distance"] for r in rows)), "",
           END]
-    block = "\n".join(L)
-    text = open(DOC).read()
-    if BEGIN not in text or END not in text:
-        sys.exit("doc/contact.md has no 'surface cost' markers")
-    before, rest = text.split(BEGIN, 1)
-    after = rest.split(END, 1)[1]
-    with open(DOC, "w") as f:
-        f.write(before + block + after)
+    vb.replace_marked(DOC, BEGIN, END, L)
     print("wrote doc/contact.md")
 
 

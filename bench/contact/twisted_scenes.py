@@ -135,10 +135,7 @@ def write_doc(results):
                 r["minima"], r["steps"], r["escapes"], r["wall"],
                 100 * r["contact_share"]))
     lines += ["", END]
-    text = open(DOC).read()
-    a, b = text.index(BEGIN), text.index(END) + len(END)
-    with open(DOC, "w") as f:
-        f.write(text[:a] + "\n".join(lines) + text[b:])
+    vb.replace_marked(DOC, BEGIN, END, lines)
 
 
 def main():

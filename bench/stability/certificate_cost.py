@@ -85,10 +85,7 @@ def write_doc(results):
             100 * (r["seconds_per_step"] / base["seconds_per_step"] - 1),
             max(r["negative_eigenvalues"]) if method != "never" else "-"))
     lines += ["", END]
-    text = open(DOC).read()
-    a, b = text.index(BEGIN), text.index(END) + len(END)
-    with open(DOC, "w") as f:
-        f.write(text[:a] + "\n".join(lines) + text[b:])
+    vb.replace_marked(DOC, BEGIN, END, lines)
 
 
 def main():

@@ -102,10 +102,7 @@ def write_doc(results):
                          "%.10g" % r["energy"] if r["energy"] is not None
                          else "-", r["seconds"]))
     lines += ["", END]
-    text = open(DOC).read()
-    a, b = text.index(BEGIN), text.index(END) + len(END)
-    with open(DOC, "w") as f:
-        f.write(text[:a] + "\n".join(lines) + text[b:])
+    vb.replace_marked(DOC, BEGIN, END, lines)
 
 
 def main():
