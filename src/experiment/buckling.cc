@@ -1,7 +1,7 @@
 #include <vbe/base/input_error.h>
 #include <vbe/experiment/buckling.h>
 #include <vbe/experiment/simulation.h>
-#include <vbe/solvers/linear/linear_solver.h>
+#include <vbe/solvers/linear/inertia_solver.h>
 
 #include <cmath>
 #include <limits>
@@ -59,13 +59,11 @@ namespace vbe
       sim.disc.reinit_matrix(A);
       // At u = 0 the gradient is -f (the elastic part vanishes there).
       sim.potential.evaluate(u, EvaluationLevel::hessian, &g, &K0);
-      LinearSolverParameters direct = scene.linear;
-      direct.solver                 = "mumps";
-      LinearSolver mumps(direct, MultigridData{},
-                         SymmetricMatrixKind::indefinite);
-      mumps.setup(K0);
+      const std::unique_ptr<LinearSolver> mumps =
+        make_inertia_solver(scene.linear);
+      mumps->setup(K0);
       g *= -1.0;
-      mumps.solve(u1, g);
+      mumps->solve(u1, g);
       // +-eps u_1 with a largest displacement of 1e-6 of the body: the
       // central difference's error is of the order 1e-12 of K_1, and
       // round-off 1e-16 |K| / 1e-6 of it.
@@ -79,7 +77,7 @@ namespace vbe
       K1.add(-1.0, A);
       K1 *= 1.0 / (2.0 * eps);
 
-      SturmCount   count{K0, K1, A, mumps};
+      SturmCount   count{K0, K1, A, *mumps};
       BucklingLoad result;
       result.end_time = t;
       double lower = 0.0, upper = 1.0;

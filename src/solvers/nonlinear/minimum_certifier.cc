@@ -1,4 +1,5 @@
 #include <vbe/solvers/linear/smallest_eigenpairs.h>
+#include <vbe/solvers/linear/inertia_solver.h>
 #include <vbe/solvers/nonlinear/minimizer.h>
 #include <vbe/solvers/nonlinear/minimum_certifier.h>
 
@@ -22,7 +23,8 @@ namespace vbe
   {
     // 'newton' is the CertifiedMinimizer's shortcut; where it does not
     // apply (no factorization of the last iterate), the exact count.
-    if (parameters.method == "auto" || parameters.method == "newton")
+    // ('auto' is decided before, by resolve_certificate().)
+    if (parameters.method == "newton")
       parameters.method = "inertia";
   }
 
@@ -86,12 +88,7 @@ namespace vbe
   MinimumCertifier<dim>::count_by_inertia(MinimumCertificate &certificate)
   {
     if (!inertia_solver)
-      {
-        LinearSolverParameters direct = linear;
-        direct.solver                 = "mumps";
-        inertia_solver                = std::make_unique<LinearSolver>(
-          direct, MultigridData{}, SymmetricMatrixKind::indefinite);
-      }
+      inertia_solver = make_inertia_solver(linear);
     const LinearSolveReport factorization = inertia_solver->setup(hessian);
     if (!factorization.success || factorization.negative_pivots < 0)
       {

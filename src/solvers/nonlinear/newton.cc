@@ -1,3 +1,4 @@
+#include <vbe/solvers/linear/inertia_solver.h>
 #include <vbe/solvers/nonlinear/newton.h>
 
 #include <algorithm>
@@ -47,12 +48,7 @@ namespace vbe
     if (newton_matrix && count_inertia && record.negative_pivots < 0)
       {
         if (!inertia_solver)
-          {
-            LinearSolverParameters mumps = linear_parameters;
-            mumps.solver                 = "mumps";
-            inertia_solver               = std::make_unique<LinearSolver>(
-              mumps, MultigridData{}, SymmetricMatrixKind::indefinite);
-          }
+          inertia_solver = make_inertia_solver(linear_parameters);
         record.negative_pivots = inertia_solver->setup(matrix).negative_pivots;
       }
     if (solve.success)
