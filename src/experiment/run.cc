@@ -78,7 +78,7 @@ namespace vbe
     minimizer  = make_minimizer();
     integrator = std::make_unique<TimeIntegrator<dim>>(
       scene.time, scene.nonlinear.initial_guess, sim.disc, sim.potential,
-      sim.inertia, *minimizer,
+      sim.inertia, &sim.mass_matrix, *minimizer,
       !scene.boundary.prescribed_ids.empty() || scene.loads.time_dependent() ||
         scene.contact.moving());
     std::vector<std::shared_ptr<TimeDependentTerm<dim>>> timed(
@@ -92,10 +92,10 @@ namespace vbe
     if (sim.surface_friction)
       timed.push_back(sim.surface_friction); // lags from x_n, kappa
     integrator->follow_time(timed);
+    integrator->stop_at_multiples_of(scene.output.time_interval);
     if (resumed)
-      integrator->restore_state(resumed->u, resumed->v,
-                                resumed->state.time,
-                                resumed->state.time_step);
+      integrator->restore_state(resumed->history, resumed->state.time_step,
+                                resumed->previous_error_ratio);
     else
       set_initial_state();
     // The CSVs are opened by rank 0 only: its verdict is shared.
@@ -264,8 +264,11 @@ namespace vbe
     print_step(row);
 
     const bool last = integrator->finished();
-    if ((scene.output.interval > 0 && step % scene.output.interval == 0) ||
-        last)
+    const bool due = scene.output.time_interval > 0 ?
+                       integrator->at_stop_time() :
+                       scene.output.interval > 0 &&
+                         step % scene.output.interval == 0;
+    if (due || last)
       {
         dealii::TimerOutput::Scope scope(timer, "output");
         writer->write(step, row.time, integrator->displacement(),
@@ -308,6 +311,8 @@ namespace vbe
     row.newton_iterations     = report.minimizer.iterations;
     row.linear_iterations     = report.minimizer.linear_iterations;
     row.retries               = report.retries;
+    row.rejections            = report.rejections;
+    row.error_estimate        = report.error_estimate;
     row.energy_evaluations    = report.minimizer.energy_evaluations;
     row.hessian_evaluations   = report.minimizer.hessian_evaluations;
     row.failed_iterations     = report.failed_iterations;

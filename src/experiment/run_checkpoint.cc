@@ -68,6 +68,27 @@ namespace vbe
     }
   } // namespace
 
+  // The integrator's scalars of a checkpoint (its vectors are read whole).
+  template <int dim>
+  void
+  SceneRun<dim>::restore_time_scalars(Resumed                             &r,
+                                      const std::map<std::string, double> &saved)
+  {
+    const auto value = [&](const std::string &name) {
+      const auto found = saved.find(name);
+      if (found == saved.end())
+        throw InputError(r.folder, "--resume",
+                         "the checkpoint has no " + name +
+                           " (written by an older vbe)");
+      return found->second;
+    };
+    r.history.time               = r.state.time;
+    r.history.previous_time_step = value("time_previous_step");
+    r.history.acceleration_time  = value("time_acceleration_time");
+    r.history.has_acceleration   = value("time_has_acceleration") != 0.0;
+    r.previous_error_ratio       = value("time_error_ratio");
+  }
+
   // Reads and checks the checkpoint to resume from (InputError).
   template <int dim>
   void
@@ -75,13 +96,18 @@ namespace vbe
   {
     Resumed r;
     r.folder = find_checkpoint(options.resume_from);
-    sim.disc.reinit_vector(r.u);
-    sim.disc.reinit_vector(r.v);
+    const auto scheme = make_integration_scheme(
+      sim.inertia ? scene.time.integrator : std::string("backward_euler"));
+    const std::vector<VectorType *> vectors =
+      checkpointed_vectors(*scheme, r.history);
+    for (VectorType *vector : vectors)
+      sim.disc.reinit_vector(*vector);
     r.state = read_checkpoint(r.folder, dir, identity,
                               sim.disc.dof_handler.locally_owned_dofs(),
-                              r.u, r.v, comm);
+                              vectors, comm);
     const std::map<std::string, double> saved(r.state.term_state.begin(),
                                               r.state.term_state.end());
+    restore_time_scalars(r, saved);
     if (sim.contact)
       restore_barrier_stiffness(*sim.contact, saved, "", r.folder);
     if (sim.surface_contact)
@@ -122,9 +148,18 @@ namespace vbe
       save_barrier_stiffness(*sim.contact, "", state.term_state);
     if (sim.surface_contact)
       save_barrier_stiffness(*sim.surface_contact, "surface_", state.term_state);
+    const TimeHistory &history = integrator->history();
+    state.term_state.emplace_back("time_previous_step",
+                                  history.previous_time_step);
+    state.term_state.emplace_back("time_acceleration_time",
+                                  history.acceleration_time);
+    state.term_state.emplace_back("time_has_acceleration",
+                                  history.has_acceleration ? 1.0 : 0.0);
+    state.term_state.emplace_back("time_error_ratio",
+                                  integrator->previous_error_ratio());
+    const auto vectors = checkpointed_vectors(integrator->scheme(), history);
     write_checkpoint(dir, state, identity,
-                     sim.disc.dof_handler.locally_owned_dofs(),
-                     integrator->displacement(), integrator->velocity(),
+                     sim.disc.dof_handler.locally_owned_dofs(), vectors,
                      comm);
     minimizer->forget_reused_state();
     last_checkpoint      = Clock::now();
@@ -158,10 +193,14 @@ namespace vbe
   }
 
   template CheckpointIdentity SceneRun<2>::make_identity() const;
+  template void SceneRun<2>::restore_time_scalars(
+    Resumed &, const std::map<std::string, double> &);
   template void SceneRun<2>::load_checkpoint();
   template void SceneRun<2>::checkpoint();
   template void SceneRun<2>::stop_by_signal(int);
   template CheckpointIdentity SceneRun<3>::make_identity() const;
+  template void SceneRun<3>::restore_time_scalars(
+    Resumed &, const std::map<std::string, double> &);
   template void SceneRun<3>::load_checkpoint();
   template void SceneRun<3>::checkpoint();
   template void SceneRun<3>::stop_by_signal(int);

@@ -27,7 +27,8 @@ namespace vbe
               "regularized_fallbacks", "gradient_fallbacks",
               "feasibility_cuts", "wall_seconds", "momentum_x",
               "momentum_y", "momentum_z", "negative_eigenvalues",
-              "smallest_eigenvalue", "saddle_escapes"};
+              "smallest_eigenvalue", "saddle_escapes", "error_estimate",
+              "rejections"};
     }
 
     std::vector<std::string>
@@ -57,7 +58,9 @@ namespace vbe
               N::number(std::isnan(s.smallest_eigenvalue) ?
                           0.0 :
                           s.smallest_eigenvalue),
-              std::to_string(s.saddle_escapes)};
+              std::to_string(s.saddle_escapes),
+              N::number(std::isnan(s.error_estimate) ? 0.0 : s.error_estimate),
+              std::to_string(s.rejections)};
     }
   } // namespace
 

@@ -70,27 +70,29 @@ namespace vbe
       return true;
     }
 
-    // Per rank: owned indices, u, v, then the fingerprint of all of it.
+    // Per rank: owned indices, the vectors (x_n, v_n and the
+    // integrator's history), then the fingerprint of all of it.
     std::string
-    rank_bytes(const dealii::IndexSet &owned, const VectorType &u,
-               const VectorType &v)
+    rank_bytes(const dealii::IndexSet                &owned,
+               const std::vector<const VectorType *> &vectors)
     {
       std::string bytes = rank_header;
       put(bytes, static_cast<std::uint64_t>(owned.n_elements()));
       for (const auto i : owned)
         put(bytes, static_cast<std::uint64_t>(i));
-      for (const VectorType *vector : {&u, &v})
+      for (const VectorType *vector : vectors)
         for (const auto i : owned)
           put(bytes, static_cast<double>((*vector)[i]));
       put(bytes, fingerprint(bytes));
       return bytes;
     }
 
-    // The reason the rank file does not fit, or "" after reading u and v
-    // (the owned entries, in the order of the index set).
+    // The reason the rank file does not fit, or "" after reading its
+    // vectors (the owned entries, in the order of the index set).
     std::string
-    read_rank_bytes(const std::string &path, const dealii::IndexSet &owned,
-                    std::vector<double> &u, std::vector<double> &v)
+    read_rank_bytes(const std::string                 &path,
+                    const dealii::IndexSet            &owned,
+                    std::vector<std::vector<double>>  &vectors)
     {
       std::ifstream in(path, std::ios::binary);
       if (!in)
@@ -108,11 +110,18 @@ namespace vbe
       std::size_t   at = rank_header.size();
       std::uint64_t n  = 0;
       take(bytes, at, n);
+      const std::size_t rest = end - at; // indices, then the vectors
       if (n != owned.n_elements() ||
-          end != at + n * (sizeof(std::uint64_t) + 2 * sizeof(double)))
+          (n == 0 ? rest != 0 : rest % (n * sizeof(double)) != 0))
         return path + ": written for another partition of the mesh (" +
                std::to_string(n) + " owned dofs here " +
                std::to_string(owned.n_elements()) + ")";
+      const std::size_t stored_vectors =
+        n == 0 ? vectors.size() : rest / (n * sizeof(double)) - 1;
+      if (n > 0 && stored_vectors != vectors.size())
+        return path + ": holds " + std::to_string(stored_vectors) +
+               " vectors per dof, this run's integrator keeps " +
+               std::to_string(vectors.size());
       for (const auto i : owned)
         {
           std::uint64_t index = 0;
@@ -122,10 +131,10 @@ namespace vbe
                    ": written for another partition of the mesh (owned dofs "
                    "differ)";
         }
-      for (std::vector<double> *values : {&u, &v})
+      for (std::vector<double> &values : vectors)
         {
-          values->resize(n);
-          for (double &x : *values)
+          values.resize(n);
+          for (double &x : values)
             take(bytes, at, x);
         }
       return "";
@@ -336,8 +345,7 @@ namespace vbe
                    const CheckpointState    &state,
                    const CheckpointIdentity &identity,
                    const dealii::IndexSet   &owned_dofs,
-                   const VectorType         &u,
-                   const VectorType         &v,
+                   const std::vector<const VectorType *> &vectors,
                    MPI_Comm                  comm,
                    const unsigned int        keep)
   {
@@ -362,7 +370,7 @@ namespace vbe
     if (!(failure = first_failure(failure, comm)).empty())
       throw OutputError(failure);
 
-    const std::string bytes = rank_bytes(owned_dofs, u, v);
+    const std::string bytes = rank_bytes(owned_dofs, vectors);
     try
       {
         write_whole_file(
@@ -420,8 +428,7 @@ namespace vbe
                   const std::string        &output_directory,
                   const CheckpointIdentity &identity,
                   const dealii::IndexSet   &owned_dofs,
-                  VectorType               &u,
-                  VectorType               &v,
+                  const std::vector<VectorType *> &vectors,
                   MPI_Comm                  comm)
   {
     const unsigned int rank = dealii::Utilities::MPI::this_mpi_process(comm);
@@ -431,10 +438,10 @@ namespace vbe
       parse_state(folder + "/" + state_file, state, saved);
     if (failure.empty())
       failure = identity_mismatch(saved, identity);
-    std::vector<double> u_values, v_values;
+    std::vector<std::vector<double>> values(vectors.size());
     if (failure.empty())
       failure = read_rank_bytes(folder + "/" + rank_file(rank), owned_dofs,
-                                u_values, v_values);
+                                values);
     if (failure.empty() && rank == 0)
       for (const auto &[name, bytes] : state.csv_bytes)
         {
@@ -454,10 +461,11 @@ namespace vbe
     std::vector<dealii::types::global_dof_index> indices;
     for (const auto i : owned_dofs)
       indices.push_back(i);
-    u.set(indices, u_values);
-    v.set(indices, v_values);
-    u.compress(dealii::VectorOperation::insert);
-    v.compress(dealii::VectorOperation::insert);
+    for (std::size_t k = 0; k < vectors.size(); ++k)
+      {
+        vectors[k]->set(indices, values[k]);
+        vectors[k]->compress(dealii::VectorOperation::insert);
+      }
     return state;
   }
 } // namespace vbe

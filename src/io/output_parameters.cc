@@ -20,6 +20,12 @@ namespace vbe
                         Patterns::Integer(0),
                         "Write a VTU every n-th step (0: only the first and "
                         "last).");
+      prm.declare_entry("Time interval",
+                        "0",
+                        Patterns::Double(0),
+                        "If > 0: write a VTU at every multiple of this "
+                        "simulated time (s), on which steps then end "
+                        "exactly, instead of every 'Interval'-th step.");
       prm.declare_entry("Probe points",
                         "",
                         Patterns::Anything(),
@@ -67,6 +73,7 @@ namespace vbe
     in_subsection(prm, "Output", [&]() {
       directory = resolve_scene_path(context.file, prm.get("Directory"));
       interval  = prm.get_integer("Interval");
+      time_interval = prm.get_double("Time interval");
       quiet     = prm.get_bool("Quiet");
       checkpoint_interval      = prm.get_integer("Checkpoint interval");
       checkpoint_wall_interval = prm.get_double("Checkpoint wall interval");

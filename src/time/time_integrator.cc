@@ -1,10 +1,29 @@
 #include <vbe/time/time_integrator.h>
 
+#include <deal.II/lac/solver_control.h>
+#include <deal.II/lac/trilinos_precondition.h>
+#include <deal.II/lac/trilinos_solver.h>
+
 #include <cmath>
 #include <limits>
 
 namespace vbe
 {
+  namespace
+  {
+    // Zeroes the constrained entries of an owned vector: boundary values
+    // carry no time error, and hanging nodes follow their masters.
+    void
+    zero_constrained(const dealii::AffineConstraints<double> &constraints,
+                     const dealii::IndexSet &owned, VectorType &x)
+    {
+      for (const auto i : owned)
+        if (constraints.is_constrained(i))
+          x[i] = 0.0;
+      x.compress(dealii::VectorOperation::insert);
+    }
+  } // namespace
+
   template <int dim>
   TimeIntegrator<dim>::TimeIntegrator(
     const TimeParameters             &time,
@@ -12,6 +31,7 @@ namespace vbe
     const Discretization<dim>        &discretization,
     const IncrementalPotential<dim>  &potential_,
     std::shared_ptr<InertiaTerm<dim>> inertia_,
+    const MatrixType                 *mass_matrix_,
     Minimizer<dim>                   &minimizer_,
     const bool                        time_dependent_data_)
     : parameters(time)
@@ -19,12 +39,17 @@ namespace vbe
     , disc(discretization)
     , potential(potential_)
     , inertia(std::move(inertia_))
+    , mass_matrix(mass_matrix_)
     , minimizer(minimizer_)
     , time_dependent_data(time_dependent_data_)
+    // Without inertia every scheme is the same sequence of equilibria.
+    , integration(make_integration_scheme(
+        inertia ? time.integrator : std::string("backward_euler")))
+    , controller(time.error_tolerance, time.growth_factor)
     , dt(time.time_step)
   {
-    disc.reinit_vector(u);
-    disc.reinit_vector(v);
+    disc.reinit_vector(state.u);
+    disc.reinit_vector(state.v);
   }
 
   template <int dim>
@@ -37,25 +62,38 @@ namespace vbe
 
   template <int dim>
   void
-  TimeIntegrator<dim>::set_initial_state(const VectorType &u0,
-                                         const VectorType &v0)
+  TimeIntegrator<dim>::stop_at_multiples_of(const double interval)
   {
-    u            = u0;
-    v            = v0;
-    current_time = 0.0;
+    stop_interval = interval;
   }
 
   template <int dim>
   void
-  TimeIntegrator<dim>::restore_state(const VectorType &u_n,
-                                     const VectorType &v_n,
-                                     const double      t_n,
-                                     const double      next_time_step)
+  TimeIntegrator<dim>::set_initial_state(const VectorType &u0,
+                                         const VectorType &v0)
   {
-    u            = u_n;
-    v            = v_n;
-    current_time = t_n;
-    dt           = next_time_step;
+    state      = TimeHistory();
+    state.u    = u0;
+    state.v    = v0;
+    state.time = 0.0;
+    if (inertia && integration->needs_initial_acceleration())
+      {
+        disc.reinit_vector(state.acceleration);
+        compute_acceleration(state.u, 0.0, state.acceleration);
+        state.acceleration_time = 0.0;
+        state.has_acceleration  = true;
+      }
+  }
+
+  template <int dim>
+  void
+  TimeIntegrator<dim>::restore_state(const TimeHistory &history,
+                                     const double       next_time_step,
+                                     const double       previous_error_ratio)
+  {
+    state = history;
+    dt    = next_time_step;
+    controller.restore(previous_error_ratio);
   }
 
   template <int dim>
@@ -63,7 +101,92 @@ namespace vbe
   TimeIntegrator<dim>::finished() const
   {
     // A relative slack, so that round-off in t does not add a tiny step.
-    return current_time >= parameters.end_time * (1.0 - 1e-12);
+    return state.time >= parameters.end_time * (1.0 - 1e-12);
+  }
+
+  template <int dim>
+  void
+  TimeIntegrator<dim>::compute_acceleration(const VectorType &x,
+                                            const double      t,
+                                            VectorType       &a) const
+  {
+    for (const auto &term : timed_terms)
+      {
+        term->set_time(t);
+        term->begin_step(x, parameters.time_step);
+      }
+    // An infinite step removes the inertia: the gradient is -f(x).
+    inertia->set_step(std::numeric_limits<double>::infinity(), x);
+    VectorType force;
+    disc.reinit_vector(force);
+    potential.evaluate(x, EvaluationLevel::gradient, &force);
+    force *= -1.0;
+    zero_constrained(disc.homogeneous_constraints, disc.owned_dofs, force);
+    a = 0.0;
+    const double norm = force.l2_norm();
+    if (!(norm > 0.0))
+      return;
+    // M is well conditioned (its condition number does not grow with
+    // the mesh): Jacobi-preconditioned CG to round-off.
+    dealii::SolverControl control(1000, 1e-13 * norm);
+    dealii::TrilinosWrappers::SolverCG            cg(control);
+    dealii::TrilinosWrappers::PreconditionJacobi jacobi;
+    jacobi.initialize(*mass_matrix);
+    cg.solve(*mass_matrix, a, force, jacobi);
+    zero_constrained(disc.homogeneous_constraints, disc.owned_dofs, a);
+  }
+
+  template <int dim>
+  double
+  TimeIntegrator<dim>::attempt_length(bool &on_stop, double &stop) const
+  {
+    // Never step past the end time.
+    double step = std::min(dt, parameters.end_time - state.time);
+    on_stop     = false;
+    stop        = parameters.end_time;
+    if (stop_interval > 0)
+      {
+        const double next =
+          (std::floor(state.time / stop_interval * (1.0 + 1e-12)) + 1.0) *
+          stop_interval;
+        if (next < parameters.end_time * (1.0 - 1e-12))
+          stop = next;
+      }
+    const double target = std::min(stop, parameters.end_time);
+    if (stop < parameters.end_time && stop - state.time <= dt * (1 + 1e-12))
+      {
+        on_stop = true;
+        return stop - state.time;
+      }
+    // Adaptive: two equal steps rather than a full one and a sliver
+    // before a stop (never longer than dt, so a rejection shrinks it).
+    if (parameters.adaptive && target - state.time < 2.0 * dt &&
+        target - state.time > dt)
+      step = 0.5 * (target - state.time);
+    return step;
+  }
+
+  template <int dim>
+  void
+  TimeIntegrator<dim>::apply_unknown_boundary_values(const double t_new,
+                                                     VectorType  &y) const
+  {
+    const double theta = integration->unknown_fraction();
+    if (theta == 1.0)
+      {
+        disc.apply_boundary_values(t_new, y);
+        return;
+      }
+    // (1 - theta) x_n + theta g(t_{n+1}) on the Dirichlet dofs: the end
+    // state then carries exactly g(t_{n+1}).
+    VectorType end = state.u;
+    disc.apply_boundary_values(t_new, end);
+    const auto &constraints = disc.homogeneous_constraints;
+    for (const auto i : disc.owned_dofs)
+      if (constraints.is_constrained(i) &&
+          constraints.get_constraint_entries(i)->empty())
+        y[i] = (1.0 - theta) * state.u[i] + theta * end[i];
+    y.compress(dealii::VectorOperation::insert);
   }
 
   template <int dim>
@@ -72,18 +195,21 @@ namespace vbe
                                      const double step,
                                      VectorType  &predictor)
   {
+    const double theta = integration->unknown_fraction();
+    const double t_unknown =
+      theta == 1.0 ? t_new : state.time + theta * (t_new - state.time);
     for (const auto &term : timed_terms)
       {
-        term->set_time(t_new);
-        term->begin_step(u, step);
+        term->set_time(t_unknown);
+        term->begin_step(state.u, theta * step);
       }
-    predictor = u;
+    predictor = state.u;
     if (inertia)
       {
-        predictor.add(step, v);
-        inertia->set_step(step, predictor);
+        const double h = integration->inertial_predictor(state, step, predictor);
+        inertia->set_step(h, predictor);
       }
-    disc.apply_boundary_values(t_new, predictor);
+    apply_unknown_boundary_values(t_new, predictor);
   }
 
   template <int dim>
@@ -93,8 +219,8 @@ namespace vbe
                                             VectorType       &x,
                                             StepReport       &report) const
   {
-    x = u;
-    disc.apply_boundary_values(t_new, x);
+    x = state.u;
+    apply_unknown_boundary_values(t_new, x);
     for (const auto &term : timed_terms)
       term->make_admissible(x);
     report.potential_start     = potential.value(x);
@@ -116,24 +242,59 @@ namespace vbe
   }
 
   template <int dim>
-  void
-  TimeIntegrator<dim>::accept(const VectorType &x,
-                              const double      t_new,
-                              const double      step,
-                              StepReport       &report)
+  std::string
+  TimeIntegrator<dim>::end_state_failure(const VectorType  &y,
+                                         const TimeHistory &next) const
   {
-    if (inertia)
+    if (integration->unknown_fraction() == 1.0)
+      return "";
+    // x_{n+1} = 2 z - x_n extrapolates past the minimizer's z: the segment
+    // from z to it must stay feasible (J > 0, no crossing by CCD) with the
+    // data of the attempt. A smaller dt brings x_{n+1} back towards z.
+    VectorType dx = next.u;
+    dx -= y;
+    if (potential.max_feasible_step(y, dx, 1.0) <= 1.0)
+      return "the end state 2 z - x_n leaves the feasible set (inverts an "
+             "element or crosses a contact surface)";
+    return "";
+  }
+
+  template <int dim>
+  double
+  TimeIntegrator<dim>::error_estimate(const TimeHistory &next,
+                                      const double       step,
+                                      unsigned int      &k) const
+  {
+    if (!inertia)
+      return std::numeric_limits<double>::quiet_NaN();
+    VectorType error;
+    disc.reinit_vector(error);
+    k = integration->local_error(state, next, step, error);
+    zero_constrained(disc.homogeneous_constraints, disc.owned_dofs, error);
+    return error.linfty_norm();
+  }
+
+  template <int dim>
+  void
+  TimeIntegrator<dim>::accept(TimeHistory       &next,
+                              const double       step,
+                              const double       error,
+                              const unsigned int k,
+                              StepReport        &report)
+  {
+    state                 = std::move(next);
+    report.accepted       = true;
+    report.time           = state.time;
+    report.time_step      = step;
+    report.error_estimate = error;
+    if (parameters.adaptive)
       {
-        v = x;
-        v -= u;
-        v /= step;
+        dt = controller.after_accepted(step, error, k);
+        if (parameters.maximum_time_step > 0)
+          dt = std::min(dt, parameters.maximum_time_step);
       }
-    u                = x;
-    current_time     = t_new;
-    report.accepted  = true;
-    report.time      = t_new;
-    report.time_step = step;
-    dt = std::min(parameters.time_step, dt * parameters.growth_factor);
+    else
+      dt = std::min(parameters.time_step, dt * parameters.growth_factor);
   }
 
   template <int dim>
@@ -160,28 +321,65 @@ namespace vbe
 
     for (;;)
       {
-        // Never step past the end time.
-        const double step = std::min(dt, parameters.end_time - current_time);
-        const double t_new = current_time + step;
+        bool         on_stop = false;
+        double       stop    = 0.0;
+        const double step    = attempt_length(on_stop, stop);
+        const double t_new   = on_stop ? stop : state.time + step;
         begin_attempt(t_new, step, predictor);
         choose_initial_guess(t_new, predictor, x, report);
 
-        report.minimizer = minimizer.minimize(potential, x, step);
+        report.minimizer = minimizer.minimize(
+          potential, x, integration->unknown_fraction() * step);
+        std::string failure = report.minimizer.reason;
         if (report.minimizer.converged)
           {
-            accept(x, t_new, step, report);
-            return report;
+            TimeHistory next = state;
+            if (inertia)
+              integration->advance(state, x, step, next);
+            else
+              next.u = x; // no motion to integrate
+            next.time     = t_new;
+            failure       = end_state_failure(x, next);
+            unsigned int k = 1;
+            const double error = failure.empty() ?
+                                   error_estimate(next, step, k) :
+                                   0.0;
+            const bool can_shrink =
+              step * 0.2 >= parameters.minimum_time_step * (1.0 - 1e-12);
+            if (failure.empty() &&
+                (!parameters.adaptive || controller.accepts(error) ||
+                 !can_shrink))
+              {
+                ended_on_stop = on_stop;
+                accept(next, step, error, k, report);
+                return report;
+              }
+            if (failure.empty())
+              {
+                // Too large an error: not a failure, a smaller step.
+                report.failures.push_back(
+                  "dt = " + std::to_string(step) + ": local error estimate " +
+                  std::to_string(error) + " m above the tolerance");
+                report.failed_iterations += report.minimizer.iterations;
+                report.failed_attempts.push_back(report.minimizer);
+                ++report.rejections;
+                dt = std::max(controller.after_rejected(step, error, k),
+                              parameters.minimum_time_step);
+                continue;
+              }
           }
 
         report.failures.push_back("dt = " + std::to_string(step) + ": " +
-                                  report.minimizer.reason);
+                                  failure);
         report.failed_iterations += report.minimizer.iterations;
         report.failed_attempts.push_back(report.minimizer);
         if (!retry_is_useful(report) ||
             step * 0.5 < parameters.minimum_time_step * (1.0 - 1e-12))
           {
-            report.time      = t_new;
-            report.time_step = step;
+            report.minimizer.converged = false;
+            report.minimizer.reason    = failure;
+            report.time                = t_new;
+            report.time_step           = step;
             return report;
           }
         dt = step * 0.5;

@@ -1,3 +1,4 @@
+#include <vbe/time/integration_scheme.h>
 #include <vbe/time/time_parameters.h>
 
 namespace vbe
@@ -72,7 +73,34 @@ namespace vbe
                         "2",
                         Patterns::Double(1),
                         "After a successful step dt grows back by this "
-                        "factor, up to 'Time step'.");
+                        "factor, up to 'Time step' (with 'Adaptive', the "
+                        "controller's growth is capped by it).");
+      prm.declare_entry("Integrator",
+                        "backward_euler",
+                        Patterns::Selection(integration_scheme_names()),
+                        "The time integrator, each an incremental potential "
+                        "minimized per step (doc/integrators.md): " +
+                          integration_scheme_descriptions() +
+                          ". A quasi-static scene has no inertia: every "
+                          "integrator is the same sequence of equilibria.");
+      prm.declare_entry("Adaptive",
+                        "false",
+                        Patterns::Bool(),
+                        "Control dt by the integrator's local error "
+                        "estimate of the displacement (PI controller; a "
+                        "step above 'Error tolerance' is rejected and "
+                        "redone); 'Time step' is then the first dt.");
+      prm.declare_entry("Error tolerance",
+                        "1e-4",
+                        Patterns::Double(),
+                        "With 'Adaptive': the largest local error estimate "
+                        "of the displacement in one step, max over the "
+                        "free dofs, in m.");
+      prm.declare_entry("Maximum time step",
+                        "0",
+                        Patterns::Double(0),
+                        "With 'Adaptive': the largest dt in s (0: no limit "
+                        "but the end and output times).");
     });
   }
 
@@ -86,6 +114,10 @@ namespace vbe
       end_time          = prm.get_double("End time");
       minimum_time_step = prm.get_double("Minimum time step");
       growth_factor     = prm.get_double("Time step growth factor");
+      integrator        = prm.get("Integrator");
+      adaptive          = prm.get_bool("Adaptive");
+      error_tolerance   = prm.get_double("Error tolerance");
+      maximum_time_step = prm.get_double("Maximum time step");
     });
     if (!(time_step > 0))
       context.fail("Time/Time step",
@@ -95,5 +127,14 @@ namespace vbe
     if (!(minimum_time_step > 0) || minimum_time_step > time_step)
       context.fail("Time/Minimum time step",
                    "must be positive and not larger than Time step");
+    if (adaptive && quasi_static)
+      context.fail("Time/Adaptive",
+                   "needs inertia: a quasi-static scene has no motion to "
+                   "estimate a time error from");
+    if (adaptive && !(error_tolerance > 0))
+      context.fail("Time/Error tolerance", "must be positive");
+    if (adaptive && maximum_time_step > 0 && maximum_time_step < time_step)
+      context.fail("Time/Maximum time step",
+                   "must be 0 or not smaller than Time step");
   }
 } // namespace vbe

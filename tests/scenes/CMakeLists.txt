@@ -30,6 +30,19 @@ vbe_python_test(NAME scene_energy_decay SCRIPT check_energy_decay.py
   LABELS scene
   ARGS --scene ${VBE_SCENES_DIR}/energy_decay.prm)
 
+# Second-order integrators (issue 26): a free linear body's energy is
+# conserved over 1000 steps by the midpoint and Newmark; each integrator's
+# order in dt; adaptive steps reject, land on output times, and follow the
+# tolerance.
+vbe_python_test(NAME scene_energy_conservation SCRIPT check_energy_conservation.py
+  LABELS scene
+  ARGS --scene ${VBE_SCENES_DIR}/energy_conservation.prm)
+foreach(mode orders adaptive)
+  vbe_python_test(NAME scene_time_${mode} SCRIPT check_time_orders.py
+    LABELS scene
+    ARGS --scene ${VBE_SCENES_DIR}/time_order.prm --mode ${mode})
+endforeach()
+
 if(VBE_MPIEXEC)
   vbe_python_test(NAME mpi_default_two_ranks SCRIPT check_mpi_two_ranks.py
     LABELS mpi scene
@@ -170,6 +183,25 @@ if(VBE_MPIEXEC)
     ARGS --scene ${CMAKE_SOURCE_DIR}/parameters/contact_two_balls.prm
          --mpiexec ${VBE_MPIEXEC} --solver mumps --end-time 0.15
          --kill-steps 15,17,21 --name contact_bodies_resume_after_kill)
+  # The integrators' history (x_{n-1}, v_{n-1}, a_n, the dt controller)
+  # goes into checkpoints: a resume is the uninterrupted run's.
+  vbe_python_test(NAME resume_after_kill_bdf2_adaptive SCRIPT check_resume.py
+    LABELS scene
+    TIMEOUT 300
+    ARGS --scene ${VBE_DEFAULT_SCENE} --mpiexec ${VBE_MPIEXEC} --seed 7
+         --set Time/Integrator=bdf2 --set Time/Adaptive=true
+         --set "Time/Error tolerance=1e-3" --name resume_after_kill_bdf2_adaptive)
+  vbe_python_test(NAME resume_after_kill_midpoint SCRIPT check_resume.py
+    LABELS scene
+    TIMEOUT 300
+    ARGS --scene ${VBE_DEFAULT_SCENE} --mpiexec ${VBE_MPIEXEC} --seed 8
+         --set Time/Integrator=implicit_midpoint --name resume_after_kill_midpoint)
+  vbe_python_test(NAME resume_after_kill_newmark_np2 SCRIPT check_resume.py
+    LABELS mpi scene
+    PROCESSORS 2
+    TIMEOUT 300
+    ARGS --scene ${VBE_DEFAULT_SCENE} --mpiexec ${VBE_MPIEXEC} --ranks 2
+         --seed 9 --set Time/Integrator=newmark --name resume_after_kill_newmark_np2)
   vbe_python_test(NAME resume_after_kill_amg_np2 SCRIPT check_resume.py
     LABELS mpi scene
     PROCESSORS 2

@@ -13,6 +13,11 @@ its checkpoints gives the uninterrupted run's answer.
    solution.pvd naming the same frames (all present), the newest two
    checkpoints kept, no partial checkpoint or temporary file left.
 
+resume_after_kill_bdf2_adaptive, _midpoint, _newmark_np2: the same with
+another integrator (--set Time/Integrator=...): its history (x_{n-1},
+v_{n-1}, the acceleration, the dt controller's last error ratio) travels in
+the checkpoint.
+
 contact_bodies_resume_after_kill: the same with the two balls
 (parameters/contact_two_balls.prm, MUMPS), killed in contact steps; it
 also compares body_forces.csv. Checkpoints drop the widened contact
@@ -68,6 +73,7 @@ class Runner:
         self.ranks = args.ranks
         self.solver = args.solver
         self.end_time = args.end_time
+        self.sets = args.set
         self.work = work
 
     def command(self, folder, extra=(), ranks=None):
@@ -75,7 +81,7 @@ class Runner:
         sets = sc.output_sets(folder, interval=None) + [
             "Time/End time=" + self.end_time,
             "Output/Checkpoint interval=%d" % INTERVAL,
-            "Linear solver/Solver=" + self.solver]
+            "Linear solver/Solver=" + self.solver] + self.sets
         return sc.on_ranks(sc.vbe_command(self.vbe, "run", self.scene, sets, extra),
                            ranks or self.ranks, self.mpiexec)
 
@@ -259,6 +265,9 @@ def main():
                         help="steps to kill after, e.g. 15,17,20 (default: "
                              "--kills seeded random ones)")
     parser.add_argument("--name", default="resume_after_kill")
+    parser.add_argument("--set", action="append", default=[],
+                        help="an entry of the scene for every run, e.g. "
+                             "Time/Integrator=bdf2 (repeatable)")
     args = sc.parse(parser)
     c, work = sc.begin(args.name, args)
     runner = Runner(args, work)

@@ -56,6 +56,10 @@ namespace vbe
     int          negative_eigenvalues = -1;
     double       smallest_eigenvalue  = std::numeric_limits<double>::quiet_NaN();
     unsigned int saddle_escapes       = 0;
+    /** The integrator's local error estimate of the step (m; NaN without
+     * inertia) and the attempts it rejected (Time / Adaptive). */
+    double       error_estimate       = std::numeric_limits<double>::quiet_NaN();
+    unsigned int rejections           = 0;
   };
 
   /** Extra measurements a comparison asks of a run. */

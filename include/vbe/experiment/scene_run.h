@@ -17,6 +17,7 @@
 
 #include <chrono>
 #include <memory>
+#include <map>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -87,7 +88,8 @@ namespace vbe
     {
       std::string     folder;
       CheckpointState state;
-      VectorType      u, v;
+      TimeHistory     history;
+      double          previous_error_ratio = 1.0; // the dt controller's
     };
     std::optional<Resumed> resumed;
     CheckpointIdentity     identity;
@@ -198,6 +200,11 @@ namespace vbe
     /** Reads and checks the checkpoint to resume from (InputError). */
     void
     load_checkpoint();
+
+    /** The integrator's scalars of the checkpoint being resumed. */
+    void
+    restore_time_scalars(Resumed                             &r,
+                         const std::map<std::string, double> &saved);
 
     /** The state after this step, for a run to continue from. */
     void

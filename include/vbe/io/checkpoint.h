@@ -15,7 +15,8 @@ namespace vbe
    * @brief What a run must know to continue after step @p step exactly as
    * if it had never stopped: the integrator's time and next dt, the output
    * series so far, the length of each CSV at this step, the wall clock.
-   * x_n and v_n travel beside it, one file per rank.
+   * x_n, v_n and the integrator's history vectors travel beside it, one
+   * file per rank; its scalars are in term_state.
    */
   struct CheckpointState
   {
@@ -73,7 +74,8 @@ namespace vbe
   /**
    * Writes checkpoint-SSSSSS (S = state.step) under
    * checkpoint_folder(@p output_directory): each rank its owned entries of
-   * @p u and @p v with their global indices, rank 0 the state. It is built
+   * @p vectors (x_n, v_n, then the integrator's history) with their global
+   * indices, rank 0 the state. It is built
    * as "<name>.partial" and renamed when every rank's file is whole, so a
    * kill at any moment leaves the previous checkpoints usable; all but the
    * newest @p keep are then removed. Collective; throws OutputError on
@@ -84,8 +86,7 @@ namespace vbe
                    const CheckpointState    &state,
                    const CheckpointIdentity &identity,
                    const dealii::IndexSet   &owned_dofs,
-                   const VectorType         &u,
-                   const VectorType         &v,
+                   const std::vector<const VectorType *> &vectors,
                    MPI_Comm                  comm,
                    unsigned int              keep = 2);
 
@@ -97,8 +98,8 @@ namespace vbe
   find_checkpoint(const std::string &path);
 
   /**
-   * Reads checkpoint @p folder into @p u and @p v (owned vectors of the
-   * current discretization) and returns its state, after checking
+   * Reads checkpoint @p folder into @p vectors (owned vectors of the
+   * current discretization, as many as it was written with) and returns its state, after checking
    * @p identity and the owned dofs against what it was written with and
    * that every CSV of @p output_directory is still at least as long as at
    * the checkpoint. Collective; every failure is an InputError (the same
@@ -109,7 +110,6 @@ namespace vbe
                   const std::string        &output_directory,
                   const CheckpointIdentity &identity,
                   const dealii::IndexSet   &owned_dofs,
-                  VectorType               &u,
-                  VectorType               &v,
+                  const std::vector<VectorType *> &vectors,
                   MPI_Comm                  comm);
 } // namespace vbe

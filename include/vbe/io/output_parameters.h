@@ -12,6 +12,7 @@ namespace vbe
   {
     std::string  directory = "output";
     unsigned int interval  = 1; // every n-th step; 0: only the last
+    double       time_interval = 0.0; // > 0: frames at its multiples
     std::vector<std::vector<double>> probe_points;
     bool         quiet = false;
     /** Checkpoint every n-th step (0: never) and at least every so many

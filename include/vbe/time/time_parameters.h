@@ -30,6 +30,10 @@ namespace vbe
     double end_time          = 1.0;
     double minimum_time_step = 1e-6;
     double growth_factor     = 2.0;
+    std::string integrator   = "backward_euler";
+    bool   adaptive          = false;
+    double error_tolerance   = 1e-4; // m, largest local error per step
+    double maximum_time_step = 0.0;  // adaptive: 0 = no limit
 
     static void
     declare_parameters(dealii::ParameterHandler &prm);

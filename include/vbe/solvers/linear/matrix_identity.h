@@ -2,6 +2,8 @@
 
 #include <vbe/fem/discretization.h>
 
+#include <deal.II/base/mpi.h>
+
 #include <Epetra_CrsGraph.h>
 #include <Epetra_CrsMatrix.h>
 
@@ -24,12 +26,19 @@ namespace vbe
   class MatrixIdentity
   {
   public:
-    /** Whether @p m is the remembered matrix with the remembered sparsity. */
+    /** Whether @p m is the remembered matrix with the remembered sparsity
+     * on every rank of its communicator (collective): a rank whose
+     * allocator happens to give a new matrix the old one's addresses must
+     * not reuse a factorization that the other ranks redo (their
+     * collective calls would no longer match). */
     bool
     same(const MatrixType &m) const
     {
-      return graph != nullptr && storage == &m.trilinos_matrix() &&
-             graph->DataPtr() == m.trilinos_matrix().Graph().DataPtr();
+      const bool here =
+        graph != nullptr && storage == &m.trilinos_matrix() &&
+        graph->DataPtr() == m.trilinos_matrix().Graph().DataPtr();
+      return dealii::Utilities::MPI::min(here ? 1u : 0u,
+                                         m.get_mpi_communicator()) == 1u;
     }
 
     void
