@@ -853,8 +853,13 @@ def write(results, root, directory, vbe):
             r["error"][:300] or "(none)", explanation(r)))
     L.append("")
     L.append(NOTES)
-    with open(os.path.join(root, "doc", "robustness.md"), "w") as f:
-        f.write("\n".join(L) + "\n")
+    doc = os.path.join(root, "doc", "robustness.md")
+    # the section of bench/hard_cases --integrators stays at the end
+    import hard_integrators
+    kept = (hard_integrators.keep_section(open(doc).read())
+            if os.path.exists(doc) else "")
+    with open(doc, "w") as f:
+        f.write("\n".join(L) + "\n" + kept)
     print("wrote doc/robustness.md (%d of %d pass)" % (npass, n))
 
 

@@ -312,6 +312,7 @@ namespace vbe
     row.linear_iterations     = report.minimizer.linear_iterations;
     row.retries               = report.retries;
     row.rejections            = report.rejections;
+    row.integrator_fallback   = report.fallback;
     row.error_estimate        = report.error_estimate;
     row.energy_evaluations    = report.minimizer.energy_evaluations;
     row.hessian_evaluations   = report.minimizer.hessian_evaluations;

@@ -28,7 +28,7 @@ namespace vbe
               "feasibility_cuts", "wall_seconds", "momentum_x",
               "momentum_y", "momentum_z", "negative_eigenvalues",
               "smallest_eigenvalue", "saddle_escapes", "error_estimate",
-              "rejections"};
+              "rejections", "integrator_fallback"};
     }
 
     std::vector<std::string>
@@ -60,7 +60,8 @@ namespace vbe
                           s.smallest_eigenvalue),
               std::to_string(s.saddle_escapes),
               N::number(std::isnan(s.error_estimate) ? 0.0 : s.error_estimate),
-              std::to_string(s.rejections)};
+              std::to_string(s.rejections),
+              s.integrator_fallback ? "1" : "0"};
     }
   } // namespace
 

@@ -139,9 +139,13 @@ namespace vbe
       scene.time.quasi_static ?
         std::string("inertia: none (quasi-static, steps of ") +
           number(scene.time.time_step) + " in load time)" :
-        "inertia: 1/(2 dt^2) |x - x_n - dt v_n|_M^2, dt = " +
-          number(scene.time.time_step) + " s, " +
-          (scene.discretization.lumped_mass ? "lumped" : "consistent") +
+        "inertia: 1/(2 h^2) |y - x_tilde|_M^2 of " + scene.time.integrator +
+          (scene.time.adaptive ?
+             ", adaptive dt from " + number(scene.time.time_step) +
+               " s, error tolerance " + number(scene.time.error_tolerance) +
+               " m" :
+             ", dt = " + number(scene.time.time_step) + " s") +
+          ", " + (scene.discretization.lumped_mass ? "lumped" : "consistent") +
           " mass");
     for (const auto &l : load_lines(scene.loads))
       lines.push_back(l);

@@ -16,6 +16,19 @@ namespace vbe
     class ImplicitMidpoint : public IntegrationScheme
     {
     public:
+      ImplicitMidpoint()
+        : backward_euler(make_backward_euler())
+      {}
+
+      // A stiff contact (omega dt >> 1 in the barrier) mirrors x_n about
+      // z, past the obstacle, at any dt the halving could reach: such a
+      // step is a backward Euler step, which lands on its unknown.
+      const IntegrationScheme *
+      fallback() const override
+      {
+        return backward_euler.get();
+      }
+
       std::string
       name() const override
       {
@@ -82,6 +95,9 @@ namespace vbe
                  (12.0 * (after.acceleration_time - before.acceleration_time));
         return 3;
       }
+
+    private:
+      std::unique_ptr<IntegrationScheme> backward_euler;
     };
   } // namespace
 

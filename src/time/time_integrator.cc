@@ -171,7 +171,7 @@ namespace vbe
   TimeIntegrator<dim>::apply_unknown_boundary_values(const double t_new,
                                                      VectorType  &y) const
   {
-    const double theta = integration->unknown_fraction();
+    const double theta = active->unknown_fraction();
     if (theta == 1.0)
       {
         disc.apply_boundary_values(t_new, y);
@@ -195,7 +195,7 @@ namespace vbe
                                      const double step,
                                      VectorType  &predictor)
   {
-    const double theta = integration->unknown_fraction();
+    const double theta = active->unknown_fraction();
     const double t_unknown =
       theta == 1.0 ? t_new : state.time + theta * (t_new - state.time);
     for (const auto &term : timed_terms)
@@ -206,7 +206,7 @@ namespace vbe
     predictor = state.u;
     if (inertia)
       {
-        const double h = integration->inertial_predictor(state, step, predictor);
+        const double h = active->inertial_predictor(state, step, predictor);
         inertia->set_step(h, predictor);
       }
     apply_unknown_boundary_values(t_new, predictor);
@@ -242,11 +242,41 @@ namespace vbe
   }
 
   template <int dim>
+  void
+  TimeIntegrator<dim>::keep_acceleration_sample(TimeHistory &next,
+                                                const double step) const
+  {
+    // A fallback step's equation holds M^{-1} f(x_{n+1}) = (v_{n+1} -
+    // v_n) / dt: the sample the scheme's next error estimate differences.
+    if (!state.has_acceleration)
+      return;
+    next.acceleration = next.v;
+    next.acceleration -= state.v;
+    next.acceleration /= step;
+    next.acceleration_time = next.time;
+  }
+
+  template <int dim>
+  std::string
+  TimeIntegrator<dim>::boundary_motion_failure(const double t_new) const
+  {
+    if (!time_dependent_data)
+      return "";
+    VectorType start = state.u;
+    apply_unknown_boundary_values(t_new, start);
+    for (const auto &term : timed_terms)
+      if (!term->admits_boundary_motion(state.u, start))
+        return "the prescribed motion of this step crosses a contact "
+               "surface (CCD from x_n)";
+    return "";
+  }
+
+  template <int dim>
   std::string
   TimeIntegrator<dim>::end_state_failure(const VectorType  &y,
                                          const TimeHistory &next) const
   {
-    if (integration->unknown_fraction() == 1.0)
+    if (active->unknown_fraction() == 1.0)
       return "";
     // x_{n+1} = 2 z - x_n extrapolates past the minimizer's z: the segment
     // from z to it must stay feasible (J > 0, no crossing by CCD) with the
@@ -269,7 +299,7 @@ namespace vbe
       return std::numeric_limits<double>::quiet_NaN();
     VectorType error;
     disc.reinit_vector(error);
-    k = integration->local_error(state, next, step, error);
+    k = active->local_error(state, next, step, error);
     zero_constrained(disc.homogeneous_constraints, disc.owned_dofs, error);
     return error.linfty_norm();
   }
@@ -289,7 +319,12 @@ namespace vbe
     report.error_estimate = error;
     if (parameters.adaptive)
       {
+        // A step shortened to land on a stop says nothing against the dt
+        // the controller had planned: it goes on from the larger of the two.
+        const double planned = dt;
         dt = controller.after_accepted(step, error, k);
+        if (step < planned && report.rejections == 0 && report.retries == 0)
+          dt = std::max(dt, planned);
         if (parameters.maximum_time_step > 0)
           dt = std::min(dt, parameters.maximum_time_step);
       }
@@ -319,6 +354,7 @@ namespace vbe
     disc.reinit_vector(x);
     disc.reinit_vector(predictor);
 
+    active = integration.get();
     for (;;)
       {
         bool         on_stop = false;
@@ -328,18 +364,41 @@ namespace vbe
         begin_attempt(t_new, step, predictor);
         choose_initial_guess(t_new, predictor, x, report);
 
-        report.minimizer = minimizer.minimize(
-          potential, x, integration->unknown_fraction() * step);
-        std::string failure = report.minimizer.reason;
+        std::string failure = boundary_motion_failure(t_new);
+        if (failure.empty())
+          {
+            report.minimizer = minimizer.minimize(
+              potential, x, active->unknown_fraction() * step);
+            failure = report.minimizer.reason;
+          }
+        else
+          report.minimizer = MinimizerReport();
         if (report.minimizer.converged)
           {
             TimeHistory next = state;
             if (inertia)
-              integration->advance(state, x, step, next);
+              active->advance(state, x, step, next);
             else
               next.u = x; // no motion to integrate
             next.time     = t_new;
             failure       = end_state_failure(x, next);
+            if (!failure.empty() && active->fallback() != nullptr)
+              {
+                // The scheme's end state is out of reach (the midpoint's
+                // extrapolation into a stiff contact): the same dt as the
+                // fallback's step, which lands on its unknown.
+                report.failures.push_back("dt = " + std::to_string(step) +
+                                          ": " + failure + "; taken as a " +
+                                          active->fallback()->name() +
+                                          " step");
+                report.failed_iterations += report.minimizer.iterations;
+                report.failed_attempts.push_back(report.minimizer);
+                report.fallback = true;
+                active          = active->fallback();
+                continue;
+              }
+            if (active != integration.get() && failure.empty())
+              keep_acceleration_sample(next, step);
             unsigned int k = 1;
             const double error = failure.empty() ?
                                    error_estimate(next, step, k) :

@@ -37,6 +37,10 @@ vbe_python_test(NAME scene_energy_decay SCRIPT check_energy_decay.py
 vbe_python_test(NAME scene_energy_conservation SCRIPT check_energy_conservation.py
   LABELS scene
   ARGS --scene ${VBE_SCENES_DIR}/energy_conservation.prm)
+vbe_python_test(NAME scene_integrators_every_type SCRIPT check_integrator_scenes.py
+  LABELS scene contact
+  TIMEOUT 600
+  ARGS --parameters ${CMAKE_SOURCE_DIR}/parameters)
 foreach(mode orders adaptive)
   vbe_python_test(NAME scene_time_${mode} SCRIPT check_time_orders.py
     LABELS scene
@@ -287,6 +291,24 @@ vbe_python_test(NAME contact_bodies_rod_twist SCRIPT check_contact_bodies.py
        "--set=Mesh/Generator arguments=25, 2, 2 : 0, -0.01, -0.01 : 1, 0.01, 0.01 : true"
        "--set=Time/Time step=0.02" "--set=Time/End time=5"
        --set=Output/Interval=2
+       --surface-check $<TARGET_FILE:check_surface_intersections>)
+# The second-order integrators in contact (issue 26), CGAL on every step:
+# Newmark folds the mat faster than backward Euler (its rotated edge would
+# cross the fold without the CCD of the boundary motion); the midpoint's
+# extrapolated end states on the two balls.
+vbe_python_test(NAME contact_bodies_mat_twist_newmark SCRIPT check_contact_bodies.py
+  LABELS scene contact
+  TIMEOUT 300
+  ARGS --scene ${CMAKE_SOURCE_DIR}/parameters/contact_mat_twist.prm
+       --case mat_twist
+       "--set=Mesh/Generator arguments=10, 10, 2 : -0.5, -0.5, -0.01 : 0.5, 0.5, 0.01 : true"
+       --set=Output/Interval=1 --set=Time/Integrator=newmark
+       --surface-check $<TARGET_FILE:check_surface_intersections>)
+vbe_python_test(NAME contact_bodies_two_balls_midpoint SCRIPT check_contact_bodies.py
+  LABELS scene contact
+  TIMEOUT 300
+  ARGS --scene ${CMAKE_SOURCE_DIR}/parameters/contact_two_balls.prm
+       --case two_balls --set=Time/Integrator=implicit_midpoint
        --surface-check $<TARGET_FILE:check_surface_intersections>)
 vbe_python_test(NAME contact_bodies_two_balls_backends
   SCRIPT check_contact_bodies.py

@@ -85,6 +85,14 @@ namespace vbe
     bool
     admits_guess(const VectorType &start, const VectorType &guess) const override;
 
+    /** CCD along the boundary values' jump (admits_guess from x_n). */
+    bool
+    admits_boundary_motion(const VectorType &u_n,
+                           const VectorType &start) const override
+    {
+      return admits_guess(u_n, start);
+    }
+
     /**
      * From now on, an evaluation at u is feasible only if the straight
      * path to it from the last feasible evaluation (first: @p u_safe) is

@@ -41,6 +41,20 @@ namespace vbe
       return true;
     }
 
+    /** Whether the prescribed boundary motion of an attempt, the straight
+     * path from x_n = X + @p u_n to the start @p start that differs from it
+     * in the constrained entries, stays in the term's domain (a clamped
+     * edge moved through another part of the surface would start the
+     * minimization from a crossed state that no barrier sees); true by
+     * default. */
+    virtual bool
+    admits_boundary_motion(const VectorType &u_n, const VectorType &start) const
+    {
+      (void)u_n;
+      (void)start;
+      return true;
+    }
+
     /** An attempt of a step of length @p dt starts from x_n = X + @p u_n
      * (for data lagged from x_n, such as friction); nothing by default. */
     virtual void

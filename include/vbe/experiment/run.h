@@ -60,6 +60,8 @@ namespace vbe
      * inertia) and the attempts it rejected (Time / Adaptive). */
     double       error_estimate       = std::numeric_limits<double>::quiet_NaN();
     unsigned int rejections           = 0;
+    /** Whether the scheme's fallback took the step (doc/integrators.md). */
+    bool         integrator_fallback  = false;
   };
 
   /** Extra measurements a comparison asks of a run. */

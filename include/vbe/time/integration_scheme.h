@@ -54,6 +54,14 @@ namespace vbe
       return 1.0;
     }
 
+    /** The scheme that takes a step whose end state this one cannot
+     * reach feasibly (none by default: the unknown is the end state). */
+    virtual const IntegrationScheme *
+    fallback() const
+    {
+      return nullptr;
+    }
+
     /** Forms x_tilde (without boundary values) and returns h. */
     virtual double
     inertial_predictor(const TimeHistory &history,

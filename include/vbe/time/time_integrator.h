@@ -29,6 +29,9 @@ namespace vbe
     /** The accepted step's local error estimate, max over the free dofs
      * (m); NaN without inertia. */
     double          error_estimate = std::numeric_limits<double>::quiet_NaN();
+    /** Whether the step was taken by the scheme's fallback (the midpoint:
+     * a backward Euler step where its end state was out of reach). */
+    bool            fallback = false;
     MinimizerReport minimizer;
     double          potential_start     = 0.0; // E_n(x_n), boundary values set
     double          potential_predictor = 0.0; // E_n(chi_n); inf if infeasible
@@ -161,6 +164,16 @@ namespace vbe
                          VectorType       &x,
                          StepReport       &report) const;
 
+    /** After a fallback step: the acceleration sample of the main
+     * scheme's history from the fallback's velocities. */
+    void
+    keep_acceleration_sample(TimeHistory &next, double step) const;
+
+    /** Why the attempt cannot start ("" if it can): the boundary
+     * values' jump from x_n must not cross a contact surface. */
+    std::string
+    boundary_motion_failure(double t_new) const;
+
     /** Why the scheme's end state of a converged attempt cannot be
      * taken ("" if it can): the midpoint's x_{n+1} = 2 z - x_n must be
      * reachable from z within the terms' feasible set. */
@@ -196,6 +209,8 @@ namespace vbe
     Minimizer<dim>                     &minimizer;
     bool                                time_dependent_data;
     std::unique_ptr<IntegrationScheme>  integration;
+    /** The scheme of the current attempt: integration, or its fallback. */
+    const IntegrationScheme            *active = nullptr;
     StepSizeController                  controller;
     double                              stop_interval = 0.0;
     bool                                ended_on_stop = false;
