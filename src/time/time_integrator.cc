@@ -312,7 +312,12 @@ namespace vbe
                               const unsigned int k,
                               StepReport        &report)
   {
-    state                 = std::move(next);
+    state = std::move(next);
+    // The midpoint evaluated its terms at t_n + dt/2: the state they are
+    // measured at (statistics, output) is at t_{n+1}.
+    if (active->unknown_fraction() != 1.0)
+      for (const auto &term : timed_terms)
+        term->set_time(state.time);
     report.accepted       = true;
     report.time           = state.time;
     report.time_step      = step;
@@ -346,6 +351,68 @@ namespace vbe
   }
 
   template <int dim>
+  void
+  TimeIntegrator<dim>::record_attempt(const double       step,
+                                      const std::string &why,
+                                      StepReport        &report) const
+  {
+    report.failures.push_back("dt = " + std::to_string(step) + ": " + why);
+    report.failed_iterations += report.minimizer.iterations;
+    report.failed_attempts.push_back(report.minimizer);
+  }
+
+  template <int dim>
+  typename TimeIntegrator<dim>::Outcome
+  TimeIntegrator<dim>::settle(const VectorType &x,
+                              const double      t_new,
+                              const double      step,
+                              const bool        on_stop,
+                              StepReport       &report,
+                              std::string      &failure)
+  {
+    TimeHistory next = state;
+    if (inertia)
+      active->advance(state, x, step, next);
+    else
+      next.u = x; // no motion to integrate
+    next.time = t_new;
+    failure   = end_state_failure(x, next);
+    if (!failure.empty())
+      {
+        if (active->fallback() == nullptr)
+          return Outcome::failed;
+        // The scheme's end state is out of reach (the midpoint's
+        // extrapolation into a stiff contact): the same dt as the
+        // fallback's step, which lands on its unknown.
+        record_attempt(step, failure + "; taken as a " +
+                               active->fallback()->name() + " step",
+                       report);
+        report.fallback = true;
+        active          = active->fallback();
+        return Outcome::again;
+      }
+    if (active != integration.get())
+      keep_acceleration_sample(next, step);
+    unsigned int k     = 1;
+    const double error = error_estimate(next, step, k);
+    const bool   can_shrink =
+      step * 0.2 >= parameters.minimum_time_step * (1.0 - 1e-12);
+    if (!parameters.adaptive || controller.accepts(error) || !can_shrink)
+      {
+        ended_on_stop = on_stop;
+        accept(next, step, error, k, report);
+        return Outcome::accepted;
+      }
+    // Too large an error: not a failure, a smaller step.
+    record_attempt(step, "local error estimate " + std::to_string(error) +
+                           " m above the tolerance", report);
+    ++report.rejections;
+    dt = std::max(controller.after_rejected(step, error, k),
+                  parameters.minimum_time_step);
+    return Outcome::again;
+  }
+
+  template <int dim>
   StepReport
   TimeIntegrator<dim>::advance()
   {
@@ -365,73 +432,24 @@ namespace vbe
         choose_initial_guess(t_new, predictor, x, report);
 
         std::string failure = boundary_motion_failure(t_new);
+        report.minimizer    = MinimizerReport();
         if (failure.empty())
           {
             report.minimizer = minimizer.minimize(
               potential, x, active->unknown_fraction() * step);
             failure = report.minimizer.reason;
           }
-        else
-          report.minimizer = MinimizerReport();
         if (report.minimizer.converged)
           {
-            TimeHistory next = state;
-            if (inertia)
-              active->advance(state, x, step, next);
-            else
-              next.u = x; // no motion to integrate
-            next.time     = t_new;
-            failure       = end_state_failure(x, next);
-            if (!failure.empty() && active->fallback() != nullptr)
-              {
-                // The scheme's end state is out of reach (the midpoint's
-                // extrapolation into a stiff contact): the same dt as the
-                // fallback's step, which lands on its unknown.
-                report.failures.push_back("dt = " + std::to_string(step) +
-                                          ": " + failure + "; taken as a " +
-                                          active->fallback()->name() +
-                                          " step");
-                report.failed_iterations += report.minimizer.iterations;
-                report.failed_attempts.push_back(report.minimizer);
-                report.fallback = true;
-                active          = active->fallback();
-                continue;
-              }
-            if (active != integration.get() && failure.empty())
-              keep_acceleration_sample(next, step);
-            unsigned int k = 1;
-            const double error = failure.empty() ?
-                                   error_estimate(next, step, k) :
-                                   0.0;
-            const bool can_shrink =
-              step * 0.2 >= parameters.minimum_time_step * (1.0 - 1e-12);
-            if (failure.empty() &&
-                (!parameters.adaptive || controller.accepts(error) ||
-                 !can_shrink))
-              {
-                ended_on_stop = on_stop;
-                accept(next, step, error, k, report);
-                return report;
-              }
-            if (failure.empty())
-              {
-                // Too large an error: not a failure, a smaller step.
-                report.failures.push_back(
-                  "dt = " + std::to_string(step) + ": local error estimate " +
-                  std::to_string(error) + " m above the tolerance");
-                report.failed_iterations += report.minimizer.iterations;
-                report.failed_attempts.push_back(report.minimizer);
-                ++report.rejections;
-                dt = std::max(controller.after_rejected(step, error, k),
-                              parameters.minimum_time_step);
-                continue;
-              }
+            const Outcome outcome =
+              settle(x, t_new, step, on_stop, report, failure);
+            if (outcome == Outcome::accepted)
+              return report;
+            if (outcome == Outcome::again)
+              continue;
           }
 
-        report.failures.push_back("dt = " + std::to_string(step) + ": " +
-                                  failure);
-        report.failed_iterations += report.minimizer.iterations;
-        report.failed_attempts.push_back(report.minimizer);
+        record_attempt(step, failure, report);
         if (!retry_is_useful(report) ||
             step * 0.5 < parameters.minimum_time_step * (1.0 - 1e-12))
           {

@@ -164,6 +164,25 @@ namespace vbe
                          VectorType       &x,
                          StepReport       &report) const;
 
+    /** What became of a converged attempt. */
+    enum class Outcome
+    {
+      accepted, // the step is taken
+      again,    // redo it: a rejection by the error, or the fallback
+      failed    // its end state is infeasible and there is no fallback
+    };
+
+    /** Turns a converged attempt's @p x into the step, a rejection or the
+     * fallback; @p failure says why it failed (Outcome::failed). */
+    Outcome
+    settle(const VectorType &x, double t_new, double step, bool on_stop,
+           StepReport &report, std::string &failure);
+
+    /** Adds an attempt that was not taken (and why) to @p report. */
+    void
+    record_attempt(double step, const std::string &why,
+                   StepReport &report) const;
+
     /** After a fallback step: the acceleration sample of the main
      * scheme's history from the fallback's velocities. */
     void
