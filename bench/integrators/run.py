@@ -168,7 +168,7 @@ def main():
     ap.add_argument("--runs", default="fixed,adaptive",
                     help="with --integrators: which runs of contact/work to "
                          "rerun (fixed, adaptive)")
-    ap.add_argument("--previous-binary", default="/tmp/vbe_int26",
+    ap.add_argument("--previous-binary", default="an earlier build",
                     help="the binary stamped on results without one")
     args = ap.parse_args()
     results = {"sections": {}}
