@@ -74,8 +74,14 @@ namespace vbe
               const double       dt,
               TimeHistory       &next) const override
       {
+        // Then the acceleration M^{-1} f(x_{n+1}) that the step's equation
+        // holds: its velocity formula applied to the velocities.
         if (first_step(history))
-          start->advance(history, y, dt, next);
+          {
+            start->advance(history, y, dt, next);
+            next.acceleration = next.v;
+            next.acceleration -= history.v;
+          }
         else
           {
             const Coefficients c = coefficients(history, dt);
@@ -83,15 +89,8 @@ namespace vbe
             next.v *= c.a0;
             next.v.add(c.a1, history.u, c.a2, history.u_previous);
             next.v /= dt;
-            next.u = y;
-          }
-        // The acceleration M^{-1} f(x_{n+1}) that the step's equation holds.
-        next.acceleration = next.v;
-        if (first_step(history))
-          next.acceleration -= history.v;
-        else
-          {
-            const Coefficients c = coefficients(history, dt);
+            next.u            = y;
+            next.acceleration = next.v;
             next.acceleration *= c.a0;
             next.acceleration.add(c.a1, history.v, c.a2, history.v_previous);
           }
