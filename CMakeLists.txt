@@ -41,8 +41,14 @@ target_include_directories(vbe_core SYSTEM PUBLIC ${MUMPS_INCLUDE_DIR}
 # deal.II does not link it.
 find_library(ANASAZI_LIBRARY trilinos_anasazi REQUIRED)
 find_library(ANASAZI_EPETRA_LIBRARY trilinos_anasaziepetra REQUIRED)
+# A geometry Mesh/File is meshed through the gmsh API (src/fem/gmsh_mesher.cc);
+# deal.II links libgmsh too when built with it, vbe does not rely on that.
+find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
+find_library(GMSH_LIBRARY gmsh REQUIRED)
+target_include_directories(vbe_core SYSTEM PUBLIC ${GMSH_INCLUDE_DIR})
 target_link_libraries(vbe_core Eigen3::Eigen ${DMUMPS_LIBRARY} ${METIS_LIBRARY}
-                      ${ANASAZI_EPETRA_LIBRARY} ${ANASAZI_LIBRARY})
+                      ${ANASAZI_EPETRA_LIBRARY} ${ANASAZI_LIBRARY}
+                      ${GMSH_LIBRARY})
 # vbe compare and vbe sweep call scripts/plot_*.py from the source tree.
 # (only those files, so that ccache hits for the rest across checkouts)
 set_source_files_properties(${CMAKE_SOURCE_DIR}/src/experiment/compare.cc

@@ -111,7 +111,7 @@ namespace vbe
                        bool                         &simplex)
     {
       dealii::Triangulation<dim> coarse;
-      create_coarse_mesh(settings, coarse);
+      create_coarse_mesh(settings, coarse, comm); // comm: gmsh on one rank
       simplex = !coarse.all_reference_cells_are_hyper_cube();
       if (simplex)
         check_simplex_settings(settings);

@@ -1,4 +1,5 @@
 #include <vbe/base/input_error.h>
+#include <vbe/fem/gmsh_mesher.h>
 #include <vbe/fem/mesh_bodies.h>
 #include <vbe/fem/mesh_factory.h>
 
@@ -219,11 +220,15 @@ namespace vbe
 
   template <int dim>
   void
-  create_coarse_mesh(const DiscretizationSettings &settings, dealii::Triangulation<dim> &triangulation)
+  create_coarse_mesh(const DiscretizationSettings &settings,
+                     dealii::Triangulation<dim>   &triangulation,
+                     MPI_Comm                      comm)
   {
     const std::string &file = settings.file;
     if (settings.mesh.source == "generator")
       generate(settings, triangulation);
+    else if (is_gmsh_geometry(settings.mesh.file))
+      read_geometry(settings, comm, triangulation); // gmsh_mesher.cc
     else
       read_gmsh(settings, triangulation);
     for (const auto &region : settings.mesh.material_regions)
@@ -282,7 +287,11 @@ namespace vbe
   }
 
   template void
-  create_coarse_mesh<2>(const DiscretizationSettings &, dealii::Triangulation<2> &);
+  create_coarse_mesh<2>(const DiscretizationSettings &,
+                        dealii::Triangulation<2> &,
+                        MPI_Comm);
   template void
-  create_coarse_mesh<3>(const DiscretizationSettings &, dealii::Triangulation<3> &);
+  create_coarse_mesh<3>(const DiscretizationSettings &,
+                        dealii::Triangulation<3> &,
+                        MPI_Comm);
 } // namespace vbe

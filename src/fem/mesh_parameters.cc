@@ -46,6 +46,77 @@ namespace vbe
         "refinement splits a curved body's cells (hyper_ball) flat. Empty: "
         "the one body of Generator and Generator arguments.");
     }
+
+    // The entries of a geometry that gmsh meshes at run time
+    // (src/fem/gmsh_mesher.cc; doc/meshes.md).
+    void
+    declare_gmsh_entries(dealii::ParameterHandler &prm)
+    {
+      const std::string geometry_only =
+        " Only for a geometry File (.geo, .step, ...); a .msh is read as "
+        "it is.";
+      prm.declare_entry(
+        "Mesh size",
+        "0",
+        Patterns::Double(0),
+        "Largest element size gmsh makes (its Mesh.MeshSizeMax, in the "
+        "units of the geometry: metres unless the scene's lengths are "
+        "others). 0: the sizes the geometry gives (its points' sizes, "
+        "Transfinite counts), which a positive value caps but never "
+        "coarsens; Transfinite curves keep their counts." +
+          geometry_only);
+      prm.declare_entry(
+        "Mesh element order",
+        "1",
+        Patterns::Integer(1, 1),
+        "Order of gmsh's elements (Mesh.ElementOrder): 1, straight-sided "
+        "cells; curved order-2 geometry is not read yet." +
+          geometry_only);
+      prm.declare_entry(
+        "Mesh recombine",
+        "none",
+        Patterns::Selection("none|recombine|subdivide"),
+        "Quadrilaterals/hexahedra from gmsh (the p4est mesh holds no "
+        "others): 'none' keeps the geometry's cells (simplices, or the "
+        "quadrilaterals/hexahedra its Recombine/Transfinite commands ask "
+        "for); 'recombine' pairs triangles into quadrilaterals of the same "
+        "size (Mesh.RecombineAll = 1, Blossom; in 3D also "
+        "Mesh.Recombine3DAll = 1, which gmsh 4.8 rarely turns into "
+        "hexahedra), an error if gmsh leaves other cells; 'subdivide' "
+        "splits every cell into quadrilaterals (2D: a triangle into 3) or "
+        "hexahedra (3D: a tetrahedron into 4), always all-quadrilateral/"
+        "all-hexahedral, cells about half the size (Mesh."
+        "SubdivisionAlgorithm = 1 or 2)." +
+          geometry_only);
+      prm.declare_entry(
+        "Mesh algorithm",
+        "default",
+        Patterns::Selection("default|meshadapt|automatic|delaunay|"
+                            "frontal_delaunay|bamg|frontal_delaunay_quads|"
+                            "packing_parallelograms"),
+        "gmsh's algorithm for surfaces (2D scenes and the faces of 3D "
+        "volumes; Mesh.Algorithm 1, 2, 5, 6, 7, 8, 9 in the order "
+        "listed). 'default': the geometry's choice, else gmsh's "
+        "(frontal_delaunay)." +
+          geometry_only);
+      prm.declare_entry(
+        "Mesh volume algorithm",
+        "default",
+        Patterns::Selection("default|delaunay|frontal|mmg3d|hxt"),
+        "gmsh's algorithm for volumes (3D; Mesh.Algorithm3D 1, 4, 7, 10 "
+        "in the order listed). 'default': the geometry's choice, else "
+        "gmsh's (delaunay)." +
+          geometry_only);
+      prm.declare_entry(
+        "Geometry numbers",
+        "",
+        Patterns::Anything(),
+        "Constants of a .geo set before it is read, as gmsh -setnumber: "
+        "'name = value' entries separated by ';', e.g. 'N = 32' for a .geo "
+        "that reads 'If (!Exists(N)) N = 16; EndIf'. Empty: the .geo's "
+        "own values." +
+          geometry_only);
+    }
   } // namespace
 
   void
@@ -58,7 +129,8 @@ namespace vbe
                         Patterns::Selection("generator|file"),
                         "Where the coarse mesh comes from: a deal.II "
                         "GridGenerator function ('generator') or a gmsh "
-                        ".msh file ('file'). gmsh physical surfaces become "
+                        "file ('file': a .msh, or a geometry that gmsh "
+                        "meshes at run time). gmsh physical surfaces become "
                         "boundary ids, physical volumes material ids.");
       prm.declare_entry("Generator",
                         "subdivided_hyper_rectangle",
@@ -79,11 +151,17 @@ namespace vbe
       prm.declare_entry("File",
                         "",
                         Patterns::FileName(),
-                        "gmsh mesh file (Source = file), relative to the "
-                        "folder of the scene file: quadrilaterals/hexahedra "
-                        "(Transfinite + Recombine in the .geo) or "
-                        "triangles/tetrahedra, not a mix of them. Simplices get "
-                        "FE_SimplexP elements on a fully distributed mesh.");
+                        "gmsh file (Source = file), relative to the "
+                        "folder of the scene file: a mesh (.msh, formats "
+                        "2.2 and 4.1) or a geometry that gmsh meshes at run "
+                        "time on one rank with the Mesh size, Mesh "
+                        "recombine, Mesh algorithm ... entries (.geo, "
+                        ".step/.stp, .brep, .iges/.igs). Its cells: "
+                        "quadrilaterals/hexahedra (Transfinite + Recombine "
+                        "in the .geo, or Mesh recombine) or "
+                        "triangles/tetrahedra, not a mix of them. Simplices "
+                        "get FE_SimplexP elements on a fully distributed "
+                        "mesh.");
       prm.declare_entry(
         "Cell type",
         "hypercube",
@@ -101,6 +179,7 @@ namespace vbe
         "the id (later entries win). Generated meshes start with material id "
         "0 everywhere; gmsh meshes with their physical volume ids.");
       declare_bodies(prm);
+      declare_gmsh_entries(prm);
       prm.declare_entry("Global refinements",
                         "0",
                         Patterns::Integer(0, 40),
@@ -315,13 +394,103 @@ namespace vbe
       body.generator_arguments = calls[0].inside;
       return body;
     }
+
+    std::string
+    lower_case(std::string text)
+    {
+      for (char &c : text)
+        c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      return text;
+    }
+
+    // Geometry numbers: "N = 32; h = 0.1" -> (name, value) pairs, or
+    // throws naming the entry.
+    std::vector<std::pair<std::string, double>>
+    parse_geometry_numbers(const std::string  &text,
+                           const ParseContext &context)
+    {
+      std::vector<std::pair<std::string, double>> numbers;
+      for (const auto &item : dealii::Utilities::split_string_list(text, ';'))
+        {
+          const auto   equals = item.find('=');
+          std::string  name   = dealii::Utilities::trim(item.substr(0, equals));
+          const bool   named  = !name.empty() && std::isalpha(
+                                  static_cast<unsigned char>(name[0]));
+          bool         ok     = equals != std::string::npos && named;
+          for (const char c : name)
+            ok = ok && (std::isalnum(static_cast<unsigned char>(c)) ||
+                        c == '_' || c == '.');
+          double value = 0;
+          try
+            {
+              value = ok ? dealii::Utilities::string_to_double(
+                             dealii::Utilities::trim(item.substr(equals + 1))) :
+                           0;
+            }
+          catch (const std::exception &)
+            {
+              ok = false;
+            }
+          if (!ok || !std::isfinite(value))
+            context.fail("Mesh/Geometry numbers",
+                         "'" + item +
+                           "' is not 'name = number' (entries separated by "
+                           "';', e.g. 'N = 32')");
+          numbers.emplace_back(name, value);
+        }
+      return numbers;
+    }
+
+    // Mesh/File is a .msh or a geometry; the meshing entries are for a
+    // geometry only, so that a setting is never ignored silently.
+    void
+    check_file_kind(const MeshParameters &mesh, const ParseContext &context)
+    {
+      const std::string extension =
+        std::filesystem::path(mesh.file).extension().string();
+      const bool geometry = is_gmsh_geometry(mesh.file);
+      if (!geometry && lower_case(extension) != ".msh")
+        context.fail("Mesh/File",
+                     "'" + mesh.file + "' is neither a gmsh mesh (.msh) "
+                     "nor a geometry that gmsh meshes (.geo, .step, .stp, "
+                     ".brep, .iges, .igs)");
+      if (geometry)
+        return;
+      const MeshParameters::GmshMeshing defaults;
+      const auto &g = mesh.gmsh;
+      for (const auto &[entry, set] :
+           std::vector<std::pair<std::string, bool>>{
+             {"Mesh size", g.mesh_size != defaults.mesh_size},
+             {"Mesh recombine", g.recombine != defaults.recombine},
+             {"Mesh algorithm", g.algorithm != defaults.algorithm},
+             {"Mesh volume algorithm",
+              g.volume_algorithm != defaults.volume_algorithm},
+             {"Geometry numbers", !g.numbers.empty()}})
+        if (set)
+          context.fail("Mesh/" + entry,
+                       "is set but Mesh/File '" + mesh.file +
+                         "' is a mesh, read as it is; the entry is for a "
+                         "geometry (.geo, .step, ...) that gmsh meshes");
+    }
   } // namespace
+
+  bool
+  is_gmsh_geometry(const std::string &file)
+  {
+    const std::string extension =
+      lower_case(std::filesystem::path(file).extension().string());
+    for (const char *geometry :
+         {".geo", ".step", ".stp", ".brep", ".iges", ".igs"})
+      if (extension == geometry)
+        return true;
+    return false;
+  }
 
   void
   MeshParameters::parse_parameters(dealii::ParameterHandler &prm,
                                    const ParseContext       &context)
   {
-    std::string regions, bodies_text;
+    std::string regions, bodies_text, numbers_text;
     in_subsection(prm, "Mesh", [&]() {
       source              = prm.get("Source");
       generator_name      = prm.get("Generator");
@@ -331,7 +500,14 @@ namespace vbe
       global_refinements  = prm.get_integer("Global refinements");
       regions             = prm.get("Material regions");
       bodies_text         = prm.get("Bodies");
+      gmsh.mesh_size        = prm.get_double("Mesh size");
+      gmsh.element_order    = prm.get_integer("Mesh element order");
+      gmsh.recombine        = prm.get("Mesh recombine");
+      gmsh.algorithm        = prm.get("Mesh algorithm");
+      gmsh.volume_algorithm = prm.get("Mesh volume algorithm");
+      numbers_text          = prm.get("Geometry numbers");
     });
+    gmsh.numbers = parse_geometry_numbers(numbers_text, context);
     material_regions.clear();
     for (const auto &region : dealii::Utilities::split_string_list(regions, ';'))
       material_regions.push_back(parse_region(region, context));
@@ -352,6 +528,7 @@ namespace vbe
         file = resolve_scene_path(context.file, file);
         if (!std::filesystem::is_regular_file(file))
           context.fail("Mesh/File", "mesh file '" + file + "' does not exist");
+        check_file_kind(*this, context);
       }
   }
 } // namespace vbe

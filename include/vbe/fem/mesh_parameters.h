@@ -3,6 +3,7 @@
 #include <vbe/base/parameter_tools.h>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace vbe
@@ -15,6 +16,19 @@ namespace vbe
     std::string  generator_name;
     std::string  generator_arguments;
     std::string  file; // resolved against the scene file's folder
+    /** How gmsh meshes a geometry File (.geo, .step, ...) at run time;
+     * the defaults leave the geometry's own choices. */
+    struct GmshMeshing
+    {
+      double       mesh_size     = 0; // Mesh size (m); 0: the geometry's
+      unsigned int element_order = 1;
+      std::string  recombine     = "none"; // none|recombine|subdivide
+      std::string  algorithm        = "default"; // surfaces (2D)
+      std::string  volume_algorithm = "default"; // volumes (3D)
+      /** Geometry numbers: constants of the .geo, as gmsh -setnumber. */
+      std::vector<std::pair<std::string, double>> numbers;
+    };
+    GmshMeshing gmsh;
     /** Generated hypercubes split into simplices (Cell type = simplex). */
     bool         simplex_generator = false;
     unsigned int global_refinements = 0;
@@ -51,4 +65,10 @@ namespace vbe
     void
     parse_parameters(dealii::ParameterHandler &prm, const ParseContext &context);
   };
+
+  /** True for a file that gmsh meshes at run time (.geo, .step, .stp,
+   * .brep, .iges, .igs; any case), false for a mesh (.msh) or anything
+   * else. */
+  bool
+  is_gmsh_geometry(const std::string &file);
 } // namespace vbe
