@@ -86,7 +86,13 @@ namespace vbe
     last_error(const std::string &otherwise)
     {
       std::string error;
-      gmsh::logger::getLastError(error);
+      try
+        {
+          gmsh::logger::getLastError(error);
+        }
+      catch (...) // gmsh not initialized (or finalized): no message
+        {
+        }
       return error.empty() ? otherwise : error;
     }
 
@@ -137,9 +143,20 @@ namespace vbe
       gmsh::initialize(static_cast<int>(argv.size()), argv.data(), false);
       gmsh::option::setNumber("General.Terminal", 0);
       gmsh::open(file);
+      const int geometry_dimension = gmsh::model::getDimension();
+      if (geometry_dimension > static_cast<int>(dimension))
+        throw GmshFailure("the geometry is " +
+                          std::to_string(geometry_dimension) +
+                          "D, the scene " + std::to_string(dimension) +
+                          "D (Dimension)");
       set_meshing_options(dimension, meshing);
       gmsh::model::mesh::generate(static_cast<int>(dimension));
       check_cells_kept(dimension);
+      // An error gmsh logged without throwing (a surface it could not
+      // mesh) fails the mesh too.
+      const std::string error = last_error("");
+      if (!error.empty())
+        throw GmshFailure(error);
       gmsh::option::setNumber("Mesh.MshFileVersion", 2.2);
       gmsh::write(output);
       gmsh::finalize();
@@ -156,7 +173,7 @@ namespace vbe
     {
       const int nowhere = ::open("/dev/null", O_RDWR);
       if (nowhere >= 0)
-        for (const int fd : {0, 1, 2})
+        for (const int fd : {0, 1, std::getenv("VBE_GMSH_DEBUG") ? 0 : 2})
           ::dup2(nowhere, fd);
       std::string why;
       try
@@ -175,8 +192,6 @@ namespace vbe
         {
           why = last_error("gmsh failed without a message");
         }
-      if (why.empty() && !last_error("").empty())
-        why = last_error("");
       for (std::size_t done = 0; done < why.size();)
         {
           const ssize_t n = ::write(report, why.data() + done, why.size() - done);
