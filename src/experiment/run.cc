@@ -128,6 +128,11 @@ namespace vbe
       record_initial_state();
     resumed.reset(); // its vectors are the integrator's now
     result.success = true;
+    first_step     = step;
+    progress       = std::make_unique<ProgressLine>(
+      std::cout, root && !scene.output.quiet,
+      scene.output.progress_interval, integrator->time(),
+      scene.time.end_time);
     while (!integrator->finished())
       {
         if (!take_step())
@@ -161,6 +166,7 @@ namespace vbe
     if (!result.success && last_written != step)
       writer->write(step, integrator->time(), integrator->displacement(),
                     integrator->velocity()); // keep the last good state
+    progress->finish(integrator->time(), step - first_step);
     result.wall_seconds = elapsed();
     result.section_seconds =
       timer.get_summary_data(dealii::TimerOutput::total_wall_time);
@@ -242,6 +248,7 @@ namespace vbe
   {
     const StepReport report = integrator->advance();
     log_iterations(report);
+    progress->clear(); // the step's lines go above it
     for (const auto &f : report.failures)
       out << "      retry: " << f << '\n';
     if (!report.accepted)
@@ -262,6 +269,7 @@ namespace vbe
     row.wall_seconds = elapsed();
     record(row);
     print_step(row);
+    progress->update(row.time, step - first_step);
 
     const bool last = integrator->finished();
     const bool due = scene.output.time_interval > 0 ?

@@ -109,9 +109,12 @@ namespace vbe
               (fresh || step_of(name, prefix) > after_step))
             fs::remove(entry.path());
       }
-    // A previous scene's per-body forces, which this scene may not write.
+    // A previous scene's per-body forces, which this scene may not write,
+    // and series index, which may be of the other format.
     if (fresh)
-      fs::remove(fs::path(dir) / "body_forces.csv");
+      for (const char *name : {"body_forces.csv", "solution.pvd",
+                               "solution.xdmf"})
+        fs::remove(fs::path(dir) / name);
     const fs::path checkpoints = checkpoint_folder(dir);
     if (fresh)
       fs::remove_all(checkpoints);
@@ -130,7 +133,8 @@ namespace vbe
   SceneRun<dim>::open_outputs()
   {
     writer = std::make_unique<SolutionWriter<dim>>(dir, sim.disc,
-                                                   *sim.elastic);
+                                                   *sim.elastic,
+                                                   scene.output.format);
     std::vector<std::string> probe_columns = {"step", "time", "probe"};
     for (unsigned int d = 0; d < dim; ++d)
       probe_columns.push_back(std::string("u") + "xyz"[d]);

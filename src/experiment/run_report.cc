@@ -71,7 +71,9 @@ namespace vbe
     // do not: the experiment reports its own folder).
     if (root && options.announce_output)
       std::cout << "vbe: output in " << dir
-                << "/ (open solution.pvd in ParaView)\n";
+                << "/ (open solution."
+                << (scene.output.format == "xdmf" ? "xdmf" : "pvd")
+                << " in ParaView)\n";
   }
 
   // The answer most scenes are run for, without opening probes.csv.

@@ -58,6 +58,25 @@ namespace vbe
                         "this many seconds of wall time have passed since "
                         "the last one (0: never). Which steps these are "
                         "depends on the machine's speed.");
+      prm.declare_entry(
+        "Format",
+        "vtu",
+        Patterns::Selection("vtu|xdmf"),
+        "File format of the frames. vtu: solution-NNNNN.vtu (under MPI one "
+        "piece per rank and a .pvtu) and the series solution.pvd. xdmf: one "
+        "HDF5 file solution-NNNNN.h5 per frame, written by all ranks "
+        "together, and the series solution.xdmf (ParaView: 'XDMF Reader'); "
+        "the same fields and points, fewer files for large runs.");
+      prm.declare_entry(
+        "Progress interval",
+        "5",
+        Patterns::Double(0),
+        "Seconds of wall time between progress reports (simulated time, "
+        "steps per second, estimated wall time to the end), the first after "
+        "one interval: on a terminal one line, rewritten in place below "
+        "the steps; otherwise (a log) a plain line every 6 intervals (30 s "
+        "by default), as a log keeps every line. Only if the run is not "
+        "'Quiet'. 0: none.");
       prm.declare_entry("Quiet",
                         "false",
                         Patterns::Bool(),
@@ -75,6 +94,8 @@ namespace vbe
       interval  = prm.get_integer("Interval");
       time_interval = prm.get_double("Time interval");
       quiet     = prm.get_bool("Quiet");
+      format    = prm.get("Format");
+      progress_interval = prm.get_double("Progress interval");
       checkpoint_interval      = prm.get_integer("Checkpoint interval");
       checkpoint_wall_interval = prm.get_double("Checkpoint wall interval");
       points    = prm.get("Probe points");

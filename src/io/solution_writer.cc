@@ -30,10 +30,12 @@ namespace vbe
   template <int dim>
   SolutionWriter<dim>::SolutionWriter(const std::string         &directory_,
                                       const Discretization<dim> &discretization,
-                                      const ElasticTerm<dim>    &elastic_)
+                                      const ElasticTerm<dim>    &elastic_,
+                                      const std::string         &format)
     : directory(directory_)
     , disc(discretization)
     , elastic(elastic_)
+    , xdmf(format == "xdmf")
   {}
 
   template <int dim>
@@ -131,7 +133,9 @@ namespace vbe
       if (!why.empty())
         throw OutputError(why);
     };
-    const std::string master = write_pieces(data_out, step, failure);
+    const std::string master = xdmf ?
+                                 write_hdf5(data_out, step, time, failure) :
+                                 write_pieces(data_out, step, failure);
     stop_if_any_failed();
     records.emplace_back(time, master);
     write_series_record(failure);
@@ -186,15 +190,36 @@ namespace vbe
   }
 
   template <int dim>
+  std::string
+  SolutionWriter<dim>::write_hdf5(const dealii::DataOut<dim> &data_out,
+                                  const unsigned int          step,
+                                  const double                time,
+                                  std::string                &failure)
+  {
+    const std::string file =
+      "solution-" + dealii::Utilities::int_to_string(step, 5) + ".h5";
+    const XdmfFrame frame = write_hdf5_frame(data_out, directory, file, time,
+                                             disc.communicator(), failure);
+    if (failure.empty())
+      xdmf_frames.push_back(frame);
+    return file;
+  }
+
+  template <int dim>
   void
   SolutionWriter<dim>::write_series_record(std::string &failure) const
   {
     if (dealii::Utilities::MPI::this_mpi_process(disc.communicator()) == 0)
       try
         {
-          write_whole_file(directory + "/solution.pvd", [&](std::ostream &out) {
-            dealii::DataOutBase::write_pvd_record(out, records);
-          });
+          if (xdmf)
+            write_xdmf_index(directory + "/solution.xdmf", xdmf_frames);
+          else
+            write_whole_file(directory + "/solution.pvd",
+                             [&](std::ostream &out) {
+                               dealii::DataOutBase::write_pvd_record(out,
+                                                                     records);
+                             });
         }
       catch (const OutputError &e)
         {
@@ -209,9 +234,23 @@ namespace vbe
   {
     records = std::move(frames);
     std::string failure;
-    write_series_record(failure);
+    // The layout of each frame is in its file (rank 0 writes the index).
+    xdmf_frames.clear();
+    if (xdmf &&
+        dealii::Utilities::MPI::this_mpi_process(disc.communicator()) == 0)
+      try
+        {
+          for (const auto &[time, file] : records)
+            xdmf_frames.push_back(read_hdf5_frame(directory, file, time));
+        }
+      catch (const OutputError &e)
+        {
+          failure = e.what();
+        }
+    if (failure.empty())
+      write_series_record(failure);
     failure = failure_on_any_rank(failure, disc.communicator(),
-                                  "rank 0 could not write solution.pvd");
+                                  "rank 0 could not write the series index");
     if (!failure.empty())
       throw OutputError(failure);
   }

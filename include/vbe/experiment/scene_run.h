@@ -1,6 +1,7 @@
 #pragma once
 
 #include <vbe/experiment/run.h>
+#include <vbe/experiment/progress_line.h>
 #include <vbe/experiment/scene.h>
 #include <vbe/experiment/simulation.h>
 #include <vbe/io/checkpoint.h>
@@ -96,6 +97,9 @@ namespace vbe
     double                 wall_offset = 0.0; // wall time before a resume
     Clock::time_point      last_checkpoint = Clock::now();
     unsigned int           last_checkpoint_step = 0;
+    /** The progress report on screen, made when the steps begin. */
+    std::unique_ptr<ProgressLine> progress;
+    unsigned int                  first_step = 0; // of this process
 
     // The setup and the step loop (run.cc).
 

@@ -15,6 +15,11 @@ namespace vbe
     double       time_interval = 0.0; // > 0: frames at its multiples
     std::vector<std::vector<double>> probe_points;
     bool         quiet = false;
+    /** "vtu" (a piece per rank and frame) or "xdmf" (one HDF5 file per
+     * frame, written by all ranks together, and solution.xdmf). */
+    std::string  format = "vtu";
+    /** Seconds of wall time between progress reports (0: none). */
+    double       progress_interval = 5.0;
     /** Checkpoint every n-th step (0: never) and at least every so many
      * seconds of wall time (0: never); the newest two are kept. */
     unsigned int checkpoint_interval      = 0;

@@ -2,6 +2,7 @@
 
 #include <vbe/energy/elastic_term.h>
 #include <vbe/fem/discretization.h>
+#include <vbe/io/xdmf_series.h>
 
 #include <deal.II/lac/vector.h>
 #include <deal.II/numerics/data_out.h>
@@ -15,18 +16,21 @@ namespace vbe
   /**
    * @brief Writes solution-NNNNN.vtu (with a .pvtu record under MPI) and
    * keeps solution.pvd up to date, so that ParaView can open a run while
-   * it is still going. Fields: displacement, velocity (nodal), J and von
-   * Mises stress (cell averages over the quadrature points), material id
-   * and MPI rank. Apply "Warp By Vector" on displacement to see the
-   * deformed body.
+   * it is still going; or, in the format "xdmf", solution-NNNNN.h5 (all
+   * ranks into one file) and solution.xdmf, with the same fields.
+   * Fields: displacement, velocity (nodal), J and von Mises stress (cell
+   * averages over the quadrature points), material id and MPI rank.
+   * Apply "Warp By Vector" on displacement to see the deformed body.
    */
   template <int dim>
   class SolutionWriter
   {
   public:
+    /** @p format: "vtu" or "xdmf" (Output/Format). */
     SolutionWriter(const std::string         &directory,
                    const Discretization<dim> &discretization,
-                   const ElasticTerm<dim>    &elastic);
+                   const ElasticTerm<dim>    &elastic,
+                   const std::string         &format = "vtu");
 
     void
     write(unsigned int step, double time, const VectorType &u,
@@ -40,7 +44,8 @@ namespace vbe
     }
 
     /** Continues the series of a checkpoint and writes its solution.pvd
-     * (collective; OutputError if it cannot be written). */
+     * or solution.xdmf (collective; OutputError if it cannot be written,
+     * or, for xdmf, a frame of the series cannot be read). */
     void
     restore_series(std::vector<std::pair<double, std::string>> frames);
 
@@ -62,7 +67,16 @@ namespace vbe
                  unsigned int                step,
                  std::string                &failure) const;
 
-    /** solution.pvd from records (rank 0); a failure goes to @p failure. */
+    /** solution-NNNNN.h5 of all ranks; returns its name and appends its
+     * layout to xdmf_frames (unless @p failure is set, on every rank). */
+    std::string
+    write_hdf5(const dealii::DataOut<dim> &data_out,
+               unsigned int                step,
+               double                      time,
+               std::string                &failure);
+
+    /** solution.pvd (or solution.xdmf) from records (rank 0); a failure
+     * goes to @p failure. */
     void
     write_series_record(std::string &failure) const;
 
@@ -70,5 +84,7 @@ namespace vbe
     const Discretization<dim>               &disc;
     const ElasticTerm<dim>                  &elastic;
     std::vector<std::pair<double, std::string>> records;
+    const bool                               xdmf; // else vtu
+    std::vector<XdmfFrame>                   xdmf_frames; // one per record
   };
 } // namespace vbe
