@@ -421,6 +421,81 @@ namespace vbe
 
   template <int dim>
   void
+  ContactTerm<dim>::add_nodal_forces(const VectorType &u, const unsigned int k,
+                                     VectorType &force) const
+  {
+    VectorType ghosted;
+    disc.reinit_ghosted_vector(ghosted);
+    ghosted = u;
+    dealii::Vector<double> local(disc.fe.n_dofs_per_cell());
+    std::vector<dealii::types::global_dof_index> dofs(disc.fe.n_dofs_per_cell());
+    std::vector<dealii::types::global_dof_index> rows;
+    std::vector<double>                          values;
+    for (const auto &cell : disc.dof_handler.active_cell_iterators())
+      {
+        const auto &nodes = cell_nodes[cell->active_cell_index()];
+        if (nodes.empty())
+          continue;
+        cell->get_dof_values(ghosted, local);
+        cell->get_dof_indices(dofs);
+        for (const Node &node : nodes)
+          {
+            dealii::Tensor<1, dim> n;
+            const double d = distance(k, node.position(local), n, nullptr);
+            const double f = normal_force(d, node.weight);
+            if (f == 0.0)
+              continue;
+            for (unsigned int c = 0; c < dim; ++c)
+              {
+                rows.push_back(dofs[node.local_dofs[c]]);
+                values.push_back(f * n[c]);
+              }
+          }
+      }
+    force.add(rows, values);
+  }
+
+  template <int dim>
+  VectorType
+  contact_node_areas(const Discretization<dim>                     &disc,
+                     const std::vector<dealii::types::boundary_id> &ids)
+  {
+    using Node = typename ContactTerm<dim>::Node;
+    dealii::FEFaceValues<dim> face_values(disc.mapping, disc.fe,
+                                          disc.face_quadrature,
+                                          dealii::update_values |
+                                            dealii::update_JxW_values);
+    std::vector<dealii::types::global_dof_index> dofs(disc.fe.n_dofs_per_cell());
+    std::vector<dealii::types::global_dof_index> rows;
+    std::vector<double>                          values;
+    for (const auto &cell : disc.dof_handler.active_cell_iterators())
+      {
+        if (!cell->is_locally_owned() || !cell->at_boundary())
+          continue;
+        std::map<unsigned int, Node> nodes; // by base-element index
+        for (const unsigned int f : cell->face_indices())
+          if (cell->face(f)->at_boundary() &&
+              (ids.empty() || std::find(ids.begin(), ids.end(),
+                                        cell->face(f)->boundary_id()) !=
+                                ids.end()))
+            add_face_nodes(disc, cell, f, face_values, nodes);
+        cell->get_dof_indices(dofs);
+        for (const auto &[base, node] : nodes)
+          for (unsigned int c = 0; c < dim; ++c)
+            {
+              rows.push_back(dofs[node.local_dofs[c]]);
+              values.push_back(node.weight);
+            }
+      }
+    VectorType areas;
+    disc.reinit_vector(areas);
+    areas.add(rows, values);
+    areas.compress(dealii::VectorOperation::add);
+    return areas;
+  }
+
+  template <int dim>
+  void
   ContactTerm<dim>::adapt_stiffness(const double min_distance)
   {
     kappa_state->adapt(min_distance, d_hat);
@@ -436,4 +511,10 @@ namespace vbe
 
   template class ContactTerm<2>;
   template class ContactTerm<3>;
+  template VectorType
+  contact_node_areas(const Discretization<2> &,
+                     const std::vector<dealii::types::boundary_id> &);
+  template VectorType
+  contact_node_areas(const Discretization<3> &,
+                     const std::vector<dealii::types::boundary_id> &);
 } // namespace vbe

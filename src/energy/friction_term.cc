@@ -102,6 +102,47 @@ namespace vbe
         }
   }
 
+  template <int dim>
+  void
+  FrictionTerm<dim>::add_nodal_forces(const VectorType  &u,
+                                      const unsigned int k,
+                                      VectorType        &force) const
+  {
+    VectorType ghosted;
+    disc.reinit_ghosted_vector(ghosted);
+    ghosted = u;
+    const unsigned int     n_obstacles = contact->n_obstacles();
+    dealii::Vector<double> local(disc.fe.n_dofs_per_cell());
+    std::vector<dealii::types::global_dof_index> dofs(disc.fe.n_dofs_per_cell());
+    std::vector<dealii::types::global_dof_index> rows;
+    std::vector<double>                          values;
+    for (const auto &cell : disc.dof_handler.active_cell_iterators())
+      {
+        const auto &nodes = contact->nodes_of(cell->active_cell_index());
+        const auto &lag   = lagged[cell->active_cell_index()];
+        if (nodes.empty() || lag.size() != nodes.size() * n_obstacles)
+          continue;
+        cell->get_dof_values(ghosted, local);
+        cell->get_dof_indices(dofs);
+        for (unsigned int i = 0; i < nodes.size(); ++i)
+          {
+            const Lagged &l = lag[i * n_obstacles + k];
+            if (l.lambda <= 0)
+              continue;
+            // as in add_cell_contribution: -mu lambda f0'(y) u_t / y
+            dealii::Tensor<1, dim> slip = nodes[i].position(local) - l.x_n;
+            slip -= (slip * l.n) * l.n;
+            const SmoothedNorm f = vbe::smoothed_norm(slip.norm(), eps);
+            for (unsigned int c = 0; c < dim; ++c)
+              {
+                rows.push_back(dofs[nodes[i].local_dofs[c]]);
+                values.push_back(-mu * l.lambda * f.f1_over_y * slip[c]);
+              }
+          }
+      }
+    force.add(rows, values);
+  }
+
   template class FrictionTerm<2>;
   template class FrictionTerm<3>;
 } // namespace vbe

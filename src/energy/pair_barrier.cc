@@ -35,7 +35,8 @@ namespace vbe
              const dealii::Tensor<1, n>                          *dm,
              const dealii::Tensor<2, n>                          *ddm,
              const double                                         d_hat,
-             const bool                                           with_hessian)
+             const bool                                           with_hessian,
+             const bool                                           keep_pair)
     {
       const auto b = barrier_of_squared(s, d_hat);
       out.value += weight * m * b[0];
@@ -45,6 +46,17 @@ namespace vbe
       for (unsigned int k = 0; k < n / dim; ++k)
         for (unsigned int d = 0; d < dim; ++d)
           out.gradient[vertices[k]][d] += g[k * dim + d];
+      if (keep_pair)
+        {
+          PairGradient<dim> pair;
+          for (unsigned int k = 0; k < n / dim; ++k)
+            {
+              pair.vertices[k] = vertices[k];
+              for (unsigned int d = 0; d < dim; ++d)
+                pair.gradient[k][d] = g[k * dim + d];
+            }
+          out.pairs.push_back(pair);
+        }
       if (!with_hessian)
         return;
       typename PairBarrier<dim>::Block block;
@@ -108,6 +120,7 @@ namespace vbe
       const std::vector<dealii::Point<dim>> &x;
       const double                           d_hat;
       const bool                             with_hessian;
+      const bool                             keep_pairs;
       PairBarrier<dim>                       out;
       double s_min = std::numeric_limits<double>::infinity();
 
@@ -139,7 +152,7 @@ namespace vbe
                                                    x[face[1]], x[face[2]], c);
             add_pair<3, 12>(out, {p, face[0], face[1], face[2]},
                             weights.vertex[p], d.value, d.gradient, d.hessian,
-                            1.0, nullptr, nullptr, d_hat, with_hessian);
+                            1.0, nullptr, nullptr, d_hat, with_hessian, keep_pairs);
           }
         else
           {
@@ -151,7 +164,7 @@ namespace vbe
               point_edge_distance<2>(x[p], x[face[0]], x[face[1]], c);
             add_pair<2, 6>(out, {p, face[0], face[1]}, weights.vertex[p],
                            d.value, d.gradient, d.hessian, 1.0, nullptr,
-                           nullptr, d_hat, with_hessian);
+                           nullptr, d_hat, with_hessian, keep_pairs);
           }
       }
 
@@ -178,7 +191,7 @@ namespace vbe
                             d.gradient, d.hessian, m.value,
                             mollified ? &m.gradient : nullptr,
                             mollified ? &m.hessian : nullptr, d_hat,
-                            with_hessian);
+                            with_hessian, keep_pairs);
           }
       }
     };
@@ -192,9 +205,11 @@ namespace vbe
                         const std::vector<dealii::Point<dim>> &x,
                         const double                           d_hat,
                         const double                           kappa,
-                        const bool                             with_hessian)
+                        const bool                             with_hessian,
+                        const bool                             keep_pairs)
   {
-    PairSums<dim> sums{surface, weights, x, d_hat, with_hessian, {}};
+    PairSums<dim> sums{surface, weights, x, d_hat, with_hessian, keep_pairs,
+                       {}};
     sums.out.gradient.assign(x.size(), dealii::Tensor<1, dim>());
     for (const auto &[p, f] : candidates.vertex_face)
       sums.add_vertex_face(p, f);
@@ -207,6 +222,9 @@ namespace vbe
       g *= kappa;
     for (auto &block : out.hessian)
       block.hessian *= kappa;
+    for (auto &pair : out.pairs)
+      for (auto &g : pair.gradient)
+        g *= kappa;
     if (std::isfinite(sums.s_min))
       out.min_distance = std::sqrt(sums.s_min);
     if (!out.feasible)
@@ -222,10 +240,10 @@ namespace vbe
   evaluate_pair_barrier(const ContactSurface<2> &, const SurfaceWeights<2> &,
                         const ContactCandidates &,
                         const std::vector<dealii::Point<2>> &, double, double,
-                        bool);
+                        bool, bool);
   template PairBarrier<3>
   evaluate_pair_barrier(const ContactSurface<3> &, const SurfaceWeights<3> &,
                         const ContactCandidates &,
                         const std::vector<dealii::Point<3>> &, double, double,
-                        bool);
+                        bool, bool);
 } // namespace vbe

@@ -118,7 +118,8 @@ namespace vbe
                          const std::vector<dealii::Point<dim>> &x_n,
                          const double                           mu,
                          const double                           eps,
-                         const bool                             with_hessian)
+                         const bool                             with_hessian,
+                         const bool                             keep_pairs)
   {
     constexpr int     n = FrictionPair<dim>::n_vertices;
     PairFriction<dim> out;
@@ -138,6 +139,14 @@ namespace vbe
         for (unsigned int k = 0; k < n; ++k)
           out.gradient[pair.vertices[k]] +=
               (s * f.f1_over_y * pair.weights[k]) * slip;
+        if (keep_pairs)
+          {
+            PairGradient<dim> kept;
+            kept.vertices = pair.vertices;
+            for (unsigned int k = 0; k < n; ++k)
+              kept.gradient[k] = (s * f.f1_over_y * pair.weights[k]) * slip;
+            out.pairs.push_back(kept);
+          }
         if (!with_hessian)
           continue;
         dealii::Tensor<2, dim> M; // d^2 (mu lambda f0) / d slip^2
@@ -179,6 +188,7 @@ namespace vbe
                          const std::vector<dealii::Point<2>> &,
                          double,
                          double,
+                         bool,
                          bool);
   template PairFriction<3>
   evaluate_pair_friction(const std::vector<FrictionPair<3>> &,
@@ -186,5 +196,6 @@ namespace vbe
                          const std::vector<dealii::Point<3>> &,
                          double,
                          double,
+                         bool,
                          bool);
 } // namespace vbe

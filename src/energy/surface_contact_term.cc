@@ -212,6 +212,18 @@ namespace vbe
   }
 
   template <int dim>
+  std::vector<PairGradient<dim>>
+  SurfaceContactTerm<dim>::pair_gradients(const VectorType &u) const
+  {
+    const auto x = positions(u);
+    const auto candidates =
+      find_contact_candidates(contact_surface, x, x, d_hat, self_contact);
+    return evaluate_pair_barrier(contact_surface, weights, candidates, x,
+                                 d_hat, kappa->value(), false, true)
+      .pairs;
+  }
+
+  template <int dim>
   std::vector<typename SurfaceContactTerm<dim>::Coupling>
   SurfaceContactTerm<dim>::couplings(const VectorType &u) const
   {

@@ -65,6 +65,17 @@ namespace vbe
   }
 
   template <int dim>
+  std::vector<PairGradient<dim>>
+  SurfaceFrictionTerm<dim>::pair_gradients(const VectorType &u) const
+  {
+    if (lagged.empty())
+      return {};
+    return evaluate_pair_friction(lagged, contact->positions(u), x_n, mu, eps,
+                                  false, true)
+      .pairs;
+  }
+
+  template <int dim>
   std::vector<typename SurfaceFrictionTerm<dim>::Coupling>
   SurfaceFrictionTerm<dim>::couplings(const VectorType &) const
   {

@@ -144,6 +144,8 @@ namespace vbe
       state.csv_bytes.emplace_back(base(iterations), iterations.size());
     if (sim.surface_contact)
       state.csv_bytes.emplace_back(base(body_forces), body_forces.size());
+    if (sim.contact_forces)
+      state.csv_bytes.emplace_back(base(contact_forces), contact_forces.size());
     if (sim.contact)
       save_barrier_stiffness(*sim.contact, "", state.term_state);
     if (sim.surface_contact)

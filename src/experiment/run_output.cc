@@ -8,7 +8,8 @@
 #include <filesystem>
 
 // What a run writes into its output folder: parameters.prm, the frames,
-// statistics.csv, probes.csv, body_forces.csv and the iteration log.
+// statistics.csv, probes.csv, body_forces.csv, contact_forces.csv and the
+// iteration log.
 
 namespace vbe
 {
@@ -112,8 +113,8 @@ namespace vbe
     // A previous scene's per-body forces, which this scene may not write,
     // and series index, which may be of the other format.
     if (fresh)
-      for (const char *name : {"body_forces.csv", "solution.pvd",
-                               "solution.xdmf"})
+      for (const char *name : {"body_forces.csv", "contact_forces.csv",
+                               "solution.pvd", "solution.xdmf"})
         fs::remove(fs::path(dir) / name);
     const fs::path checkpoints = checkpoint_folder(dir);
     if (fresh)
@@ -170,6 +171,57 @@ namespace vbe
           force_columns.push_back(std::string("p") + "xyz"[d]);
         body_forces = open("body_forces.csv", force_columns);
       }
+    if (sim.contact_forces)
+      {
+        std::vector<std::string> columns = {"step", "time", "contact"};
+        for (unsigned int d = 0; d < dim; ++d)
+          columns.push_back(std::string("f") + "xyz"[d]);
+        for (unsigned int d = 0; sim.contact_forces->with_friction() && d < dim;
+             ++d)
+          columns.push_back(std::string("friction_f") + "xyz"[d]);
+        columns.push_back("active_contacts");
+        columns.push_back("max_pressure");
+        contact_forces = open("contact_forces.csv", columns);
+        writer->add_field_source(
+          [this](const VectorType &u) { return contact_fields(u); });
+      }
+  }
+
+  // Per obstacle and per ordered body pair: the barrier's and the
+  // friction's resultant, the active contacts and the largest pressure.
+  template <int dim>
+  void
+  SceneRun<dim>::record_contact_forces(const StepStatistics &row)
+  {
+    const auto state =
+      sim.contact_forces->measure(integrator->displacement());
+    const bool friction = sim.contact_forces->with_friction();
+    for (const auto &r : state.resultants)
+      {
+        std::vector<std::string> cells = {std::to_string(row.step),
+                                          CsvWriter::number(row.time),
+                                          r.label};
+        for (unsigned int d = 0; d < dim; ++d)
+          cells.push_back(CsvWriter::number(r.normal[d]));
+        for (unsigned int d = 0; friction && d < dim; ++d)
+          cells.push_back(CsvWriter::number(r.friction[d]));
+        cells.push_back(std::to_string(r.active));
+        cells.push_back(CsvWriter::number(r.max_pressure));
+        contact_forces.row(cells);
+      }
+  }
+
+  template <int dim>
+  std::vector<typename SolutionWriter<dim>::ExtraField>
+  SceneRun<dim>::contact_fields(const VectorType &u) const
+  {
+    auto state = sim.contact_forces->measure(u);
+    std::vector<typename SolutionWriter<dim>::ExtraField> fields(2);
+    fields[0] = {"contact_force", std::move(state.barrier), false};
+    fields[1] = {"contact_pressure", std::move(state.pressure), true};
+    if (sim.contact_forces->with_friction())
+      fields.push_back({"friction_force", std::move(state.friction), false});
+    return fields;
   }
 
   // Per body: the resultant from the other bodies (the surface term, and
@@ -248,6 +300,8 @@ namespace vbe
       result.probe_displacements.push_back(flat);
     if (sim.surface_contact)
       record_body_forces(row);
+    if (sim.contact_forces)
+      record_contact_forces(row);
     check_outputs();
   }
 
@@ -298,7 +352,7 @@ namespace vbe
   {
     std::string failure;
     for (const CsvWriter *csv : {&statistics, &probes, &iterations,
-                                 &body_forces})
+                                 &body_forces, &contact_forces})
       if (!csv->good())
         failure = "cannot write " + csv->path() +
                   " (disk full or directory not writable)";
@@ -313,6 +367,7 @@ namespace vbe
   template void SceneRun<2>::open_outputs();
   template void SceneRun<2>::record(const StepStatistics &);
   template void SceneRun<2>::record_body_forces(const StepStatistics &);
+  template void SceneRun<2>::record_contact_forces(const StepStatistics &);
   template void SceneRun<2>::record_initial_state();
   template void SceneRun<2>::log_iterations(const StepReport &);
   template void SceneRun<2>::check_outputs();
@@ -321,6 +376,7 @@ namespace vbe
   template void SceneRun<3>::open_outputs();
   template void SceneRun<3>::record(const StepStatistics &);
   template void SceneRun<3>::record_body_forces(const StepStatistics &);
+  template void SceneRun<3>::record_contact_forces(const StepStatistics &);
   template void SceneRun<3>::record_initial_state();
   template void SceneRun<3>::log_iterations(const StepReport &);
   template void SceneRun<3>::check_outputs();

@@ -64,6 +64,10 @@ namespace vbe
       add_contact();
     if (scene.contact.between_surfaces())
       add_surface_contact();
+    if (contact || surface_contact)
+      contact_forces = std::make_unique<ContactForces<dim>>(
+        disc, scene.contact.boundary_ids, contact.get(), friction.get(),
+        surface_contact.get(), surface_friction.get());
     build_kinetic_energy(densities);
 
     convergence.test               = scene.nonlinear.convergence_test;

@@ -5,8 +5,12 @@
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/numerics/data_out.h>
 
+#include <deal.II/numerics/data_postprocessor.h>
+
 #include <cmath>
+#include <deque>
 #include <fstream>
+#include <memory>
 
 namespace vbe
 {
@@ -24,6 +28,63 @@ namespace vbe
         sigma - dealii::trace(sigma) / dim *
                   dealii::Tensor<2, dim>(dealii::unit_symmetric_tensor<dim>());
       return std::sqrt(1.5 * dealii::scalar_product(dev, dev));
+    }
+
+    // A nodal scalar kept in every component of a vector of the
+    // displacement's layout: its first component.
+    template <int dim>
+    class FirstComponent : public dealii::DataPostprocessorScalar<dim>
+    {
+    public:
+      explicit FirstComponent(const std::string &name)
+        : dealii::DataPostprocessorScalar<dim>(name, dealii::update_values)
+      {}
+
+      void
+      evaluate_vector_field(
+        const dealii::DataPostprocessorInputs::Vector<dim> &inputs,
+        std::vector<dealii::Vector<double>> &computed) const override
+      {
+        for (unsigned int q = 0; q < computed.size(); ++q)
+          computed[q](0) = inputs.solution_values[q](0);
+      }
+    };
+
+    // A frame's fields from its callers, ghosted, with the extractors of
+    // their scalars (DataOut keeps references to both).
+    template <int dim>
+    struct KeptFields
+    {
+      std::deque<VectorType>                            vectors;
+      std::vector<std::unique_ptr<FirstComponent<dim>>> scalars;
+    };
+
+    template <int dim>
+    void
+    add_fields(const Discretization<dim> &disc,
+               const std::vector<typename SolutionWriter<dim>::ExtraField> &extra,
+               dealii::DataOut<dim> &data_out,
+               KeptFields<dim>      &kept)
+    {
+      for (const auto &field : extra)
+        {
+          disc.reinit_ghosted_vector(kept.vectors.emplace_back());
+          kept.vectors.back() = field.values;
+          if (field.scalar)
+            {
+              kept.scalars.push_back(
+                std::make_unique<FirstComponent<dim>>(field.name));
+              data_out.add_data_vector(kept.vectors.back(),
+                                       *kept.scalars.back());
+            }
+          else
+            data_out.add_data_vector(
+              kept.vectors.back(), std::vector<std::string>(dim, field.name),
+              dealii::DataOut<dim>::type_dof_data,
+              std::vector<
+                dealii::DataComponentInterpretation::DataComponentInterpretation>(
+                dim, dealii::DataComponentInterpretation::component_is_part_of_vector));
+        }
     }
   } // namespace
 
@@ -94,6 +155,7 @@ namespace vbe
     u_ghosted = u;
     v_ghosted = v;
     const CellFields fields = cell_fields(u_ghosted);
+    KeptFields<dim>  kept; // the callers' fields: must outlive data_out
 
     // The field list: what ParaView shows.
     dealii::DataOut<dim> data_out;
@@ -113,6 +175,8 @@ namespace vbe
     data_out.add_data_vector(fields.von_mises, "von_mises");
     data_out.add_data_vector(fields.material_id, "material_id");
     data_out.add_data_vector(fields.mpi_rank, "mpi_rank");
+    for (const auto &source : field_sources)
+      add_fields(disc, source(u), data_out, kept);
     data_out.build_patches(disc.mapping, disc.fe.degree);
 
     dealii::DataOutBase::VtkFlags flags;

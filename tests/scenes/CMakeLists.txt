@@ -225,6 +225,28 @@ foreach(case resting_block impact squeeze ball_drop kinsol resume friction)
     ARGS --parameters ${CMAKE_SOURCE_DIR}/parameters --case ${case})
 endforeach()
 
+# Contact output (issue 27): contact_forces.csv and the VTU fields
+# contact_force, contact_pressure, friction_force. A resting cube carries
+# its weight, pressure x lumped area = |force|; the block stack's pair rows
+# obey Newton's third law and add up to body_forces.csv; Coulomb's bound on
+# an incline; the field sums are the CSV's; a resume and 2 ranks give the
+# same rows.
+foreach(case resting_block block_stack friction resume)
+  vbe_python_test(NAME contact_fields_${case} SCRIPT check_contact_fields.py
+    LABELS scene contact
+    ARGS --case ${case}
+         --scene ${CMAKE_SOURCE_DIR}/parameters/contact_block_stack.prm)
+endforeach()
+if(VBE_MPIEXEC)
+  vbe_python_test(NAME contact_fields_block_stack_np2
+    SCRIPT check_contact_fields.py
+    LABELS scene contact mpi
+    PROCESSORS 2
+    TIMEOUT 300
+    ARGS --case block_stack_np2 --mpiexec ${VBE_MPIEXEC}
+         --scene ${CMAKE_SOURCE_DIR}/parameters/contact_block_stack.prm)
+endif()
+
 # 10,000 steps: energy bounded, memory flat (bytes per step measured).
 vbe_python_test(NAME long_run_stability SCRIPT check_long_run.py
   LABELS scene

@@ -20,8 +20,8 @@ the checkpoint.
 
 contact_bodies_resume_after_kill: the same with the two balls
 (parameters/contact_two_balls.prm, MUMPS), killed in contact steps; it
-also compares body_forces.csv. Checkpoints drop the widened contact
-pattern of the Hessian too (a resumed run starts from the cells' pattern,
+also compares body_forces.csv and contact_forces.csv. Checkpoints drop the
+widened contact pattern of the Hessian too (a resumed run starts from the cells' pattern,
 and the pattern decides a direct solver's ordering, so round-off).
 
 Checkpoints drop the lagged AMG hierarchy, so the solver path of a resumed
@@ -180,8 +180,9 @@ def check_kills(c, runner, reference, args):
     print("kills survived: %d" % survived, flush=True)
     compare_csv(c, reference, killed, "statistics.csv")
     compare_csv(c, reference, killed, "probes.csv")
-    if os.path.exists(os.path.join(reference, "body_forces.csv")):
-        compare_csv(c, reference, killed, "body_forces.csv")
+    for name in ("body_forces.csv", "contact_forces.csv"):
+        if os.path.exists(os.path.join(reference, name)):
+            compare_csv(c, reference, killed, name)
     frames = final_frame_files(reference)
     for name in frames:
         with open(os.path.join(reference, name), "rb") as f:

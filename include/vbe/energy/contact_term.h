@@ -107,6 +107,13 @@ namespace vbe
                 const std::vector<unsigned int> &body_of_cell,
                 unsigned int                     n_bodies) const;
 
+    /** Adds the force of obstacle @p k on each contact node at @p u (minus
+     * the barrier's gradient of that obstacle, constrained dofs included)
+     * into @p force, an owned vector; the caller compresses (add). */
+    void
+    add_nodal_forces(const VectorType &u, unsigned int k,
+                     VectorType &force) const;
+
     /** IPC's stiffness update after an accepted step with @p min_distance. */
     void
     adapt_stiffness(double min_distance);
@@ -197,4 +204,18 @@ namespace vbe
     std::vector<dealii::Tensor<1, dim>> centre; // sphere centre
     std::vector<double>                 offset; // plane offset
   };
+
+  /**
+   * The lumped area of each node of the boundary faces with @p boundary_ids
+   * (empty: all): the integral of its shape function over those faces with
+   * the mapping (the row sum of the face mass matrix), in every component
+   * of the node (an owned vector; 0 off the surface). Where an element
+   * gives a node zero (P2 triangles' vertices) the face's area is split
+   * evenly, as for the obstacle barrier's weights, so that the barrier
+   * force of a node over its area is kappa |b'(d)|. Collective.
+   */
+  template <int dim>
+  VectorType
+  contact_node_areas(const Discretization<dim>                     &disc,
+                     const std::vector<dealii::types::boundary_id> &boundary_ids);
 } // namespace vbe

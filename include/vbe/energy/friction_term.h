@@ -51,6 +51,14 @@ namespace vbe
     void
     begin_step(const VectorType &u_n, double dt) override;
 
+    /** Adds the friction force of obstacle @p k on each contact node at
+     * @p u (minus D's gradient of that obstacle, with the lagged state of
+     * the last begin_step(); zero before the first) into @p force, an
+     * owned vector; the caller compresses (add). */
+    void
+    add_nodal_forces(const VectorType &u, unsigned int k,
+                     VectorType &force) const;
+
     /** f0(y) and f1(y) = f0'(y) for the smoothing width @p eps (tests). */
     static std::array<double, 2>
     smoothed_norm(double y, double eps);

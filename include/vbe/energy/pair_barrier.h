@@ -11,6 +11,17 @@
 
 namespace vbe
 {
+  /** One active pair's share of a gradient, on its vertices (the force it
+   * exerts on each is minus this): what the resultants per body pair are
+   * summed from (energy/contact_forces.h). */
+  template <int dim>
+  struct PairGradient
+  {
+    static constexpr int n_vertices = dim == 3 ? 4 : 3;
+    std::array<unsigned int, n_vertices>           vertices;
+    std::array<dealii::Tensor<1, dim>, n_vertices> gradient;
+  };
+
   /**
    * @brief IPC's barrier between the primitives of a contact surface (issue
    * 24), at given vertex positions: the surface-level mathematics that the
@@ -46,6 +57,8 @@ namespace vbe
     std::vector<dealii::Tensor<1, dim>> gradient;        // per vertex
     std::vector<Block>                  hessian;         // active pairs
     double                              min_distance = -1; // -1: no pair
+    /** Each active pair's gradient, if asked for (keep_pairs). */
+    std::vector<PairGradient<dim>>      pairs;
   };
 
   /** The quadrature weights of the reference surface. */
@@ -66,7 +79,7 @@ namespace vbe
   /**
    * B at positions @p x (per surface vertex) over @p candidates, with its
    * gradient and, if @p with_hessian, the Hessian blocks of the active
-   * pairs.
+   * pairs; with @p keep_pairs also each active pair's gradient.
    */
   template <int dim>
   PairBarrier<dim>
@@ -76,5 +89,6 @@ namespace vbe
                         const std::vector<dealii::Point<dim>> &x,
                         double                                 d_hat,
                         double                                 kappa,
-                        bool                                   with_hessian);
+                        bool                                   with_hessian,
+                        bool                                   keep_pairs = false);
 } // namespace vbe

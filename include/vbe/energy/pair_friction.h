@@ -57,6 +57,8 @@ namespace vbe
     double                                        magnitude = 0.0;
     std::vector<dealii::Tensor<1, dim>>           gradient; // per vertex
     std::vector<typename PairBarrier<dim>::Block> hessian;
+    /** Each pair's gradient, if asked for (keep_pairs). */
+    std::vector<PairGradient<dim>>                pairs;
   };
 
   /**
@@ -68,7 +70,8 @@ namespace vbe
    * dt. Its gradient on vertex k is mu lambda (f1/y) c_k s (s the slip in
    * the tangent plane, y = |s|), and the Hessian block of vertices k, l is
    * mu lambda c_k c_l ((f1/y) P + h s s^T): positive semi-definite as it
-   * stands (friction_smoothing.h), so no projection is needed.
+   * stands (friction_smoothing.h), so no projection is needed. With
+   * @p keep_pairs also each pair's gradient.
    */
   template <int dim>
   PairFriction<dim>
@@ -77,5 +80,6 @@ namespace vbe
                          const std::vector<dealii::Point<dim>> &x_n,
                          double                                 mu,
                          double                                 eps,
-                         bool                                   with_hessian);
+                         bool                                   with_hessian,
+                         bool keep_pairs = false);
 } // namespace vbe

@@ -122,6 +122,12 @@ namespace vbe
     std::vector<dealii::Tensor<1, dim>>
     body_forces(const VectorType &u) const;
 
+    /** Each active pair's barrier gradient at @p u, on its surface
+     * vertices (the resultants per body pair are made of these). The same
+     * on every rank; collective. */
+    std::vector<PairGradient<dim>>
+    pair_gradients(const VectorType &u) const;
+
     /** IPC's stiffness update after an accepted step. */
     void
     adapt_stiffness(double min_distance)

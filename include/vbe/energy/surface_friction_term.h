@@ -78,6 +78,11 @@ namespace vbe
     std::vector<dealii::Tensor<1, dim>>
     body_forces(const VectorType &u) const;
 
+    /** Each lagged pair's gradient of D at @p u, on its surface vertices
+     * (empty before the first step). The same on every rank; collective. */
+    std::vector<PairGradient<dim>>
+    pair_gradients(const VectorType &u) const;
+
     /** The lagged pairs (the same on every rank). */
     const std::vector<FrictionPair<dim>> &
     pairs() const

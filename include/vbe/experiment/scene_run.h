@@ -79,6 +79,7 @@ namespace vbe
     std::unique_ptr<SolutionWriter<dim>>  writer;
     CsvWriter                             statistics, probes, iterations;
     CsvWriter                             body_forces; // between bodies
+    CsvWriter                             contact_forces; // with contact
     RunResult                             result;
     unsigned int                          step         = 0;
     unsigned int                          last_written = 0;
@@ -160,6 +161,14 @@ namespace vbe
     /** The rows of body_forces.csv of the accepted state @p row. */
     void
     record_body_forces(const StepStatistics &row);
+
+    /** The rows of contact_forces.csv of the accepted state @p row. */
+    void
+    record_contact_forces(const StepStatistics &row);
+
+    /** The contact forces at u as fields of the frames. */
+    std::vector<typename SolutionWriter<dim>::ExtraField>
+    contact_fields(const VectorType &u) const;
 
     /** contact_surface-<step>.vtp: the contact surface at this state. */
     void

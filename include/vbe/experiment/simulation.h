@@ -1,5 +1,6 @@
 #pragma once
 
+#include <vbe/energy/contact_forces.h>
 #include <vbe/energy/contact_term.h>
 #include <vbe/energy/dead_load_terms.h>
 #include <vbe/energy/elastic_term.h>
@@ -85,6 +86,8 @@ namespace vbe
     std::shared_ptr<SurfaceContactTerm<dim>> surface_contact;
     /** Friction between surfaces, if mu > 0 with surface contact. */
     std::shared_ptr<SurfaceFrictionTerm<dim>> surface_friction;
+    /** The contact forces per node and per contact, if any contact. */
+    std::unique_ptr<ContactForces<dim>>       contact_forces;
 
     /** With contact between surfaces: the mesh's bodies, and with
      * obstacles the body of each locally owned cell by active cell index. */

@@ -7,6 +7,7 @@
 #include <deal.II/lac/vector.h>
 #include <deal.II/numerics/data_out.h>
 
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -31,6 +32,28 @@ namespace vbe
                    const Discretization<dim> &discretization,
                    const ElasticTerm<dim>    &elastic,
                    const std::string         &format = "vtu");
+
+    /** A field the caller adds to a frame (the contact forces): an owned
+     * vector of the displacement's layout, written per node as a vector
+     * of dim components or, if @p scalar, as its first component. */
+    struct ExtraField
+    {
+      std::string name;
+      VectorType  values;
+      bool        scalar = false;
+    };
+
+    /** The fields of a frame at u (collective), as the caller computes
+     * them: a scene's contact forces. */
+    using FieldSource =
+      std::function<std::vector<ExtraField>(const VectorType &u)>;
+
+    /** From now on every frame also has the fields of @p source. */
+    void
+    add_field_source(FieldSource source)
+    {
+      field_sources.push_back(std::move(source));
+    }
 
     void
     write(unsigned int step, double time, const VectorType &u,
@@ -84,6 +107,7 @@ namespace vbe
     const Discretization<dim>               &disc;
     const ElasticTerm<dim>                  &elastic;
     std::vector<std::pair<double, std::string>> records;
+    std::vector<FieldSource>                    field_sources;
     const bool                               xdmf; // else vtu
     std::vector<XdmfFrame>                   xdmf_frames; // one per record
   };
