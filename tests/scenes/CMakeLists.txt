@@ -164,6 +164,18 @@ if(VBE_MPIEXEC)
     PROCESSORS 2
     ARGS --mpiexec ${VBE_MPIEXEC})
 endif()
+# Output/Format = xdmf against vtu, read by ParaView's XDMF reader.
+vbe_python_test(NAME xdmf_output SCRIPT check_xdmf_output.py
+  LABELS scene
+  TIMEOUT 300
+  ARGS --scene ${VBE_DEFAULT_SCENE})
+if(VBE_MPIEXEC)
+  vbe_python_test(NAME xdmf_output_np2 SCRIPT check_xdmf_output.py
+    LABELS mpi scene
+    PROCESSORS 2
+    TIMEOUT 300
+    ARGS --scene ${VBE_DEFAULT_SCENE} --mpiexec ${VBE_MPIEXEC})
+endif()
 vbe_python_test(NAME graceful_stop SCRIPT check_graceful_stop.py
   LABELS scene
   ARGS --scene ${VBE_DEFAULT_SCENE})
