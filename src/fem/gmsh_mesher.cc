@@ -50,8 +50,7 @@ namespace vbe
         {"packing_parallelograms", 9}};
       static const std::map<std::string, int> solid = {{"delaunay", 1},
                                                        {"frontal", 4},
-                                                       {"mmg3d", 7},
-                                                       {"hxt", 10}};
+                                                       {"mmg3d", 7}};
       const auto &names = volume ? solid : surface;
       const auto  found = names.find(name);
       return found == names.end() ? 0 : found->second;
@@ -104,11 +103,14 @@ namespace vbe
       std::vector<int> types;
       gmsh::model::mesh::getElementTypes(types, dimension);
       if (types.empty())
-        throw GmshFailure(
-          "gmsh made no " + std::to_string(dimension) +
-          "D elements: the geometry has no " +
-          (dimension == 2 ? "surfaces" : "volumes") + " to mesh (" +
-          last_error("gmsh reports no error") + ")");
+        {
+          const std::string error = last_error("");
+          throw GmshFailure("gmsh made no " + std::to_string(dimension) +
+                            "D elements: the geometry has no " +
+                            (dimension == 2 ? "surfaces" : "volumes") +
+                            " to mesh" +
+                            (error.empty() ? "" : " (" + error + ")"));
+        }
       gmsh::vectorpair all, cells;
       gmsh::model::getPhysicalGroups(all);
       gmsh::model::getPhysicalGroups(cells, dimension);
@@ -321,10 +323,18 @@ namespace vbe
     if (dealii::Utilities::MPI::n_mpi_processes(comm) > 1)
       result = dealii::Utilities::MPI::broadcast(comm, result, 0);
     if (!result.first)
-      throw InputError(settings.file,
-                       "Mesh/File",
-                       "gmsh cannot mesh '" + settings.mesh.file +
-                         "': " + result.second);
+      {
+        // gmsh's "'file.geo', line 5: syntax error" names our file again:
+        // "file.geo:5: syntax error", a line of the .geo, not of the scene.
+        const std::string quoted = "'" + settings.mesh.file + "', line ";
+        std::string       reason = "'" + settings.mesh.file + "': " + result.second;
+        if (result.second.rfind(quoted, 0) == 0)
+          reason = settings.mesh.file + ":" +
+                   result.second.substr(quoted.size());
+        throw InputError(settings.file,
+                         "Mesh/File",
+                         "gmsh cannot mesh " + reason);
+      }
     return result.second;
   }
 

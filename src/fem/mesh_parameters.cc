@@ -102,10 +102,13 @@ namespace vbe
       prm.declare_entry(
         "Mesh volume algorithm",
         "default",
-        Patterns::Selection("default|delaunay|frontal|mmg3d|hxt"),
-        "gmsh's algorithm for volumes (3D; Mesh.Algorithm3D 1, 4, 7, 10 "
-        "in the order listed). 'default': the geometry's choice, else "
-        "gmsh's (delaunay)." +
+        Patterns::Selection("default|delaunay|frontal|mmg3d"),
+        "gmsh's algorithm for volumes (3D; Mesh.Algorithm3D 1, 4, 7 in the "
+        "order listed; frontal needs a gmsh built with Netgen, Debian's is "
+        "not; HXT is left out: gmsh 4.8's HXT numbers its nodes "
+        "differently from run to run, and a resumed run must remake the "
+        "same mesh). 'default': the geometry's choice, else gmsh's "
+        "(delaunay)." +
           geometry_only);
       prm.declare_entry(
         "Geometry numbers",

@@ -73,6 +73,10 @@ foreach(case
     contact_wrong_components
     contact_zero_normal
     fe_degree_out_of_range
+    gmsh_entry_with_msh
+    gmsh_geometry_lower_dimension
+    gmsh_recombine_not_hexahedra
+    gmsh_syntax_error
     gravity_wrong_length
     material_id_not_listed
     misspelled_entry
@@ -81,8 +85,10 @@ foreach(case
     mesh_bodies_bad_shift
     mesh_bodies_touching
     mesh_bodies_with_file
+    mesh_file_extension
     output_directory_unwritable
     override_without_value
+    missing_geometry_file
     missing_mesh_file
     poisson_ratio_half
     pressure_wrong_components
@@ -120,6 +126,13 @@ if(VBE_MPIEXEC)
     PROCESSORS 2
     ARGS --scene ${VBE_DEFAULT_SCENE} --case probe_outside_mesh
          --mpiexec ${VBE_MPIEXEC})
+  # gmsh meshes on rank 0 only: its error must reach every rank.
+  vbe_python_test(NAME bad_input_gmsh_syntax_error_np2 SCRIPT check_bad_input.py
+    LABELS mpi scene
+    TIMEOUT 60
+    PROCESSORS 2
+    ARGS --scene ${VBE_DEFAULT_SCENE} --case gmsh_syntax_error
+         --mpiexec ${VBE_MPIEXEC})
 endif()
 
 # Loads against closed-form answers; simplex meshes (issue 10).
@@ -128,6 +141,25 @@ vbe_python_test(NAME scene_loads_closed_form SCRIPT check_loads_closed_form.py
 vbe_python_test(NAME scene_simplex_gmsh SCRIPT check_simplex_scenes.py
   LABELS scene
   ARGS --part gmsh)
+# A geometry Mesh/File meshed at run time by the gmsh API (issue 27): the
+# mesh of gmsh's command line with the same options, Cook's membrane's
+# shipped answer kept, one rank meshes under MPI, a gmsh crash is one line.
+vbe_python_test(NAME scene_gmsh_same_as_cli SCRIPT check_gmsh_geometry.py
+  LABELS scene
+  TIMEOUT 300
+  ARGS --part cli)
+vbe_python_test(NAME scene_gmsh_cooks_membrane SCRIPT check_gmsh_geometry.py
+  LABELS scene
+  ARGS --part cooks)
+vbe_python_test(NAME scene_gmsh_crash SCRIPT check_gmsh_geometry.py
+  LABELS scene
+  ARGS --part crash)
+if(VBE_MPIEXEC)
+  vbe_python_test(NAME mpi_gmsh_two_ranks SCRIPT check_gmsh_geometry.py
+    LABELS mpi scene contact
+    PROCESSORS 2
+    ARGS --part mpi --mpiexec ${VBE_MPIEXEC})
+endif()
 vbe_python_test(NAME scene_simplex_cantilever SCRIPT check_simplex_scenes.py
   LABELS scene
   ARGS --part cantilever)

@@ -46,6 +46,10 @@ def chain(*edits):
 HERE = os.path.dirname(os.path.abspath(__file__))
 TETRAHEDRAL_MESH = os.path.join(HERE, "tetrahedral_box.msh")
 PRISM_MESH = os.path.join(HERE, "prism_slab.msh")
+# Geometries that gmsh meshes at run time (check_gmsh_geometry.py).
+BAD_GEOMETRY = os.path.join(HERE, "gmsh_bad_syntax.geo")
+BLOCK_GEOMETRY = os.path.join(HERE, "gmsh_block.geo")
+PLATE_GEOMETRY = os.path.join(HERE, "gmsh_plate.geo")
 TETRAHEDRA = chain(setter("Mesh", "Source", "file"),
                    setter("Mesh", "File", TETRAHEDRAL_MESH),
                    setter("Boundary conditions", "Clamped boundary ids", "1"))
@@ -82,6 +86,46 @@ CASES = {
                                 setter("Mesh", "File", "no_such_mesh.msh")),
                           [], ["Mesh/File", "no_such_mesh.msh",
                                "does not exist"]),
+    # A geometry File (issue 27): gmsh's own message, on every rank; a
+    # file of no known kind; meshing entries with a .msh; cells other than
+    # hexahedra where Mesh recombine asks for them; a 2D geometry in 3D.
+    "gmsh_syntax_error": ("run",
+                          chain(setter("Mesh", "Source", "file"),
+                                setter("Mesh", "File", BAD_GEOMETRY)),
+                          [], ["Mesh/File", "gmsh cannot mesh",
+                               "gmsh_bad_syntax.geo:6: syntax error"]),
+    "missing_geometry_file": ("run",
+                              chain(setter("Mesh", "Source", "file"),
+                                    setter("Mesh", "File", "no_such.geo")),
+                              [], ["Mesh/File", "no_such.geo",
+                                   "does not exist"]),
+    "mesh_file_extension": ("run",
+                            chain(setter("Mesh", "Source", "file"),
+                                  setter("Mesh", "File",
+                                         os.path.join(HERE, "time_order.prm"))),
+                            [], ["Mesh/File", "time_order.prm",
+                                 "neither a gmsh mesh (.msh) nor a geometry"]),
+    "gmsh_entry_with_msh": ("run",
+                            chain(TETRAHEDRA,
+                                  setter("Mesh", "Mesh size", "0.1")),
+                            [], ["Mesh/Mesh size", "tetrahedral_box.msh",
+                                 "is a mesh"]),
+    "gmsh_recombine_not_hexahedra": ("validate",
+                                     chain(setter("Mesh", "Source", "file"),
+                                           setter("Mesh", "File",
+                                                  BLOCK_GEOMETRY),
+                                           setter("Mesh", "Mesh size", "0.2"),
+                                           setter("Mesh", "Mesh recombine",
+                                                  "recombine")),
+                                     [], ["Mesh/File", "gmsh_block.geo",
+                                          "not hexahedra",
+                                          "Mesh recombine = subdivide"]),
+    "gmsh_geometry_lower_dimension": ("validate",
+                                      chain(setter("Mesh", "Source", "file"),
+                                            setter("Mesh", "File",
+                                                   PLATE_GEOMETRY)),
+                                      [], ["Mesh/File", "gmsh_plate.geo",
+                                           "no 3D elements"]),
     # Prisms (and pyramids, mixed meshes) would need an hp element
     # collection; deal.II 9.4 cannot even read gmsh prisms in 3D, and says
     # so. (A tetrahedral mesh crashed vbe validate before issue 10.)
