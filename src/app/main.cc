@@ -164,10 +164,11 @@ Relative paths in a scene are relative to its folder (Output, Mesh/File).
     const vbe::Scene scene = vbe::Scene::from_file(line.file, line.overrides);
     if (line.command == "validate")
       {
-        vbe::validate_scene(scene, comm);
+        const std::string mesh = vbe::validate_scene(scene, comm);
         if (root)
           {
-            std::cout << "vbe: " << line.file << " is valid; it models\n";
+            std::cout << "vbe: " << line.file << " is valid; " << mesh
+                      << "; it models\n";
             for (const std::string &term : vbe::energy_term_lines(scene))
               std::cout << "       " << term << '\n';
           }

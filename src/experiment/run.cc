@@ -1,5 +1,6 @@
 #include <vbe/experiment/run.h>
 #include <vbe/experiment/scene_run.h>
+#include <vbe/experiment/scene_summary.h>
 #include <vbe/experiment/simulation.h>
 #include <vbe/fem/linear_coarse_level.h>
 #include <vbe/io/output_error.h>
@@ -398,17 +399,12 @@ namespace vbe
     std::signal(SIGTERM, request_stop);
   }
 
-  void
+  std::string
   validate_scene(const Scene &scene, MPI_Comm communicator)
   {
     if (scene.dimension == 2)
-      {
-        const Simulation<2> checked(scene, communicator);
-      }
-    else
-      {
-        const Simulation<3> checked(scene, communicator);
-      }
+      return mesh_line(Simulation<2>(scene, communicator).disc);
+    return mesh_line(Simulation<3>(scene, communicator).disc);
   }
 
   RunResult

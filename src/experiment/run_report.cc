@@ -35,6 +35,7 @@ namespace vbe
       out << "vbe: note: KLU factorizes on one rank, so its solves do not "
              "get faster with more ranks (Linear solver/Solver = mumps or "
              "cg do; README, 'Using the whole machine')\n";
+    out << "vbe: " << mesh_line(sim.disc) << "\n";
     out << "vbe: the scene models\n";
     for (const std::string &line : energy_term_lines(scene))
       out << "       " << line << '\n';

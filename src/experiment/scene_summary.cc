@@ -2,6 +2,7 @@
 
 #include <deal.II/base/utilities.h>
 
+#include <iomanip>
 #include <sstream>
 
 namespace vbe
@@ -155,4 +156,25 @@ namespace vbe
     lines.push_back(constraint_line(scene.boundary));
     return lines;
   }
+  template <int dim>
+  std::string
+  mesh_line(const Discretization<dim> &disc)
+  {
+    const double       volume = disc.reference_volume();
+    std::ostringstream line;
+    line << "mesh: " << disc.triangulation.n_global_active_cells()
+         << " cells, " << disc.dof_handler.n_dofs() << " dofs, "
+         << (disc.mapping_degree() > 1 ?
+               "curved cells (MappingQ" + std::to_string(disc.mapping_degree()) +
+                 ")" :
+               std::string("straight-sided cells"))
+         << ", " << (dim == 2 ? "area " : "volume ") << std::setprecision(15)
+         << volume << (dim == 2 ? " m^2" : " m^3");
+    return line.str();
+  }
+
+  template std::string
+  mesh_line<2>(const Discretization<2> &);
+  template std::string
+  mesh_line<3>(const Discretization<3> &);
 } // namespace vbe

@@ -2,6 +2,7 @@
 #include <vbe/fem/memory_estimate.h>
 #include <vbe/fem/rigid_body_modes.h>
 #include <vbe/fem/mesh_factory.h>
+#include <vbe/fem/mesh_manifolds.h>
 
 #include <vbe/base/input_error.h>
 
@@ -11,9 +12,12 @@
 #include <deal.II/distributed/tria.h>
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/fe_simplex_p.h>
 #include <deal.II/fe/mapping_fe.h>
+#include <deal.II/fe/mapping_q.h>
 #include <deal.II/fe/mapping_q1.h>
+#include <deal.II/fe/mapping_q_cache.h>
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/grid_tools.h>
 #include <deal.II/grid/tria_description.h>
@@ -127,6 +131,7 @@ namespace vbe
             std::make_unique<dealii::parallel::distributed::Triangulation<dim>>(
               comm);
           t->copy_triangulation(coarse);
+          bind_manifolds_to(*t); // coarse is gone after this
           t->refine_global(settings.mesh.global_refinements);
           return t;
         }
@@ -155,13 +160,28 @@ namespace vbe
                                                      dim);
     }
 
+    // Straight-sided cells, unless the hypercube mesh has curved manifolds
+    // and the scene wants them followed: then MappingQ(p), its support
+    // points computed once (the transfinite manifold of a ball's interior
+    // costs a Newton solve per point, too much for every cell pass).
     template <int dim>
     std::unique_ptr<const dealii::Mapping<dim>>
-    make_mapping(const bool simplex)
+    make_mapping(const bool                        simplex,
+                 const DiscretizationParameters   &parameters,
+                 const dealii::Triangulation<dim> &triangulation)
     {
       if (simplex)
         return std::make_unique<dealii::MappingFE<dim>>(
           dealii::FE_SimplexP<dim>(1));
+      if (parameters.curved_geometry && parameters.fe_degree > 1 &&
+          has_curved_manifolds(triangulation))
+        {
+          auto cached =
+            std::make_unique<dealii::MappingQCache<dim>>(parameters.fe_degree);
+          cached->initialize(dealii::MappingQ<dim>(parameters.fe_degree),
+                             triangulation);
+          return cached;
+        }
       return std::make_unique<dealii::MappingQ1<dim>>();
     }
 
@@ -220,7 +240,9 @@ namespace vbe
     : triangulation_storage(
         make_triangulation<dim>(settings_, communicator, simplex))
     , fe_storage(make_fe<dim>(simplex, settings_.discretization.fe_degree))
-    , mapping_storage(make_mapping<dim>(simplex))
+    , mapping_storage(make_mapping<dim>(simplex,
+                                        settings_.discretization,
+                                        *triangulation_storage))
     , triangulation(*triangulation_storage)
     , fe(*fe_storage)
     , quadrature(make_quadrature<dim>(simplex, quadrature_points(settings_)))
@@ -232,6 +254,9 @@ namespace vbe
     , boundary(settings_.boundary)
   {
     size_of_body = global_box_diagonal(triangulation, communicator);
+    if (const auto *curved =
+          dynamic_cast<const dealii::MappingQ<dim> *>(&mapping))
+      degree_of_mapping = curved->get_degree();
 
     dof_handler.distribute_dofs(fe);
     owned_dofs = dof_handler.locally_owned_dofs();
@@ -402,6 +427,23 @@ namespace vbe
     dealii::FunctionParser<dim> f(dim);
     f.initialize(variables<dim>(false), expressions, {{"pi", M_PI}});
     dealii::VectorTools::interpolate(mapping, dof_handler, f, u);
+  }
+
+  template <int dim>
+  double
+  Discretization<dim>::reference_volume() const
+  {
+    dealii::FEValues<dim> fe_values(mapping, fe, quadrature,
+                                    dealii::update_JxW_values);
+    double                volume = 0.0;
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          fe_values.reinit(cell);
+          for (const unsigned int q : fe_values.quadrature_point_indices())
+            volume += fe_values.JxW(q);
+        }
+    return dealii::Utilities::MPI::sum(volume, mpi_communicator);
   }
 
   template <int dim>

@@ -22,6 +22,17 @@ namespace vbe
         "Gauss points per direction; 0 means p+1. Fewer than p+1 makes the "
         "tangent rank deficient (hourglass modes). On simplices n selects "
         "QGaussSimplex(n) (n <= 4), exact to the same degree 2n-1.");
+      prm.declare_entry(
+        "Geometry",
+        "curved",
+        Patterns::Selection("curved|straight"),
+        "curved: cells follow the mesh's curved manifolds (the spheres, "
+        "cylinders and tori of the generators, and their interior "
+        "transfinite interpolation) through an isoparametric mapping "
+        "MappingQ(p) of the element's degree p, so a Q2 ball is a ball, "
+        "not a polyhedron; on meshes without curved manifolds, and for "
+        "p = 1, this is the straight-sided MappingQ1. straight: MappingQ1 "
+        "always (refined vertices still lie on the manifolds).");
       prm.declare_entry("Lumped mass",
                         "false",
                         Patterns::Bool(),
@@ -57,6 +68,7 @@ namespace vbe
       fe_degree         = prm.get_integer("Finite element degree");
       quadrature_points = prm.get_integer("Quadrature points");
       lumped_mass       = prm.get_bool("Lumped mass");
+      curved_geometry   = prm.get("Geometry") == "curved";
       assembly_threads  = prm.get_integer("Assembly threads");
       memory_limit_gib  = prm.get_double("Memory limit");
     });

@@ -2,6 +2,7 @@
 #include <vbe/fem/gmsh_mesher.h>
 #include <vbe/fem/mesh_bodies.h>
 #include <vbe/fem/mesh_factory.h>
+#include <vbe/fem/mesh_manifolds.h>
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/utilities.h>
@@ -72,6 +73,14 @@ namespace vbe
                            what + "generator '" + name +
                              "' failed: " + exception_message(e));
         }
+      // Some generators do nothing in a dimension deal.II 9.4 does not
+      // implement for them (subdivided_cylinder in 2D), instead of failing.
+      if (generated.n_active_cells() == 0)
+        throw InputError(file,
+                         entry,
+                         what + "generator '" + name + "' made no cells in " +
+                           std::to_string(dim) +
+                           "D (deal.II does not implement it there)");
     }
 
     // rotate(degrees[, axis]) of a body, about the origin; empty: none.
@@ -147,6 +156,7 @@ namespace vbe
                                                                  triangulation);
       else
         triangulation.copy_triangulation(generated);
+      bind_manifolds_to(triangulation); // generated is gone after this
     }
 
     // The node and element counts a .msh declares must fit in the file:

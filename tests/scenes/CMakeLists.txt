@@ -12,6 +12,21 @@ vbe_python_test(NAME scene_default_short SCRIPT check_default_short.py
 vbe_python_test(NAME scene_minimal_2d SCRIPT check_minimal_2d.py
   LABELS scene)
 
+# Every 2D/3D volume generator of deal.II: runs at two refinements or is
+# refused in one line; known volumes converge (issue 27).
+foreach(dimension 2 3)
+  vbe_python_test(NAME scene_generators_${dimension}d SCRIPT check_generators.py
+    LABELS scene TIMEOUT 900
+    ARGS --scene ${VBE_SCENES_DIR}/generators.prm --dimension ${dimension})
+  if(VBE_MPIEXEC)
+    vbe_python_test(NAME scene_generators_${dimension}d_np2
+      SCRIPT check_generators.py
+      LABELS scene mpi PROCESSORS 2 TIMEOUT 900
+      ARGS --scene ${VBE_SCENES_DIR}/generators.prm --dimension ${dimension}
+           --ranks 2 --mpiexec ${VBE_MPIEXEC})
+  endif()
+endforeach()
+
 # What a scene models on screen, its answer at the end, one rule for
 # relative paths (issue 29).
 if(VBE_MPIEXEC)

@@ -104,9 +104,10 @@ namespace vbe
   /**
    * @brief Builds everything the scene needs and checks it against the
    * mesh (boundary ids, material ids, probe points) without writing a
-   * file. Throws InputError.
+   * file. Returns the mesh line the run's header prints (mesh_line).
+   * Throws InputError.
    */
-  void
+  std::string
   validate_scene(const Scene &scene, MPI_Comm communicator);
 
   /**

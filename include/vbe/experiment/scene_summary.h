@@ -1,6 +1,7 @@
 #pragma once
 
 #include <vbe/experiment/scene.h>
+#include <vbe/fem/discretization.h>
 
 #include <string>
 #include <vector>
@@ -16,4 +17,14 @@ namespace vbe
    */
   std::vector<std::string>
   energy_term_lines(const Scene &scene);
+
+  /**
+   * The mesh in one line: cells, dofs, the geometry's mapping (straight or
+   * curved of degree p) and the volume the cells integrate to, which is
+   * what the mass and gravity see. Printed by `vbe run` and `vbe
+   * validate`; collective.
+   */
+  template <int dim>
+  std::string
+  mesh_line(const Discretization<dim> &disc);
 } // namespace vbe

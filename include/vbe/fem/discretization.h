@@ -25,7 +25,8 @@ namespace vbe
    * @brief Mesh, finite element, dofs, constraints and sparsity of a scene.
    *
    * The unknown is the displacement u = x - X in FE_Q(p)^dim with QGauss
-   * and MappingQ1 on a p4est-distributed mesh of quadrilaterals/hexahedra,
+   * and MappingQ1 on a p4est-distributed mesh of quadrilaterals/hexahedra
+   * (MappingQ(p) where the mesh has curved manifolds: Discretization/Geometry),
    * or in FE_SimplexP(p)^dim with QGaussSimplex and an affine MappingFE on
    * a fully distributed mesh of triangles/tetrahedra (p4est holds
    * hypercubes only). Everything above this class sees FiniteElement,
@@ -84,11 +85,24 @@ namespace vbe
     std::vector<VectorType>
     rigid_body_modes() const;
 
+    /** Volume (area in 2D) of the reference body as the cells' mapping and
+     * quadrature integrate it: what the mass matrix sees (collective). */
+    double
+    reference_volume() const;
+
     /** Diagonal of the bounding box of the reference mesh. */
     double
     body_size() const
     {
       return size_of_body;
+    }
+
+    /** Polynomial degree of the mapping: 1 for straight-sided cells, the
+     * element's degree where they follow curved manifolds. */
+    unsigned int
+    mapping_degree() const
+    {
+      return degree_of_mapping;
     }
 
     /** Whether the cells are triangles/tetrahedra. */
@@ -126,6 +140,7 @@ namespace vbe
     MPI_Comm                          mpi_communicator;
     BoundaryParameters                boundary; // the Dirichlet boundaries
     double                            size_of_body = 1.0;
+    unsigned int                      degree_of_mapping = 1;
     dealii::TrilinosWrappers::SparsityPattern sparsity;
 
     void

@@ -15,6 +15,8 @@ namespace vbe
     unsigned int fe_degree         = 1;
     unsigned int quadrature_points = 0; // per direction; 0 means degree + 1
     bool         lumped_mass       = false;
+    /** Isoparametric mapping on meshes with curved manifolds. */
+    bool         curved_geometry   = true;
     unsigned int assembly_threads  = 0; // 0: cores / MPI ranks on the node
     double       memory_limit_gib  = 0; // per rank; 0: available / ranks
 
