@@ -79,6 +79,7 @@ namespace vbe
       out << text(time, steps_taken) << std::endl;
     reported    = true;
     last_report = Clock::now();
+    last_steps  = steps_taken;
   }
 
   void
@@ -107,7 +108,9 @@ namespace vbe
   {
     if (!enabled || !reported)
       return;
-    print(time, steps_taken);
+    // Unless the last step's report is the last one already.
+    if (steps_taken != last_steps || (terminal && !showing))
+      print(time, steps_taken);
     if (terminal)
       out << std::endl;
     showing = false;

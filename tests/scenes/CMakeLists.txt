@@ -211,6 +211,9 @@ if(VBE_MPIEXEC)
     PROCESSORS 2
     ARGS --mpiexec ${VBE_MPIEXEC})
 endif()
+vbe_python_test(NAME progress_line SCRIPT check_progress.py
+  LABELS scene
+  ARGS --scene ${VBE_DEFAULT_SCENE})
 # Output/Format = xdmf against vtu, read by ParaView's XDMF reader.
 vbe_python_test(NAME xdmf_output SCRIPT check_xdmf_output.py
   LABELS scene

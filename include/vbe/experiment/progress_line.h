@@ -60,6 +60,7 @@ namespace vbe
     const double            start_time, end_time;
     const Clock::time_point start = Clock::now();
     Clock::time_point       last_report = start;
+    unsigned int            last_steps = 0; // of the last report
     bool                    reported = false; // any report so far
     bool                    showing  = false; // a line on the terminal
   };
