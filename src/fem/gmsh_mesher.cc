@@ -17,6 +17,7 @@
 #include <sys/types.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
@@ -25,6 +26,7 @@
 #include <fcntl.h>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <map>
 #include <sstream>
 #include <unistd.h>
@@ -122,6 +124,32 @@ namespace vbe
           (dimension == 2 ? "Surface" : "Volume") + "(1) = {...};')");
     }
 
+    // A Mesh size far below the geometry's size (a typo: 1e-5 for 1e-2)
+    // would mesh for hours or exhaust memory before the memory estimate
+    // sees the mesh: refused from the bounding box, as the generators'
+    // 1e7 coarse cells are. About 6 tetrahedra per h^3, 2 triangles per h^2.
+    void
+    check_mesh_size(const unsigned int dimension, const double size)
+    {
+      if (size <= 0)
+        return;
+      double lower[3], upper[3];
+      gmsh::model::getBoundingBox(
+        -1, -1, lower[0], lower[1], lower[2], upper[0], upper[1], upper[2]);
+      double cells = dimension == 2 ? 2 : 6;
+      for (unsigned int d = 0; d < dimension; ++d)
+        cells *= std::max(1.0, (upper[d] - lower[d]) / size);
+      if (cells > 1e7)
+        {
+          std::ostringstream why;
+          why << "Mesh size " << size << " would make about " << std::setprecision(2)
+              << cells << " cells in the geometry's bounding box, more "
+              << "than 1e7; make fine meshes with Mesh/Global refinements, "
+              << "which the memory estimate checks";
+          throw GmshFailure(why.str());
+        }
+    }
+
     // The whole of gmsh's work, in the child: throws what gmsh throws.
     void
     run_gmsh(const std::string                 &file,
@@ -151,6 +179,7 @@ namespace vbe
                           std::to_string(geometry_dimension) +
                           "D, the scene " + std::to_string(dimension) +
                           "D (Dimension)");
+      check_mesh_size(dimension, meshing.mesh_size);
       set_meshing_options(dimension, meshing);
       gmsh::model::mesh::generate(static_cast<int>(dimension));
       check_cells_kept(dimension);

@@ -90,6 +90,7 @@ foreach(case
     fe_degree_out_of_range
     gmsh_entry_with_msh
     gmsh_geometry_lower_dimension
+    gmsh_mesh_size_too_small
     gmsh_recombine_not_hexahedra
     gmsh_syntax_error
     gravity_wrong_length
