@@ -31,6 +31,13 @@ namespace vbe
     , kinetic(disc)
     , probes(disc, scene.output.probe_points, scene.file)
   {
+    // deal.II 9.4's HDF5 output crashes on subdivided simplex patches.
+    if (scene.output.format == "xdmf" && disc.is_simplex() &&
+        disc.fe.degree > 1)
+      throw InputError(scene.file, "Output/Format",
+                       "xdmf writes simplex meshes of degree 1 only (deal.II "
+                       "9.4); use vtu for degree " +
+                         std::to_string(disc.fe.degree));
     std::map<dealii::types::material_id, std::shared_ptr<const Material<dim>>>
                                                  models;
     std::map<dealii::types::material_id, double> densities;

@@ -219,13 +219,14 @@ vbe_python_test(NAME progress_line SCRIPT check_progress.py
 vbe_python_test(NAME xdmf_output SCRIPT check_xdmf_output.py
   LABELS scene
   TIMEOUT 300
-  ARGS --scene ${VBE_DEFAULT_SCENE})
+  ARGS --scene ${VBE_DEFAULT_SCENE} --parameters ${CMAKE_SOURCE_DIR}/parameters)
 if(VBE_MPIEXEC)
   vbe_python_test(NAME xdmf_output_np2 SCRIPT check_xdmf_output.py
     LABELS mpi scene
     PROCESSORS 2
     TIMEOUT 300
-    ARGS --scene ${VBE_DEFAULT_SCENE} --mpiexec ${VBE_MPIEXEC})
+    ARGS --scene ${VBE_DEFAULT_SCENE} --mpiexec ${VBE_MPIEXEC}
+         --parameters ${CMAKE_SOURCE_DIR}/parameters)
 endif()
 vbe_python_test(NAME graceful_stop SCRIPT check_graceful_stop.py
   LABELS scene

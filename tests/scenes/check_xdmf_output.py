@@ -23,7 +23,9 @@ python3-vtk9), the VTU series with VTK's XML readers. Asserted:
 - the output folder moved away mid-run: vbe exits 1 with one stderr line
   naming the HDF5 file it could not write (on every rank, no hang), and
   the moved folder's solution.xdmf names only frames that are whole
-  (ParaView reads each) and no .tmp file is left.
+  (ParaView reads each) and no .tmp file is left;
+- on 1 rank also Cook's membrane in triangles (2D, P1), frame by frame,
+  and P2 triangles refused with one line (exit 2) and no output.
 """
 
 import json
@@ -125,12 +127,12 @@ def sorted_rows(frame, names):
     return rows[np.lexsort(rows.T[::-1])]
 
 
-def compare_series(c, label, xdmf, vtu, stats):
+def compare_series(c, label, xdmf, vtu, stats, interval=INTERVAL):
     import numpy as np
     c.check(len(xdmf) == len(vtu) and len(xdmf) > 1,
             "%s: %d XDMF frames, %d VTU frames" % (label, len(xdmf), len(vtu)))
     frame_times = [float(r["time"]) for r in stats
-                   if int(r["step"]) % INTERVAL == 0]
+                   if int(r["step"]) % interval == 0]
     c.check(len(frame_times) == len(xdmf) and all(
         sc.close(a, t, 1e-12, 1e-15) for a, (t, _) in zip(frame_times, xdmf)),
         "%s: XDMF times %s, statistics.csv at the frames %s"
@@ -258,6 +260,29 @@ def check_folder_moved(c, args, work, ranks):
             % (ranks, len(frames), len(set(named))))
 
 
+def check_triangles(c, args, work):
+    """2D (triangles, P1): the same frames; P2 simplices are refused (deal.II
+    9.4's HDF5 writer crashes on them) with one line, before any output."""
+    scene = os.path.join(args.parameters, "cooks_membrane_tri.prm")
+    sets = ["Time/End time=0.2", "Output/Interval=1", "Output/Quiet=true"]
+    vtu, _ = sc.run_scene(c, args.vbe, scene, work, "tri_vtu", sets)
+    xdmf, _ = sc.run_scene(c, args.vbe, scene, work, "tri_xdmf",
+                           sets + ["Output/Format=xdmf"])
+    compare_series(c, "2D triangles",
+                   read_xdmf(c, os.path.join(xdmf, "solution.xdmf"), work),
+                   read_vtu_series(vtu), sc.statistics(xdmf), interval=1)
+    out = os.path.join(work, "tri_p2_xdmf")
+    result = sc.run(sc.vbe_command(args.vbe, "run", scene, sets + [
+        "Output/Format=xdmf", "Discretization/Finite element degree=2",
+        "Output/Directory=" + out]), work)
+    lines = result.stderr.splitlines()
+    c.check(result.returncode == 2 and len(lines) == 1 and
+            "Output/Format" in lines[0] and not os.path.exists(out),
+            "P2 triangles with xdmf: exit %d, stderr %r, %s written"
+            % (result.returncode, result.stderr,
+               "something" if os.path.exists(out) else "nothing"))
+
+
 def main():
     if "--read-xdmf" in sys.argv:
         read_xdmf_here(sys.argv[sys.argv.index("--read-xdmf") + 1],
@@ -265,6 +290,8 @@ def main():
         return
     parser = sc.parser(__doc__, scene=True)  # parameters/default.prm
     parser.add_argument("--mpiexec")
+    parser.add_argument("--parameters", required=True,
+                        help="the shipped scenes' folder (parameters/)")
     args = sc.parse(parser)
     ranks = 2 if args.mpiexec else 1
     c, work = sc.begin("xdmf_output_np%d" % ranks, args)
@@ -274,6 +301,8 @@ def main():
     xdmf = check_formats(c, args, work, ranks)
     check_resume(c, args, work, xdmf, ranks)
     check_folder_moved(c, args, work, ranks)
+    if ranks == 1:
+        check_triangles(c, args, work)
     c.finish()
 
 
