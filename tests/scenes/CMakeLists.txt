@@ -14,6 +14,17 @@ vbe_python_test(NAME scene_minimal_2d SCRIPT check_minimal_2d.py
 
 # Every 2D/3D volume generator of deal.II: runs at two refinements or is
 # refused in one line; known volumes converge (issue 27).
+# Curved geometry: the ball's volume and Lame's thick sphere converge at
+# the mapping's order (issue 27).
+if(VBE_MPIEXEC)
+  vbe_python_test(NAME scene_curved_geometry SCRIPT check_curved_geometry.py
+    LABELS scene mpi PROCESSORS 2 TIMEOUT 900
+    ARGS --scene ${VBE_SCENES_DIR}/lame_sphere.prm --mpiexec ${VBE_MPIEXEC})
+else()
+  vbe_python_test(NAME scene_curved_geometry SCRIPT check_curved_geometry.py
+    LABELS scene TIMEOUT 900
+    ARGS --scene ${VBE_SCENES_DIR}/lame_sphere.prm)
+endif()
 foreach(dimension 2 3)
   vbe_python_test(NAME scene_generators_${dimension}d SCRIPT check_generators.py
     LABELS scene TIMEOUT 900

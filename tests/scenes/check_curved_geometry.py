@@ -1,0 +1,113 @@
+#!/usr/bin/env python3
+"""Curved geometry converges at the mapping's order (issue 27).
+
+1. The volume of the ball of parameters/contact_ball_drop.prm (hyper_ball,
+   r = 0.1 m, with deal.II's default manifolds: the scene's `true`, a
+   spherical manifold on the boundary cells, makes the volume of Q2 cells
+   drift away under refinement, in deal.II itself; doc/meshes.md), as the
+   cells integrate it (the `mesh:` line of vbe validate), at three
+   refinements: with Q1 cells (straight sides, vertices
+   on the sphere) the error falls as h^2; with Q2 elements and their
+   isoparametric mapping as h^4 (step-10 of deal.II measures the same
+   superconvergence of the area of a disc); with Q2 elements on straight
+   cells (Discretization/Geometry = straight) it stays at h^2.
+2. Lame's pressurized thick sphere (tests/scenes/lame_sphere.prm, linear
+   elasticity, closed form): the L2 error of Q1 falls as h^2, of Q2 with
+   curved geometry as h^3, and of Q2 on straight cells only as h^2, the
+   geometry's error; on two ranks the curved Q2 error is the one rank's.
+Rates are asserted within 0.3 of their theory (the coarsest meshes are
+not yet asymptotic; the measured ones are printed).
+"""
+
+import math
+import os
+import re
+
+import scene_common as sc
+
+BALL = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(
+    os.path.abspath(__file__)))), "parameters", "contact_ball_drop.prm")
+BALL_VOLUME = 4.0 / 3.0 * math.pi * 0.1 ** 3
+VOLUME = re.compile(r"mesh: .*, volume ([-+0-9.eE]+) m\^3")
+
+
+def rates(errors):
+    return [math.log(errors[k] / errors[k + 1], 2)
+            for k in range(len(errors) - 1)]
+
+
+def ball_volumes(checker, args, work, degree, geometry, refinements):
+    errors = []
+    for r in refinements:
+        sets = ["Mesh/Generator arguments=0, 0, 0.15 : 0.1 : false",
+                "Discretization/Finite element degree=%d" % degree,
+                "Discretization/Geometry=" + geometry,
+                "Mesh/Global refinements=%d" % r, "Output/Probe points="]
+        result = sc.run(sc.vbe_command(args.vbe, "validate", BALL, sets),
+                        work, timeout=300, echo=False)
+        sc.require_success(checker, result, "vbe validate ball")
+        errors.append(abs(float(VOLUME.search(result.stdout).group(1)) -
+                          BALL_VOLUME) / BALL_VOLUME)
+    print("ball Q%d %s: relative volume errors %s rates %s" % (
+        degree, geometry, errors, rates(errors)), flush=True)
+    return errors
+
+
+def lame_error(checker, args, work, degree, geometry, r, ranks=1):
+    label = "lame_q%d_%s_r%d_np%d" % (degree, geometry, r, ranks)
+    out, _ = sc.run_scene(checker, args.vbe, args.scene, work, label, [
+        "Discretization/Finite element degree=%d" % degree,
+        "Discretization/Geometry=" + geometry,
+        "Mesh/Global refinements=%d" % r], ranks, args.mpiexec, timeout=600)
+    row = sc.statistics(out)[-1]
+    checker.check(row["converged"] == 1, label + ": converged")
+    return row["exact_l2_error"]
+
+
+def main():
+    p = sc.parser(__doc__, scene=True)
+    p.add_argument("--mpiexec", default=None)
+    args = sc.parse(p)
+    checker, work = sc.begin("curved_geometry", args)
+
+    q1 = ball_volumes(checker, args, work, 1, "curved", (1, 2, 3))
+    q2 = ball_volumes(checker, args, work, 2, "curved", (1, 2, 3))
+    q2_straight = ball_volumes(checker, args, work, 2, "straight", (1, 2, 3))
+    checker.check(abs(rates(q1)[-1] - 2) <= 0.3,
+                  "ball volume, Q1: rate %.3f ~ 2" % rates(q1)[-1])
+    checker.check(abs(rates(q2)[-1] - 4) <= 0.3,
+                  "ball volume, Q2 curved: rate %.3f ~ 4" % rates(q2)[-1])
+    checker.check(abs(rates(q2_straight)[-1] - 2) <= 0.3,
+                  "ball volume, Q2 straight: rate %.3f ~ 2" %
+                  rates(q2_straight)[-1])
+    checker.check(q2[-1] < 1e-4, "ball volume, Q2 curved at 3 refinements: "
+                  "relative error %.3g < 1e-4" % q2[-1])
+
+    levels = (1, 2, 3)
+    lame = {}
+    for degree, geometry in ((1, "curved"), (2, "curved"), (2, "straight")):
+        lame[(degree, geometry)] = [lame_error(checker, args, work, degree,
+                                               geometry, r) for r in levels]
+        print("Lame Q%d %s: L2 errors %s rates %s" % (
+            degree, geometry, lame[(degree, geometry)],
+            rates(lame[(degree, geometry)])), flush=True)
+    for (degree, geometry), expected in (((1, "curved"), 2),
+                                         ((2, "curved"), 3),
+                                         ((2, "straight"), 2)):
+        rate = rates(lame[(degree, geometry)])[-1]
+        checker.check(abs(rate - expected) <= 0.3, "Lame Q%d %s: rate %.3f ~ "
+                      "%d" % (degree, geometry, rate, expected))
+    checker.check(lame[(2, "curved")][-1] < lame[(2, "straight")][-1] / 20,
+                  "Lame Q2: curved cells at least 20x more accurate than "
+                  "straight ones at 3 refinements (%.3g vs %.3g)" % (
+                      lame[(2, "curved")][-1], lame[(2, "straight")][-1]))
+    if args.mpiexec:
+        two = lame_error(checker, args, work, 2, "curved", 2, 2, )
+        one = lame[(2, "curved")][1]
+        checker.check(sc.close(two, one, 1e-8, 0), "Lame Q2 curved on 2 "
+                      "ranks: error %.12g = one rank's %.12g" % (two, one))
+    checker.finish()
+
+
+if __name__ == "__main__":
+    main()
