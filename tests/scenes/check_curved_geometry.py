@@ -15,6 +15,7 @@
    elasticity, closed form): the L2 error of Q1 falls as h^2, of Q2 with
    curved geometry as h^3, and of Q2 on straight cells only as h^2, the
    geometry's error; on two ranks the curved Q2 error is the one rank's.
+3. The output draws curved cells: Lagrange cells with the mapped points.
 Rates are asserted within 0.3 of their theory (the coarsest meshes are
 not yet asymptotic; the measured ones are printed).
 """
@@ -53,6 +54,35 @@ def ball_volumes(checker, args, work, degree, geometry, refinements):
     return errors
 
 
+def curved_output(checker, args, work):
+    """The Q2 ball's VTU: Lagrange hexahedra (VTK type 72) whose every
+    boundary point, vertices and the mapped mid-edge and mid-face points,
+    lies on the sphere (to the float32 of VTU points)."""
+    if not sc.has_module("vtk"):
+        print("vtk not importable: the VTU check is skipped", flush=True)
+        return
+    import vtk
+    out, _ = sc.run_scene(checker, args.vbe, BALL, work, "ball_output", [
+        "Mesh/Generator arguments=0, 0, 0.15 : 0.1 : false",
+        "Discretization/Finite element degree=2",
+        "Mesh/Global refinements=1", "Time/End time=0.001",
+        "Output/Probe points="])
+    reader = vtk.vtkXMLUnstructuredGridReader()
+    reader.SetFileName(os.path.join(out, "solution-00000.vtu"))
+    reader.Update()
+    grid = reader.GetOutput()
+    types = {grid.GetCellType(c) for c in range(grid.GetNumberOfCells())}
+    checker.check(types == {72}, "ball output: VTK cell types %s = "
+                  "{72, Lagrange hexahedron}" % sorted(types))
+    radii = [math.dist(grid.GetPoint(i), (0, 0, 0.15))
+             for i in range(grid.GetNumberOfPoints())]
+    outer = [r for r in radii if r > 0.09]
+    checker.check(outer and max(abs(r - 0.1) for r in outer) < 1e-6,
+                  "ball output: all %d points near the surface lie on the "
+                  "sphere (largest distance %.3g m)" % (
+                      len(outer), max(abs(r - 0.1) for r in outer)))
+
+
 def lame_error(checker, args, work, degree, geometry, r, ranks=1):
     label = "lame_q%d_%s_r%d_np%d" % (degree, geometry, r, ranks)
     out, _ = sc.run_scene(checker, args.vbe, args.scene, work, label, [
@@ -82,6 +112,8 @@ def main():
                   rates(q2_straight)[-1])
     checker.check(q2[-1] < 1e-4, "ball volume, Q2 curved at 3 refinements: "
                   "relative error %.3g < 1e-4" % q2[-1])
+
+    curved_output(checker, args, work)
 
     levels = (1, 2, 3)
     lame = {}
