@@ -9,6 +9,8 @@
 // Physical surface 1 = material id 1 (ids start at 1 as in two_material_bar.geo).
 // N elements per edge, set from the command line (default 16):
 //   gmsh -2 -format msh22 -setnumber N 8 cooks_membrane.geo -o cooks_membrane_8.msh
+// or, meshed by vbe at run time (parameters/cooks_membrane.prm reads this
+// file), from the scene: set Mesh/Geometry numbers = N = 8.
 If (!Exists(N))
   N = 16;
 EndIf

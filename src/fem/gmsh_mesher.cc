@@ -202,6 +202,8 @@ namespace vbe
           const std::string                 &output,
           const int                          report)
     {
+      // Nothing of gmsh's reaches the terminal; VBE_GMSH_DEBUG=1 keeps its
+      // stderr, to see what gmsh says when it crashes.
       const int nowhere = ::open("/dev/null", O_RDWR);
       if (nowhere >= 0)
         for (const int fd : {0, 1, std::getenv("VBE_GMSH_DEBUG") ? 0 : 2})
