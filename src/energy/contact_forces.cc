@@ -35,6 +35,25 @@ namespace vbe
       return t;
     }
 
+    // Whether a body can touch itself: with self contact, or where a body's
+    // surface is several pieces (a cavity), whose pairs count without it.
+    template <int dim>
+    bool
+    self_rows(const ContactSurface<dim> &surface, const bool self_contact)
+    {
+      if (self_contact)
+        return true;
+      std::vector<int> component_of_body(surface.n_bodies, -1);
+      for (std::size_t v = 0; v < surface.body.size(); ++v)
+        {
+          int &c = component_of_body[surface.body[v]];
+          if (c >= 0 && c != static_cast<int>(surface.component[v]))
+            return true;
+          c = surface.component[v];
+        }
+      return false;
+    }
+
     // The body of the pair's other side as seen from vertex k: a pair
     // joins two primitives, each of one body.
     template <int dim>
@@ -107,10 +126,12 @@ namespace vbe
       out.push_back("obstacle " + std::to_string(k));
     if (surfaces)
       {
-        const unsigned int n = surfaces->surface().n_bodies;
+        const auto        &surface = surfaces->surface();
+        const unsigned int n       = surface.n_bodies;
+        const bool with_self = self_rows(surface, surfaces->self_contact_pairs());
         for (unsigned int on = 0; on < n; ++on)
           for (unsigned int by = 0; by < n; ++by)
-            if (on != by || surfaces->self_contact_pairs())
+            if (on != by || with_self)
               out.push_back("body " + std::to_string(on) + " by " +
                             std::to_string(by));
       }
@@ -202,7 +223,8 @@ namespace vbe
     const auto        &surface  = surfaces->surface();
     const auto        &body     = surface.body;
     const unsigned int n_bodies = surface.n_bodies;
-    const auto rows = pair_rows(n_bodies, surfaces->self_contact_pairs());
+    const auto rows =
+      pair_rows(n_bodies, self_rows(surface, surfaces->self_contact_pairs()));
     const auto row_of = [&](const PairGradient<dim> &pair, const unsigned int k)
       -> ContactResultant<dim> & {
       const unsigned int on = body[pair.vertices[k]];

@@ -23,7 +23,9 @@ namespace vbe
   template <int dim>
   struct ContactResultant
   {
-    /** "obstacle K", or "body A by B": the force on body A from body B. */
+    /** "obstacle K", or "body A by B": the force on body A from body B
+     * (A by A with self contact, or where a body's surface has several
+     * pieces, a cavity, whose pairs count without self contact). */
     std::string label;
     /** The barrier's force (N; N/m in 2D) and the friction's. */
     dealii::Tensor<1, dim> normal, friction;
