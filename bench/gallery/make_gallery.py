@@ -13,7 +13,12 @@ one section per scene (rendering some scenes replaces only their sections).
 A run that fails is drawn from its last written frame, the failure noted.
 A scene with a Contact section gets its obstacles drawn at the frame's time
 (planes as a hatched line in 2D, a grey patch in 3D; spheres as a circle or
-a grey ball) and its last min_distance and contact_force in the text.
+a grey ball) and its last min_distance and contact_force in the text, and
+the frame's contact fields as arrows at the nodes, drawn over everything:
+contact_force in red, friction_force in blue over it, both at one scale
+(the longest arrow 0.08 of the diagonal of the bodies' box), with the largest
+force and the largest contact_pressure (contact_forces.csv,
+doc/contact.md) in the text.
 
 Debian's python3-vtk9 is built for X only (vtkXOpenGLRenderWindow, no OSMesa
 or EGL): off-screen rendering without $DISPLAY aborts, so the script then
@@ -278,6 +283,64 @@ def last_contact(out_dir):
         return None
 
 
+FORCE_FIELDS = (("contact_force", (0.9, 0.05, 0.05)),
+                ("friction_force", (0.05, 0.3, 1.0)))
+
+
+def force_arrows(grid):
+    """(shafts, heads, colour) per contact field of the frame and the
+    largest contact force: an arrow from each node with a force (on the
+    deformed shape) along it, the longest 0.08 of the bodies' diagonal; the
+    shafts are lines and the heads of one size (at most 0.4 of the arrow),
+    so that a short arrow stays visible."""
+    data = grid.GetPointData()
+    if not data.HasArray("contact_force"):
+        return [], 0.0
+    x = ns.vtk_to_numpy(grid.GetPoints().GetData()) + \
+        ns.vtk_to_numpy(data.GetArray("displacement"))
+    forces = {name: ns.vtk_to_numpy(data.GetArray(name)).astype(float)
+              for name, _ in FORCE_FIELDS if data.HasArray(name)}
+    largest = max(np.linalg.norm(f, axis=1).max() for f in forces.values())
+    if largest <= 0:
+        return [], 0.0
+    diagonal = np.linalg.norm(np.ptp(x, axis=0))
+    scale, head = 0.08 * diagonal / largest, 0.012 * diagonal
+    cone = make("vtkConeSource", Height=1.0, Radius=0.3, Resolution=16,
+                Center=(-0.5, 0, 0))  # its tip at the origin, along +x
+    cone.Update()
+    arrows = []
+    for name, colour in FORCE_FIELDS:
+        if name not in forces:
+            continue
+        f = forces[name]
+        length = np.linalg.norm(f, axis=1)
+        shown = length > 1e-3 * largest
+        if not shown.any():
+            continue
+        tips = x[shown] + scale * f[shown]
+        shafts = polyline_data(list(zip(x[shown], tips)))
+        points = make("vtkPolyData", Points=vtk.vtkPoints())
+        points.GetPoints().SetData(vtk_array(tips))
+        points.GetPointData().SetVectors(vtk_array(f[shown], "force"))
+        points.GetPointData().SetScalars(vtk_array(
+            np.minimum(head, 0.4 * scale * length[shown]), "size"))
+        heads = apply("vtkGlyph3D", points, "SetVectorModeToUseVector",
+                      "SetScaleModeToScaleByScalar", "OrientOn",
+                      ScaleFactor=1.0, SourceData=cone.GetOutput())
+        arrows.append((shafts, heads, colour))
+    return arrows, float(np.linalg.norm(forces["contact_force"], axis=1).max())
+
+
+def largest_pressure(out_dir):
+    """The largest max_pressure of the last step of contact_forces.csv."""
+    try:
+        rows = vt.read_rows(os.path.join(out_dir, "contact_forces.csv"))
+        return max(float(r["max_pressure"]) for r in rows
+                   if r["step"] == rows[-1]["step"])
+    except (OSError, KeyError, IndexError, ValueError):
+        return None
+
+
 def configure(obj, *calls, **settings):
     """Calls obj.<call>() for each call and obj.Set<key>(value) (a tuple:
     the arguments) for each setting, in order; returns obj."""
@@ -465,12 +528,29 @@ def render(grid, png, length, heading, note, failed, found=()):
         configure(actor.GetProperty(), Color=(0.8, 0.8, 0.82), Ambient=0.5, Diffuse=0.5)
         solid_actors.append(actor)
 
+    arrows, largest = force_arrows(grid)
+    # the arrows in a layer of their own, over the bodies and obstacles
+    overlay = make("vtkRenderer", "InteractiveOff", Layer=1)
+    arrow_actors = []
+    for shafts, heads, colour in arrows:
+        field = [lines(shafts, colour, 2.0), make("vtkActor", Mapper=make(
+            "vtkPolyDataMapper", "ScalarVisibilityOff", InputData=heads))]
+        configure(field[1].GetProperty(), Color=colour, Ambient=0.6, Diffuse=0.5)
+        arrow_actors.append(field)
+        for actor in field:
+            overlay.AddActor(actor)
+
     renderer = make("vtkRenderer", Background=(1, 1, 1))
     vtk.vtkLightKit().AddLightsToRenderer(renderer)  # key, fill and back light
     for prop in solid_actors + wall_actors + [reference, body, mesh] + colour_bar(lut, title) + [
             text(heading, 15, SIZE[1] - 35, 22, bold=True),
             text(note, 15, SIZE[1] - 62, 16, (0.75, 0, 0) if failed else (0.2,) * 3)]:
         renderer.AddViewProp(prop)
+    if arrows:
+        renderer.AddViewProp(text(
+            "arrows: contact force at the nodes (red), friction (blue); longest "
+            f"{largest:.3g} {'N/m' if flat else 'N'}", 15, SIZE[1] - 86, 16,
+            (0.6, 0.05, 0.05)))
     toward_camera = place_camera(renderer.GetActiveCamera(), flat,
                                  [edges, outline] + walls + solids)
     # the edges lie on the faces (in 2D the outline too); polygon offsets left
@@ -481,9 +561,19 @@ def render(grid, png, length, heading, note, failed, found=()):
     for actor in wall_actors:  # a 2D obstacle line lies in the body's plane
         actor.SetPosition(*(3 * toward_camera))
     renderer.ResetCameraClippingRange()
+    near, far = renderer.GetActiveCamera().GetClippingRange()
+    renderer.GetActiveCamera().SetClippingRange(0.5 * near, 2 * far)  # the arrows
+    # friction in front of the contact forces, which would hide it (a shift
+    # towards the camera, invisible in a parallel projection)
+    for field in arrow_actors[1:]:
+        for actor in field:
+            actor.SetPosition(*(50 * toward_camera))
+    overlay.SetActiveCamera(renderer.GetActiveCamera())
 
-    window = make("vtkRenderWindow", OffScreenRendering=1, Size=SIZE, MultiSamples=8)
+    window = make("vtkRenderWindow", OffScreenRendering=1, Size=SIZE, MultiSamples=8,
+                  NumberOfLayers=2)
     window.AddRenderer(renderer)
+    window.AddRenderer(overlay)
     window.Render()
     grab = make("vtkWindowToImageFilter", "ReadFrontBufferOff", Input=window)
     writer = make("vtkPNGWriter", FileName=png)
@@ -521,7 +611,7 @@ def place_camera(camera, flat, shapes):
 
 
 def section(name, scene, rc, seconds, message, frame_time, title, max_u, length,
-            found=(), contact=None, flat=False):
+            found=(), contact=None, flat=False, pressure=None):
     """The markdown section of one scene."""
     rel = shown_path(scene)
     when = f"t = {frame_time:g} s" if frame_time is not None else "time unknown"
@@ -552,6 +642,15 @@ def section(name, scene, rc, seconds, message, frame_time, title, max_u, length,
                          f"{b}: (" + ", ".join(f"{x:.4g}" for x in f) + f") {force_unit}"
                          for b, f in contact[2]) + " (doc/contact.md).")
         text_lines[-1] += line
+    if pressure == 0:
+        text_lines[-1] += (" No node is in contact at the last step (contact_force "
+                           "is zero: no arrows).")
+    elif pressure is not None:
+        text_lines[-1] += (
+            " Arrows: the contact force at each node of that frame (red, the "
+            "VTU field contact_force) and the friction force (blue, "
+            "friction_force) at one scale; largest contact pressure "
+            f"{pressure:.3g} Pa (contact_forces.csv).")
     if rc != 0:
         text_lines += ["", f"**The run failed** (exit code {rc}): `{message}`"]
     text_lines += ["", f"Made by `{COMMAND} {rel}` (or without arguments, all scenes).", ""]
@@ -579,7 +678,8 @@ def write_doc(sections, order):
             "MPa (shown in kPa) where the scene says so. The compare scenes run as "
             "plain scenes (Newton + KLU, as the files set them), not through "
             "`vbe compare`. Scenes with contact (`contact_*`) also show their rigid "
-            "obstacles where they are at that time.\n\n"
+            "obstacles where they are at that time, and the contact force at each "
+            "node as arrows (red; friction blue).\n\n"
             f"Made by `{COMMAND}` (all scenes; their runs, timed below, take "
             f"{total:.0f} s together on 2 cores), or `... make_gallery.py "
             "SCENE.prm ...` for some scenes.\n\n"
@@ -634,7 +734,8 @@ def main(argv):
                            heading, note, rc != 0, found)
             sections[name] = section(name, scene, rc, seconds, message, frame_time,
                                      title, max_u, length, found,
-                                     last_contact(out_dir), flat)
+                                     last_contact(out_dir), flat,
+                                     largest_pressure(out_dir))
     finally:
         if args.keep:
             print(f"runs kept in {scratch}")
