@@ -80,7 +80,8 @@ namespace vbe
       prm.declare_entry("Quiet",
                         "false",
                         Patterns::Bool(),
-                        "No per-step screen output and no timing summary.");
+                        "No per-step screen output, no progress line and no "
+                        "timing summary.");
     });
   }
 
