@@ -301,7 +301,10 @@ namespace vbe
     if (sim.surface_contact)
       record_body_forces(row);
     if (sim.contact_forces)
-      record_contact_forces(row);
+      {
+        dealii::TimerOutput::Scope scope(timer, "contact forces");
+        record_contact_forces(row);
+      }
     check_outputs();
   }
 
