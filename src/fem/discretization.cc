@@ -112,10 +112,11 @@ namespace vbe
     std::unique_ptr<dealii::parallel::DistributedTriangulationBase<dim>>
     make_triangulation(const DiscretizationSettings &settings,
                        MPI_Comm                      comm,
-                       bool                         &simplex)
+                       bool                         &simplex,
+                       CurvedCoarseCells<dim>       &curved)
     {
       dealii::Triangulation<dim> coarse;
-      create_coarse_mesh(settings, coarse, comm); // comm: gmsh on one rank
+      create_coarse_mesh(settings, coarse, comm, &curved); // comm: gmsh on one rank
       simplex = !coarse.all_reference_cells_are_hyper_cube();
       if (simplex)
         check_simplex_settings(settings);
@@ -166,13 +167,18 @@ namespace vbe
     // costs a Newton solve per point, too much for every cell pass).
     template <int dim>
     std::unique_ptr<const dealii::Mapping<dim>>
-    make_mapping(const bool                        simplex,
-                 const DiscretizationParameters   &parameters,
-                 const dealii::Triangulation<dim> &triangulation)
+    make_mapping(const bool                    simplex,
+                 const DiscretizationParameters &parameters,
+                 const CurvedCoarseCells<dim>  &curved,
+                 dealii::Triangulation<dim>    &triangulation)
     {
       if (simplex)
         return std::make_unique<dealii::MappingFE<dim>>(
           dealii::FE_SimplexP<dim>(1));
+      if (parameters.curved_geometry && curved.degree > 0)
+        return make_curved_mapping(triangulation, curved,
+                                   std::min(curved.degree,
+                                            parameters.fe_degree));
       if (parameters.curved_geometry && parameters.fe_degree > 1 &&
           has_curved_manifolds(triangulation))
         {
@@ -238,10 +244,11 @@ namespace vbe
     const DiscretizationSettings &settings_,
     MPI_Comm                      communicator)
     : triangulation_storage(
-        make_triangulation<dim>(settings_, communicator, simplex))
+        make_triangulation<dim>(settings_, communicator, simplex, curved_cells))
     , fe_storage(make_fe<dim>(simplex, settings_.discretization.fe_degree))
     , mapping_storage(make_mapping<dim>(simplex,
                                         settings_.discretization,
+                                        curved_cells,
                                         *triangulation_storage))
     , triangulation(*triangulation_storage)
     , fe(*fe_storage)

@@ -373,15 +373,14 @@ namespace vbe
   void
   read_geometry(const DiscretizationSettings &settings,
                 MPI_Comm                      comm,
-                dealii::Triangulation<dim>   &triangulation)
+                dealii::Triangulation<dim>   &triangulation,
+                CurvedCoarseCells<dim>       *curved)
   {
-    std::istringstream mesh(mesh_geometry_on_one_rank(settings, comm));
-    const std::string  what = "gmsh mesh of '" + settings.mesh.file + "'";
+    const std::string mesh = mesh_geometry_on_one_rank(settings, comm);
+    const std::string what = "gmsh mesh of '" + settings.mesh.file + "'";
     try
       {
-        dealii::GridIn<dim> grid_in;
-        grid_in.attach_triangulation(triangulation);
-        grid_in.read_msh(mesh);
+        read_msh_text(mesh, triangulation, curved);
       }
     catch (const std::exception &e)
       {
@@ -413,9 +412,11 @@ namespace vbe
   template void
   read_geometry<2>(const DiscretizationSettings &,
                    MPI_Comm,
-                   dealii::Triangulation<2> &);
+                   dealii::Triangulation<2> &,
+                   CurvedCoarseCells<2> *);
   template void
   read_geometry<3>(const DiscretizationSettings &,
                    MPI_Comm,
-                   dealii::Triangulation<3> &);
+                   dealii::Triangulation<3> &,
+                   CurvedCoarseCells<3> *);
 } // namespace vbe

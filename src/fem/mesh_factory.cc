@@ -199,15 +199,17 @@ namespace vbe
 
     template <int dim>
     void
-    read_gmsh(const DiscretizationSettings &settings, dealii::Triangulation<dim> &triangulation)
+    read_gmsh(const DiscretizationSettings &settings,
+              dealii::Triangulation<dim>   &triangulation,
+              CurvedCoarseCells<dim>       *curved)
     {
       check_gmsh_counts(settings);
       try
         {
-          dealii::GridIn<dim> grid_in;
-          grid_in.attach_triangulation(triangulation);
-          std::ifstream in(settings.mesh.file);
-          grid_in.read_msh(in);
+          std::ifstream      in(settings.mesh.file, std::ios::binary);
+          std::ostringstream text;
+          text << in.rdbuf();
+          read_msh_text(text.str(), triangulation, curved);
         }
       catch (const std::exception &e)
         {
@@ -232,15 +234,16 @@ namespace vbe
   void
   create_coarse_mesh(const DiscretizationSettings &settings,
                      dealii::Triangulation<dim>   &triangulation,
-                     MPI_Comm                      comm)
+                     MPI_Comm                      comm,
+                     CurvedCoarseCells<dim>       *curved)
   {
     const std::string &file = settings.file;
     if (settings.mesh.source == "generator")
       generate(settings, triangulation);
     else if (is_gmsh_geometry(settings.mesh.file))
-      read_geometry(settings, comm, triangulation); // gmsh_mesher.cc
+      read_geometry(settings, comm, triangulation, curved); // gmsh_mesher.cc
     else
-      read_gmsh(settings, triangulation);
+      read_gmsh(settings, triangulation, curved);
     for (const auto &region : settings.mesh.material_regions)
       for (const auto &cell : triangulation.cell_iterators_on_level(0))
         {
@@ -299,9 +302,11 @@ namespace vbe
   template void
   create_coarse_mesh<2>(const DiscretizationSettings &,
                         dealii::Triangulation<2> &,
-                        MPI_Comm);
+                        MPI_Comm,
+                        CurvedCoarseCells<2> *);
   template void
   create_coarse_mesh<3>(const DiscretizationSettings &,
                         dealii::Triangulation<3> &,
-                        MPI_Comm);
+                        MPI_Comm,
+                        CurvedCoarseCells<3> *);
 } // namespace vbe

@@ -68,9 +68,12 @@ namespace vbe
       prm.declare_entry(
         "Mesh element order",
         "1",
-        Patterns::Integer(1, 1),
+        Patterns::Integer(1, 2),
         "Order of gmsh's elements (Mesh.ElementOrder): 1, straight-sided "
-        "cells; curved order-2 geometry is not read yet." +
+        "cells; 2, curved quadrilaterals/hexahedra (quad9/hex27), each "
+        "cell's nodes read as its map, which refinement keeps "
+        "(doc/meshes.md, 'Curved geometry'); second-order "
+        "triangles/tetrahedra are refused." +
           geometry_only);
       prm.declare_entry(
         "Mesh recombine",

@@ -177,11 +177,18 @@ namespace vbe
     data_out.add_data_vector(fields.mpi_rank, "mpi_rank");
     for (const auto &source : field_sources)
       add_fields(disc, source(u), data_out, kept);
-    data_out.build_patches(disc.mapping, disc.fe.degree);
+    // Curved cells are written as Lagrange cells of the mapping's degree,
+    // their inner points mapped too, so that ParaView draws them curved.
+    const bool curved = disc.mapping_degree() > 1;
+    data_out.build_patches(disc.mapping,
+                           disc.fe.degree,
+                           curved ? dealii::DataOut<dim>::curved_inner_cells :
+                                    dealii::DataOut<dim>::curved_boundary);
 
     dealii::DataOutBase::VtkFlags flags;
     flags.time  = time;
     flags.cycle = step;
+    flags.write_higher_order_cells = curved;
     // zlib's best compression cost 1 s per file at 70k dofs; best_speed
     // writes the same data at a fraction of the time (doc/performance.md).
     flags.compression_level = dealii::DataOutBase::VtkFlags::best_speed;

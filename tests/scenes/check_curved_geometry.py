@@ -16,6 +16,9 @@
    curved geometry as h^3, and of Q2 on straight cells only as h^2, the
    geometry's error; on two ranks the curved Q2 error is the one rank's.
 3. The output draws curved cells: Lagrange cells with the mapped points.
+4. A gmsh mesh of order 2 (quad9, tests/scenes/quarter_disc.geo meshed
+   at run time) is read as curved cells: its area converges faster in the
+   gmsh mesh size than order 1's h^2, and refinement keeps the geometry.
 Rates are asserted within 0.3 of their theory (the coarsest meshes are
 not yet asymptotic; the measured ones are printed).
 """
@@ -83,6 +86,49 @@ def curved_output(checker, args, work):
                       len(outer), max(abs(r - 0.1) for r in outer)))
 
 
+DISC = os.path.join(os.path.dirname(os.path.abspath(__file__)),
+                       "quarter_disc.prm")
+DISC_AREA = math.pi / 4.0
+AREA = re.compile(r"mesh: .*, area ([-+0-9.eE]+) m\^2")
+
+
+def disc_areas(checker, args, work, order, sizes, refinements=0):
+    """Area of the quarter disc gmsh meshes at run time (quad9 cells for
+    order 2), relative errors per mesh size."""
+    errors = []
+    for size in sizes:
+        sets = ["Mesh/Mesh size=%g" % size,
+                "Mesh/Mesh element order=%d" % order,
+                "Mesh/Global refinements=%d" % refinements]
+        result = sc.run(sc.vbe_command(args.vbe, "validate", DISC, sets),
+                        work, timeout=300, echo=False)
+        sc.require_success(checker, result, "vbe validate disc")
+        errors.append(abs(float(AREA.search(result.stdout).group(1)) -
+                          DISC_AREA) / DISC_AREA)
+    print("disc order %d, refinements %d: relative area errors %s rates "
+          "%s" % (order, refinements, errors, rates(errors)), flush=True)
+    return errors
+
+
+def gmsh_second_order(checker, args, work):
+    """Order-2 gmsh cells are curved: the area converges faster with the
+    gmsh mesh size than with order 1 (h^2), and refining the order-2 mesh
+    keeps its (curved) geometry: the area does not move away."""
+    sizes = (0.2, 0.1, 0.05)
+    first = disc_areas(checker, args, work, 1, sizes)
+    second = disc_areas(checker, args, work, 2, sizes)
+    checker.check(abs(rates(first)[-1] - 2) <= 0.4,
+                  "disc, gmsh order 1: rate %.3f ~ 2" % rates(first)[-1])
+    checker.check(rates(second)[-1] >= 3.3,
+                  "disc, gmsh order 2: rate %.3f >= 3.3" % rates(second)[-1])
+    refined = disc_areas(checker, args, work, 2, (0.2,), 2)
+    # The refined cells carry their coarse cell's biquadratic map, whose
+    # area QGauss(3) integrates exactly on either mesh.
+    checker.check(abs(refined[0] - second[0]) <= 1e-12,
+                  "disc, gmsh order 2 refined twice: area error %.15g = "
+                  "the coarse mesh's %.15g" % (refined[0], second[0]))
+
+
 def lame_error(checker, args, work, degree, geometry, r, ranks=1):
     label = "lame_q%d_%s_r%d_np%d" % (degree, geometry, r, ranks)
     out, _ = sc.run_scene(checker, args.vbe, args.scene, work, label, [
@@ -114,6 +160,7 @@ def main():
                   "relative error %.3g < 1e-4" % q2[-1])
 
     curved_output(checker, args, work)
+    gmsh_second_order(checker, args, work)
 
     levels = (1, 2, 3)
     lame = {}

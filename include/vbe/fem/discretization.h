@@ -1,5 +1,6 @@
 #pragma once
 
+#include <vbe/fem/curved_coarse_cells.h>
 #include <vbe/fem/discretization_settings.h>
 
 #include <deal.II/base/index_set.h>
@@ -116,6 +117,7 @@ namespace vbe
     // Owners of what the public references below name: declared first, so
     // that they exist when the references are bound.
     bool                                                     simplex = false;
+    CurvedCoarseCells<dim> curved_cells; // of a second-order gmsh mesh
     std::unique_ptr<dealii::parallel::DistributedTriangulationBase<dim>>
                                                   triangulation_storage;
     std::unique_ptr<const dealii::FESystem<dim>>  fe_storage;

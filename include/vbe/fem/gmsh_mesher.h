@@ -1,5 +1,6 @@
 #pragma once
 
+#include <vbe/fem/curved_coarse_cells.h>
 #include <vbe/fem/discretization_settings.h>
 #include <vbe/fem/mesh_parameters.h>
 
@@ -55,5 +56,6 @@ namespace vbe
   void
   read_geometry(const DiscretizationSettings &settings,
                 MPI_Comm                      comm,
-                dealii::Triangulation<dim>   &triangulation);
+                dealii::Triangulation<dim>   &triangulation,
+                CurvedCoarseCells<dim>       *curved);
 } // namespace vbe

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <vbe/fem/curved_coarse_cells.h>
 #include <vbe/fem/discretization_settings.h>
 
 #include <deal.II/base/mpi.h>
@@ -13,11 +14,13 @@ namespace vbe
    * boundary id the settings name exists and every cell's material id is
    * one the scene defines. A geometry File (.geo, .step, ...) is meshed
    * by gmsh on rank 0 of @p comm and sent to the others (collective).
-   * Throws InputError.
+   * A second-order gmsh mesh fills @p curved (if given) with its cells'
+   * curved maps. Throws InputError.
    */
   template <int dim>
   void
   create_coarse_mesh(const DiscretizationSettings &settings,
                      dealii::Triangulation<dim>   &triangulation,
-                     MPI_Comm                      comm = MPI_COMM_SELF);
+                     MPI_Comm                      comm   = MPI_COMM_SELF,
+                     CurvedCoarseCells<dim>       *curved = nullptr);
 } // namespace vbe
