@@ -3,8 +3,8 @@
 
 For each generator of GridGenerator::generate_from_name_and_arguments that
 makes a 2D or 3D volume mesh (deal.II 9.4), the free spinning body of
-tests/scenes/generators.prm takes one step at two global refinements, on
-one rank and (--ranks 2) on two. Each run must exit 0 with a converged
+tests/scenes/generators.prm takes one step at one and at two global
+refinements on one rank, and (--ranks 2) at two refinements on two. Each run must exit 0 with a converged
 step and min J > 0, or (for generators deal.II does not implement in that
 dimension) exit nonzero with one line on stderr; never a crash. Where the
 volume is known in closed form, the volume the cells integrate to (the
@@ -155,8 +155,16 @@ def main():
             refused(checker, args, work, dim, name)
             continue
         arguments, exact = cases[dim]
+        # Two ranks: twice refined only (the volume's rate is one rank's
+        # check; the runs cost a process start each).
+        levels = REFINEMENTS if args.ranks == 1 else REFINEMENTS[-1:]
         volumes = [one_run(checker, args, work, dim, name, arguments, r,
-                           args.ranks) for r in REFINEMENTS]
+                           args.ranks) for r in levels]
+        if args.ranks > 1 and exact is not None and volumes[0] is not None:
+            checker.check(abs(volumes[0] - exact) / exact <= 0.1,
+                          "%s %dD on %d ranks: volume %.15g within 10%% of "
+                          "%.15g" % (name, dim, args.ranks, volumes[0], exact))
+            continue
         if exact is None or None in volumes:
             continue
         errors = [abs(v - exact) / exact for v in volumes]
