@@ -92,7 +92,7 @@ DISC_AREA = math.pi / 4.0
 AREA = re.compile(r"mesh: .*, area ([-+0-9.eE]+) m\^2")
 
 
-def disc_areas(checker, args, work, order, sizes, refinements=0):
+def disc_areas(checker, args, work, order, sizes, refinements=0, ranks=1):
     """Area of the quarter disc gmsh meshes at run time (quad9 cells for
     order 2), relative errors per mesh size."""
     errors = []
@@ -100,14 +100,43 @@ def disc_areas(checker, args, work, order, sizes, refinements=0):
         sets = ["Mesh/Mesh size=%g" % size,
                 "Mesh/Mesh element order=%d" % order,
                 "Mesh/Global refinements=%d" % refinements]
-        result = sc.run(sc.vbe_command(args.vbe, "validate", DISC, sets),
-                        work, timeout=300, echo=False)
+        command = sc.on_ranks(sc.vbe_command(args.vbe, "validate", DISC,
+                                             sets), ranks, args.mpiexec)
+        result = sc.run(command, work, timeout=300, echo=False)
         sc.require_success(checker, result, "vbe validate disc")
         errors.append(abs(float(AREA.search(result.stdout).group(1)) -
                           DISC_AREA) / DISC_AREA)
     print("disc order %d, refinements %d: relative area errors %s rates "
           "%s" % (order, refinements, errors, rates(errors)), flush=True)
     return errors
+
+
+def cylinder_volumes(checker, args, work):
+    """Hexahedra of order 2 (hex27): the quarter cylinder's volume from the
+    27-node cells, against order 1's, at 0 and 1 refinements."""
+    errors = {}
+    for order in (1, 2):
+        for refinements in (0, 1):
+            sets = ["Dimension=3",
+                    "Mesh/File=quarter_cylinder.geo", "Mesh/Mesh size=0.25",
+                    "Mesh/Mesh recombine=none",
+                    "Mesh/Mesh element order=%d" % order,
+                    "Mesh/Global refinements=%d" % refinements,
+                    "Boundary conditions/Clamped boundary ids=1"]
+            result = sc.run(sc.vbe_command(args.vbe, "validate", DISC, sets),
+                            work, timeout=300, echo=False)
+            sc.require_success(checker, result, "vbe validate cylinder")
+            volume = float(VOLUME.search(result.stdout).group(1))
+            errors[(order, refinements)] = abs(volume - math.pi / 8) / (
+                math.pi / 8)
+    print("quarter cylinder, relative volume errors (order, refinements): "
+          "%s" % errors, flush=True)
+    checker.check(errors[(2, 0)] < errors[(1, 0)] / 1000, "cylinder: hex27 "
+                  "volume error %.3g < order 1's %.3g / 1000" % (
+                      errors[(2, 0)], errors[(1, 0)]))
+    checker.check(abs(errors[(2, 1)] - errors[(2, 0)]) <= 1e-12, "cylinder: "
+                  "refining the hex27 mesh keeps its volume (%.15g, %.15g)" %
+                  (errors[(2, 0)], errors[(2, 1)]))
 
 
 def gmsh_second_order(checker, args, work):
@@ -127,6 +156,12 @@ def gmsh_second_order(checker, args, work):
     checker.check(abs(refined[0] - second[0]) <= 1e-12,
                   "disc, gmsh order 2 refined twice: area error %.15g = "
                   "the coarse mesh's %.15g" % (refined[0], second[0]))
+    if args.mpiexec:
+        # Each rank's refined cells find their coarse cell's map by index.
+        two = disc_areas(checker, args, work, 2, (0.2,), 2, ranks=2)
+        checker.check(abs(two[0] - refined[0]) <= 1e-12, "disc, gmsh order "
+                      "2 refined twice on 2 ranks: area error %.15g = one "
+                      "rank's %.15g" % (two[0], refined[0]))
 
 
 def lame_error(checker, args, work, degree, geometry, r, ranks=1):
@@ -161,6 +196,7 @@ def main():
 
     curved_output(checker, args, work)
     gmsh_second_order(checker, args, work)
+    cylinder_volumes(checker, args, work)
 
     levels = (1, 2, 3)
     lame = {}
