@@ -165,8 +165,8 @@ namespace vbe
     line << "mesh: " << disc.triangulation.n_global_active_cells()
          << " cells, " << disc.dof_handler.n_dofs() << " dofs, "
          << (disc.mapping_degree() > 1 ?
-               "curved cells (MappingQ" + std::to_string(disc.mapping_degree()) +
-                 ")" :
+               "curved cells (mapping of degree " +
+                 std::to_string(disc.mapping_degree()) + ")" :
                std::string("straight-sided cells"))
          << ", " << (dim == 2 ? "area " : "volume ") << std::setprecision(15)
          << volume << (dim == 2 ? " m^2" : " m^3");

@@ -3,6 +3,7 @@
 #include <deal.II/base/geometry_info.h>
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/fe_simplex_p.h>
 #include <deal.II/fe/fe_tools.h>
 #include <deal.II/fe/mapping_q1.h>
 #include <deal.II/fe/mapping_q_cache.h>
@@ -76,10 +77,6 @@ namespace vbe
         return line;
       const bool cell = (dim == 2 && (type == 9 || type == 10)) ||
                         (dim == 3 && (type == 11 || type == 12));
-      if (cell && (type == 9 || type == 11))
-        throw std::runtime_error("it has second-order triangles/tetrahedra, "
-                                 "which vbe does not read as curved cells "
-                                 "yet; mesh them with element order 1");
       nodes.second_order = true;
       std::ostringstream out;
       out << id << ' ' << kind->second.linear_type << ' ' << n_tags;
@@ -165,9 +162,24 @@ namespace vbe
                 const SecondOrderNodes           &nodes,
                 CurvedCoarseCells<dim>           &curved)
     {
-      const dealii::FE_Q<dim>     fe(2);
-      const dealii::MappingQ1<dim> straight;
-      curved.degree = 2;
+      const bool simplex = triangulation.all_reference_cells_are_simplex();
+      const std::unique_ptr<dealii::FiniteElement<dim>> fe =
+        simplex ? std::unique_ptr<dealii::FiniteElement<dim>>(
+                    new dealii::FE_SimplexP<dim>(2)) :
+                  std::make_unique<dealii::FE_Q<dim>>(2);
+      const std::unique_ptr<dealii::FiniteElement<dim>> linear =
+        simplex ? std::unique_ptr<dealii::FiniteElement<dim>>(
+                    new dealii::FE_SimplexP<dim>(1)) :
+                  std::make_unique<dealii::FE_Q<dim>>(1);
+      // The straight cell's point at unit point xi (vertex v is dof v).
+      const auto straight = [&](const auto &cell, const dealii::Point<dim> &xi) {
+        dealii::Point<dim> x;
+        for (const unsigned int v : cell->vertex_indices())
+          x += linear->shape_value(v, xi) * cell->vertex(v);
+        return x;
+      };
+      curved.degree  = 2;
+      curved.simplex = simplex;
       curved.support_points.resize(triangulation.n_cells(0));
       for (const auto &cell : triangulation.cell_iterators_on_level(0))
         {
@@ -182,7 +194,12 @@ namespace vbe
           std::sort(corners.begin(), corners.end());
           const auto &all = nodes.cell_nodes.at(corners);
           auto       &points = curved.support_points[cell->index()];
-          points.assign(fe.n_dofs_per_cell(), dealii::Point<dim>());
+          points.assign(fe->n_dofs_per_cell(), dealii::Point<dim>());
+          if (all.size() != points.size())
+            throw std::runtime_error("a second-order cell has " +
+                                     std::to_string(all.size()) +
+                                     " nodes, not " +
+                                     std::to_string(points.size()));
           std::vector<bool> taken(points.size(), false);
           for (const NodeId node : all)
             {
@@ -194,8 +211,7 @@ namespace vbe
               for (unsigned int k = 0; k < points.size(); ++k)
                 {
                   const double distance = x.distance(
-                    straight.transform_unit_to_real_cell(
-                      cell, fe.get_unit_support_points()[k]));
+                    straight(cell, fe->get_unit_support_points()[k]));
                   if (distance < best)
                     {
                       best    = distance;

@@ -15,6 +15,7 @@
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/fe_simplex_p.h>
 #include <deal.II/fe/mapping_fe.h>
+#include <deal.II/fe/mapping_fe_field.h>
 #include <deal.II/fe/mapping_q.h>
 #include <deal.II/fe/mapping_q1.h>
 #include <deal.II/fe/mapping_q_cache.h>
@@ -137,6 +138,8 @@ namespace vbe
           return t;
         }
       coarse.refine_global(settings.mesh.global_refinements);
+      if (curved.degree > 0 && settings.discretization.curved_geometry)
+        curve_refined_simplices(coarse, curved); // before it forgets parents
       dealii::Triangulation<dim> flat;
       dealii::GridGenerator::flatten_triangulation(coarse, flat);
       dealii::GridTools::partition_triangulation(
@@ -172,6 +175,10 @@ namespace vbe
                  const CurvedCoarseCells<dim>  &curved,
                  dealii::Triangulation<dim>    &triangulation)
     {
+      if (simplex && parameters.curved_geometry && curved.degree > 0 &&
+          parameters.fe_degree > 1)
+        return make_curved_simplex_mapping(triangulation, curved,
+                                           triangulation.get_communicator());
       if (simplex)
         return std::make_unique<dealii::MappingFE<dim>>(
           dealii::FE_SimplexP<dim>(1));
@@ -264,6 +271,10 @@ namespace vbe
     if (const auto *curved =
           dynamic_cast<const dealii::MappingQ<dim> *>(&mapping))
       degree_of_mapping = curved->get_degree();
+    else if (dynamic_cast<const dealii::MappingFEField<
+               dim, dim, dealii::TrilinosWrappers::MPI::Vector> *>(&mapping))
+      degree_of_mapping = 2; // curved simplices
+
 
     dof_handler.distribute_dofs(fe);
     owned_dofs = dof_handler.locally_owned_dofs();

@@ -70,10 +70,9 @@ namespace vbe
         "1",
         Patterns::Integer(1, 2),
         "Order of gmsh's elements (Mesh.ElementOrder): 1, straight-sided "
-        "cells; 2, curved quadrilaterals/hexahedra (quad9/hex27), each "
-        "cell's nodes read as its map, which refinement keeps "
-        "(doc/meshes.md, 'Curved geometry'); second-order "
-        "triangles/tetrahedra are refused." +
+        "cells; 2, curved cells (quad9, hex27, tri6, tet10), each cell's "
+        "nodes read as its map, which refinement keeps (doc/meshes.md, "
+        "'Curved geometry')." +
           geometry_only);
       prm.declare_entry(
         "Mesh recombine",

@@ -179,7 +179,7 @@ namespace vbe
       add_fields(disc, source(u), data_out, kept);
     // Curved cells are written as Lagrange cells of the mapping's degree,
     // their inner points mapped too, so that ParaView draws them curved.
-    const bool curved = disc.mapping_degree() > 1;
+    const bool curved = disc.mapping_degree() > 1 && !disc.is_simplex();
     data_out.build_patches(disc.mapping,
                            disc.fe.degree,
                            curved ? dealii::DataOut<dim>::curved_inner_cells :

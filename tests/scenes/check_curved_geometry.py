@@ -17,7 +17,7 @@
    geometry's error; on two ranks the curved Q2 error is the one rank's.
 3. The output draws curved cells: Lagrange cells with the mapped points.
 4. A gmsh mesh of order 2 (quad9, tests/scenes/quarter_disc.geo meshed
-   at run time) is read as curved cells: its area converges faster in the
+   at run time; hex27 and tet10 quarter cylinders) is read as curved cells: its area converges faster in the
    gmsh mesh size than order 1's h^2, and refinement keeps the geometry.
 Rates are asserted within 0.3 of their theory (the coarsest meshes are
 not yet asymptotic; the measured ones are printed).
@@ -111,32 +111,36 @@ def disc_areas(checker, args, work, order, sizes, refinements=0, ranks=1):
     return errors
 
 
-def cylinder_volumes(checker, args, work):
-    """Hexahedra of order 2 (hex27): the quarter cylinder's volume from the
-    27-node cells, against order 1's, at 0 and 1 refinements."""
+def cylinder_volumes(checker, args, work, geometry="quarter_cylinder.geo",
+                     ranks=1):
+    """Cells of order 2 (hex27, or tet10 for the _tets geometry): the
+    quarter cylinder's volume from the curved cells, against order 1's, at
+    0 and 1 refinements."""
     errors = {}
     for order in (1, 2):
         for refinements in (0, 1):
             sets = ["Dimension=3",
-                    "Mesh/File=quarter_cylinder.geo", "Mesh/Mesh size=0.25",
+                    "Mesh/File=" + geometry, "Mesh/Mesh size=0.25",
                     "Mesh/Mesh recombine=none",
                     "Mesh/Mesh element order=%d" % order,
                     "Mesh/Global refinements=%d" % refinements,
                     "Boundary conditions/Clamped boundary ids=1"]
-            result = sc.run(sc.vbe_command(args.vbe, "validate", DISC, sets),
-                            work, timeout=300, echo=False)
-            sc.require_success(checker, result, "vbe validate cylinder")
+            command = sc.on_ranks(sc.vbe_command(args.vbe, "validate", DISC,
+                                                 sets), ranks, args.mpiexec)
+            result = sc.run(command, work, timeout=300, echo=False)
+            sc.require_success(checker, result, "vbe validate " + geometry)
             volume = float(VOLUME.search(result.stdout).group(1))
             errors[(order, refinements)] = abs(volume - math.pi / 8) / (
                 math.pi / 8)
-    print("quarter cylinder, relative volume errors (order, refinements): "
-          "%s" % errors, flush=True)
-    checker.check(errors[(2, 0)] < errors[(1, 0)] / 1000, "cylinder: hex27 "
+    print("%s on %d rank(s), relative volume errors (order, refinements): "
+          "%s" % (geometry, ranks, errors), flush=True)
+    checker.check(errors[(2, 0)] < errors[(1, 0)] / 1000, "%s: order 2 "
                   "volume error %.3g < order 1's %.3g / 1000" % (
-                      errors[(2, 0)], errors[(1, 0)]))
-    checker.check(abs(errors[(2, 1)] - errors[(2, 0)]) <= 1e-12, "cylinder: "
-                  "refining the hex27 mesh keeps its volume (%.15g, %.15g)" %
-                  (errors[(2, 0)], errors[(2, 1)]))
+                      geometry, errors[(2, 0)], errors[(1, 0)]))
+    checker.check(abs(errors[(2, 1)] - errors[(2, 0)]) <= 1e-12, "%s: "
+                  "refining the order-2 mesh keeps its volume (%.15g, %.15g)"
+                  % (geometry, errors[(2, 0)], errors[(2, 1)]))
+    return errors
 
 
 def gmsh_second_order(checker, args, work):
@@ -197,6 +201,13 @@ def main():
     curved_output(checker, args, work)
     gmsh_second_order(checker, args, work)
     cylinder_volumes(checker, args, work)
+    tets = cylinder_volumes(checker, args, work, "quarter_cylinder_tets.geo")
+    if args.mpiexec:
+        two = cylinder_volumes(checker, args, work,
+                               "quarter_cylinder_tets.geo", ranks=2)
+        checker.check(abs(two[(2, 1)] - tets[(2, 1)]) <= 1e-12, "tet10 "
+                      "refined once on 2 ranks: volume error %.15g = one "
+                      "rank's %.15g" % (two[(2, 1)], tets[(2, 1)]))
 
     levels = (1, 2, 3)
     lame = {}

@@ -1,9 +1,12 @@
 #pragma once
 
+#include <deal.II/base/mpi.h>
 #include <deal.II/base/point.h>
 #include <deal.II/fe/mapping.h>
 #include <deal.II/grid/tria.h>
 
+#include <array>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -22,7 +25,11 @@ namespace vbe
   struct CurvedCoarseCells
   {
     unsigned int                                 degree = 0; // 0: none
+    bool                                         simplex = false;
     std::vector<std::vector<dealii::Point<dim>>> support_points;
+    /** Simplices, after curve_refined_simplices: the curved midpoint of
+     * each edge of the refined cells, by its two (moved) end points. */
+    std::map<std::array<double, 2 * dim>, dealii::Point<dim>> edge_midpoints;
   };
 
   /**
@@ -53,4 +60,27 @@ namespace vbe
   make_curved_mapping(dealii::Triangulation<dim>   &triangulation,
                       const CurvedCoarseCells<dim> &curved,
                       unsigned int                  degree);
+
+  /**
+   * Serial, for a second-order simplex mesh refined in place: moves the
+   * vertices of the refined cells onto their coarse cells' maps and
+   * records every edge's curved midpoint in curved.edge_midpoints (what
+   * the cells carry through flattening into the fully distributed mesh,
+   * which forgets their coarse cells). Call right after refinement.
+   */
+  template <int dim>
+  void
+  curve_refined_simplices(dealii::Triangulation<dim> &triangulation,
+                          CurvedCoarseCells<dim>     &curved);
+
+  /**
+   * The curved mapping of a (distributed) simplex mesh made from the cells
+   * curve_refined_simplices curved: a MappingFEField of FE_SimplexP(2)
+   * positions, the vertices' and the recorded edge midpoints'.
+   */
+  template <int dim>
+  std::unique_ptr<const dealii::Mapping<dim>>
+  make_curved_simplex_mapping(const dealii::Triangulation<dim> &triangulation,
+                              const CurvedCoarseCells<dim>     &curved,
+                              MPI_Comm                          comm);
 } // namespace vbe
