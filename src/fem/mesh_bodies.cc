@@ -1,9 +1,13 @@
 #include <vbe/base/input_error.h>
 #include <vbe/fem/mesh_bodies.h>
+#include <vbe/fem/mesh_manifolds.h>
+#include <vbe/fem/placed_manifold.h>
 
 #include <deal.II/base/bounding_box.h>
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/grid_tools.h>
+#include <deal.II/grid/manifold_lib.h>
+#include <deal.II/physics/transformations.h>
 
 #include <algorithm>
 #include <map>
@@ -86,17 +90,17 @@ namespace vbe
                        "bodies must be apart");
     }
 
-    // A face by its vertices' coordinates, sorted: the merge copies
-    // vertices verbatim (none is joined once refuse_touching passed), so
-    // a face of the merged mesh has exactly the key of its body's face,
-    // whatever order the merge gives its vertices.
-    template <int dim, typename FaceIterator>
+    // A cell, face or edge by its vertices' coordinates, sorted: the merge
+    // copies vertices verbatim (none is joined once refuse_touching
+    // passed), so an object of the merged mesh has exactly the key of its
+    // body's object, whatever order the merge gives its vertices.
+    template <int dim, typename ObjectIterator>
     std::vector<double>
-    face_key(const FaceIterator &face)
+    object_key(const ObjectIterator &object)
     {
       std::vector<dealii::Point<dim>> points;
-      for (const unsigned int v : face->vertex_indices())
-        points.push_back(face->vertex(v));
+      for (const unsigned int v : object->vertex_indices())
+        points.push_back(object->vertex(v));
       std::sort(points.begin(),
                 points.end(),
                 [](const dealii::Point<dim> &a, const dealii::Point<dim> &b) {
@@ -124,12 +128,12 @@ namespace vbe
         for (const auto &cell : body->active_cell_iterators())
           for (const auto &face : cell->face_iterators())
             if (face->at_boundary())
-              ids[face_key<dim>(face)] = face->boundary_id();
+              ids[object_key<dim>(face)] = face->boundary_id();
       for (const auto &cell : merged.active_cell_iterators())
         for (const auto &face : cell->face_iterators())
           if (face->at_boundary())
             {
-              const auto found = ids.find(face_key<dim>(face));
+              const auto found = ids.find(object_key<dim>(face));
               if (found == ids.end())
                 throw std::logic_error(
                   "merge_bodies: a boundary face of the merged mesh is no "
@@ -137,12 +141,171 @@ namespace vbe
               face->set_boundary_id(found->second);
             }
     }
+
+    // Calls @p act on every cell, face and (3D) edge of @p tria once.
+    template <int dim, typename Act>
+    void
+    for_each_object(const dealii::Triangulation<dim> &tria, const Act &act)
+    {
+      for (const auto &cell : tria.cell_iterators())
+        {
+          act(cell, 0);
+          for (const auto &face : cell->face_iterators())
+            act(face, 1);
+          if constexpr (dim == 3)
+            for (unsigned int l = 0; l < cell->n_lines(); ++l)
+              act(cell->line(l), 2);
+        }
+    }
+
+    // The manifold id of every object of the bodies, to their objects in
+    // the merged mesh (by object_key; kind 0 cells, 1 faces, 2 edges).
+    template <int dim>
+    void
+    copy_manifold_ids(const Bodies<dim>          &bodies,
+                      dealii::Triangulation<dim> &merged)
+    {
+      std::map<std::pair<int, std::vector<double>>, dealii::types::manifold_id>
+        ids;
+      for (const auto *body : bodies)
+        for_each_object(*body, [&](const auto &object, const int kind) {
+          ids[{kind, object_key<dim>(object)}] = object->manifold_id();
+        });
+      for_each_object(merged, [&](const auto &object, const int kind) {
+        const auto found = ids.find({kind, object_key<dim>(object)});
+        if (found == ids.end())
+          throw std::logic_error(
+            "merge_bodies: an object of the merged mesh is no body's");
+        object->set_manifold_id(found->second);
+      });
+    }
+
+    // rotate(degrees[, axis]) as the matrix GridTools::rotate applies.
+    template <int dim>
+    dealii::Tensor<2, dim>
+    rotation_matrix(const std::vector<double> &rotation)
+    {
+      if (rotation.empty())
+        return dealii::Tensor<2, dim>(dealii::unit_symmetric_tensor<dim>());
+      const double angle = rotation[0] * dealii::numbers::PI / 180.0;
+      namespace Rotations = dealii::Physics::Transformations::Rotations;
+      if constexpr (dim == 2)
+        return Rotations::rotation_matrix_2d(angle);
+      else
+        {
+          const dealii::Tensor<1, 3> axis({rotation[1], rotation[2], rotation[3]});
+          return Rotations::rotation_matrix_3d(axis / axis.norm(), angle);
+        }
+    }
+
+    template <int dim>
+    void
+    rotate(const std::vector<double> &rotation, dealii::Triangulation<dim> &body)
+    {
+      if (rotation.empty())
+        return;
+      const double angle = rotation[0] * dealii::numbers::PI / 180.0;
+      if constexpr (dim == 2)
+        dealii::GridTools::rotate(angle, body);
+      else
+        {
+          const dealii::Tensor<1, 3> axis({rotation[1], rotation[2], rotation[3]});
+          dealii::GridTools::rotate(axis / axis.norm(), angle, body);
+        }
+    }
+
+    // The manifolds are moved by (rotation, shift); the vertices were moved
+    // by GridTools. Both must be one motion, or refined points would leave
+    // the body's surface.
+    template <int dim>
+    void
+    check_same_motion(const std::vector<dealii::Point<dim>> &before,
+                      const dealii::Triangulation<dim>      &body,
+                      const dealii::Tensor<2, dim>          &rotation,
+                      const dealii::Tensor<1, dim>          &shift)
+    {
+      const auto  &after = body.get_vertices();
+      const double size =
+        dealii::GridTools::diameter(body) + shift.norm() + 1e-300;
+      for (std::size_t v = 0; v < before.size(); ++v)
+        if ((rotation * before[v] + shift - after[v]).norm() > 1e-12 * size)
+          throw std::logic_error(
+            "place_body: the manifolds' motion is not the vertices' motion");
+    }
+
+    // New manifold ids of @p body's objects; user flags visit each once.
+    template <int dim>
+    void
+    renumber_manifold_ids(
+      const std::map<dealii::types::manifold_id, dealii::types::manifold_id>
+                                 &new_ids,
+      dealii::Triangulation<dim> &body)
+    {
+      body.clear_user_flags();
+      for_each_object(body, [&](const auto &object, int) {
+        if (object->user_flag_set())
+          return;
+        object->set_user_flag();
+        const auto found = new_ids.find(object->manifold_id());
+        if (found != new_ids.end())
+          object->set_manifold_id(found->second);
+      });
+      body.clear_user_flags();
+    }
   } // namespace
+
+  template <int dim>
+  void
+  place_body(const MeshParameters::Body     &placement,
+             dealii::Triangulation<dim>     &body,
+             dealii::types::manifold_id     &next_id,
+             std::vector<BodyManifold<dim>> &manifolds)
+  {
+    const auto             rotation = rotation_matrix<dim>(placement.rotation);
+    dealii::Tensor<1, dim> shift; // no shift(...) given: none
+    for (unsigned int d = 0; d < dim && d < placement.shift.size(); ++d)
+      shift[d] = placement.shift[d];
+    const std::vector<dealii::Point<dim>> before = body.get_vertices();
+    rotate(placement.rotation, body);
+    dealii::GridTools::shift(shift, body);
+    check_same_motion(before, body, rotation, shift);
+    if (placement.flat)
+      {
+        body.set_all_manifold_ids(dealii::numbers::flat_manifold_id);
+        body.reset_all_manifolds();
+        return;
+      }
+    std::map<dealii::types::manifold_id, dealii::types::manifold_id> new_ids;
+    for (const auto id : body.get_manifold_ids())
+      {
+        if (id == dealii::numbers::flat_manifold_id)
+          continue;
+        const auto &original = body.get_manifold(id);
+        if (dynamic_cast<const dealii::FlatManifold<dim> *>(&original))
+          {
+            new_ids[id] = dealii::numbers::flat_manifold_id;
+            continue;
+          }
+        new_ids[id] = next_id;
+        if (dynamic_cast<const dealii::TransfiniteInterpolationManifold<dim> *>(
+              &original))
+          manifolds.push_back(
+            {next_id,
+             std::make_unique<dealii::TransfiniteInterpolationManifold<dim>>()});
+        else
+          manifolds.push_back(
+            {next_id,
+             std::make_unique<PlacedManifold<dim>>(original, rotation, shift)});
+        ++next_id;
+      }
+    renumber_manifold_ids(new_ids, body);
+  }
 
   template <int dim>
   void
   merge_bodies(const DiscretizationSettings &settings,
                const Bodies<dim>            &bodies,
+               std::vector<BodyManifold<dim>> manifolds,
                dealii::Triangulation<dim>   &merged)
   {
     for (std::size_t b = 0; b < bodies.size(); ++b)
@@ -161,14 +324,30 @@ namespace vbe
     if (merged.n_used_vertices() < apart)
       refuse_touching(settings, bodies, tolerance);
     copy_boundary_ids(bodies, merged);
+    copy_manifold_ids(bodies, merged);
+    for (auto &m : manifolds)
+      merged.set_manifold(m.id, *m.manifold);
+    bind_manifolds_to(merged); // the transfinite ones: on the merged cells
   }
 
   template void
+  place_body<2>(const MeshParameters::Body &,
+                dealii::Triangulation<2> &,
+                dealii::types::manifold_id &,
+                std::vector<BodyManifold<2>> &);
+  template void
+  place_body<3>(const MeshParameters::Body &,
+                dealii::Triangulation<3> &,
+                dealii::types::manifold_id &,
+                std::vector<BodyManifold<3>> &);
+  template void
   merge_bodies<2>(const DiscretizationSettings &,
                   const Bodies<2> &,
+                  std::vector<BodyManifold<2>>,
                   dealii::Triangulation<2> &);
   template void
   merge_bodies<3>(const DiscretizationSettings &,
                   const Bodies<3> &,
+                  std::vector<BodyManifold<3>>,
                   dealii::Triangulation<3> &);
 } // namespace vbe

@@ -83,26 +83,8 @@ namespace vbe
                            "D (deal.II does not implement it there)");
     }
 
-    // rotate(degrees[, axis]) of a body, about the origin; empty: none.
-    template <int dim>
-    void
-    rotate(const std::vector<double> &rotation,
-           dealii::Triangulation<dim> &body)
-    {
-      if (rotation.empty())
-        return;
-      const double angle = rotation[0] * dealii::numbers::PI / 180.0;
-      if constexpr (dim == 2)
-        dealii::GridTools::rotate(angle, body);
-      else
-        {
-          const dealii::Tensor<1, 3> axis({rotation[1], rotation[2], rotation[3]});
-          dealii::GridTools::rotate(axis / axis.norm(), angle, body);
-        }
-    }
-
-    // Mesh/Bodies: each body generated, of its material, rotated, shifted;
-    // then merged into one coarse mesh.
+    // Mesh/Bodies: each body generated, of its material, placed (rotated,
+    // shifted, its manifolds with it); then merged into one coarse mesh.
     template <int dim>
     void
     generate_bodies(const DiscretizationSettings &settings,
@@ -111,6 +93,8 @@ namespace vbe
       const auto &bodies = settings.mesh.bodies;
       std::vector<std::unique_ptr<dealii::Triangulation<dim>>> made;
       std::vector<const dealii::Triangulation<dim> *>          parts;
+      std::vector<BodyManifold<dim>>                           manifolds;
+      dealii::types::manifold_id                               next_manifold_id = 0;
       for (std::size_t b = 0; b < bodies.size(); ++b)
         {
           made.push_back(std::make_unique<dealii::Triangulation<dim>>());
@@ -123,14 +107,10 @@ namespace vbe
                          *made.back());
           for (const auto &cell : made.back()->active_cell_iterators())
             cell->set_material_id(bodies[b].material_id);
-          rotate(bodies[b].rotation, *made.back());
-          dealii::Tensor<1, dim> shift; // no shift(...) given: none
-          for (unsigned int d = 0; d < dim && d < bodies[b].shift.size(); ++d)
-            shift[d] = bodies[b].shift[d];
-          dealii::GridTools::shift(shift, *made.back());
+          place_body(bodies[b], *made.back(), next_manifold_id, manifolds);
           parts.push_back(made.back().get());
         }
-      merge_bodies(settings, parts, merged);
+      merge_bodies(settings, parts, std::move(manifolds), merged);
     }
 
     template <int dim>

@@ -24,8 +24,9 @@ namespace vbe
         "Several generated bodies in one mesh (Source = generator), e.g. "
         "bodies that meet by contact: entries separated by ';', each "
         "'generator(arguments) rotate(degrees[, axis_x, axis_y, axis_z]) "
-        "shift(x, y[, z]) material(id)', where rotate, shift and material "
-        "may be left out (no rotation, no shift, material id 0). "
+        "shift(x, y[, z]) material(id) flat()', where rotate, shift, "
+        "material and flat may be left out (no rotation, no shift, material "
+        "id 0, curved). "
         "'generator(arguments)' is a deal.II GridGenerator name with the "
         "text that Generator arguments would hold for it: ':' between "
         "arguments, ',' inside points, every argument written, the optional "
@@ -42,8 +43,11 @@ namespace vbe
         "place in the list (from 1); overlap without a shared vertex is "
         "left to the contact checks. Generator and Generator arguments are "
         "ignored when Bodies is set; Cell type and Material regions apply to "
-        "the merged mesh. The merged mesh has no curved manifolds: "
-        "refinement splits a curved body's cells (hyper_ball) flat. Empty: "
+        "the merged mesh. Each body keeps its generator's manifolds, "
+        "rotated and shifted with it, so a ball refines (and, with "
+        "Discretization/Geometry = curved, maps) onto its sphere as it "
+        "would alone; flat() drops them: its coarse cells are the body's "
+        "shape and refinement splits them flat (a polyhedral ball). Empty: "
         "the one body of Generator and Generator arguments.");
     }
 
@@ -320,12 +324,19 @@ namespace vbe
           const Call       &call    = calls[c];
           const std::string written = call.name + "(" + call.inside + ")";
           if (call.name != "shift" && call.name != "material" &&
-              call.name != "rotate")
+              call.name != "rotate" && call.name != "flat")
             return "'" + written +
-                   "' is none of rotate(...), shift(...), material(...)";
+                   "' is none of rotate(...), shift(...), material(...), "
+                   "flat()";
           if (!seen.insert(call.name).second)
             return call.name + "(...) is given twice";
-          if (call.name == "shift")
+          if (call.name == "flat")
+            {
+              if (!call.inside.empty())
+                return written + " takes nothing inside: flat()";
+              body.flat = true;
+            }
+          else if (call.name == "shift")
             {
               const std::string why =
                 parse_numbers(call,
@@ -382,7 +393,7 @@ namespace vbe
         why = "is empty";
       else if (why.empty() &&
                (calls[0].name == "shift" || calls[0].name == "material" ||
-                calls[0].name == "rotate"))
+                calls[0].name == "rotate" || calls[0].name == "flat"))
         why = "starts with " + calls[0].name + "(...), not with a generator";
       if (why.empty())
         why = parse_body_options(calls, context, body);
@@ -394,7 +405,7 @@ namespace vbe
                                                    "degrees, ax, ay, az") +
                          ")] [shift(" +
                          (context.dimension == 2 ? "x, y" : "x, y, z") +
-                         ")] [material(id)]')");
+                         ")] [material(id)] [flat()]')");
       body.generator_name      = calls[0].name;
       body.generator_arguments = calls[0].inside;
       return body;

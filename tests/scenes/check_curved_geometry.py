@@ -19,6 +19,11 @@
 4. A gmsh mesh of order 2 (quad9, tests/scenes/quarter_disc.geo meshed
    at run time; hex27 and tet10 quarter cylinders) is read as curved cells: its area converges faster in the
    gmsh mesh size than order 1's h^2, and refinement keeps the geometry.
+5. Bodies of Mesh/Bodies keep their curved geometry, moved with them: two
+   balls (one rotated about a skew axis, both shifted) have at every
+   refinement twice the volume of the one ball above, with Q2 curved cells,
+   on 1 and 2 ranks; with flat() their volume is the coarse polyhedra's
+   (inscribed cubes) at every refinement.
 Rates are asserted within 0.3 of their theory (the coarsest meshes are
 not yet asymptotic; the measured ones are printed).
 """
@@ -55,6 +60,54 @@ def ball_volumes(checker, args, work, degree, geometry, refinements):
     print("ball Q%d %s: relative volume errors %s rates %s" % (
         degree, geometry, errors, rates(errors)), flush=True)
     return errors
+
+
+TWO_BALLS = ("hyper_ball(0, 0, 0 : 0.1 : false) shift(-0.15, 0, 0.15)%s; "
+             "hyper_ball(0, 0, 0 : 0.1 : false) rotate(37, 1, 2, 3) "
+             "shift(0.15, 0.05, 0.2)%s")
+
+
+def bodies_volumes(checker, args, work, refinements, flat="", ranks=1):
+    """Relative volume errors of the two balls of Mesh/Bodies, Q2 curved,
+    against twice the sphere's (flat: against the coarse polyhedra's)."""
+    volumes = []
+    for r in refinements:
+        sets = ["Mesh/Bodies=" + TWO_BALLS % (flat, flat),
+                "Discretization/Finite element degree=2",
+                "Mesh/Global refinements=%d" % r, "Output/Probe points="]
+        command = sc.on_ranks(sc.vbe_command(args.vbe, "validate", BALL,
+                                             sets), ranks, args.mpiexec)
+        result = sc.run(command, work, timeout=300, echo=False)
+        sc.require_success(checker, result, "vbe validate two balls")
+        volumes.append(float(VOLUME.search(result.stdout).group(1)))
+    errors = [abs(v - 2 * BALL_VOLUME) / (2 * BALL_VOLUME) for v in volumes]
+    print("two balls%s on %d rank(s), Q2 curved: relative volume errors %s"
+          % (" flat()" if flat else "", ranks, errors), flush=True)
+    return volumes, errors
+
+
+def curved_bodies(checker, args, work, single_ball_errors):
+    _, errors = bodies_volumes(checker, args, work, (1, 2, 3))
+    for r, (two, one) in enumerate(zip(errors, single_ball_errors), 1):
+        # The same ball twice (one turned): its error, to round-off.
+        checker.check(abs(two - one) <= 1e-10, "two balls of Mesh/Bodies, "
+                      "%d refinements: relative volume error %.12g = the one "
+                      "ball's %.12g" % (r, two, one))
+    flat, _ = bodies_volumes(checker, args, work, (0, 2), " flat()")
+    checker.check(abs(flat[1] - flat[0]) <= 1e-12 * flat[0], "two balls "
+                  "flat(): refined twice, volume %.15g = the coarse "
+                  "polyhedra's %.15g" % (flat[1], flat[0]))
+    # hyper_ball's coarse outer faces are the faces of the cube inscribed
+    # in the sphere, of side 2 r / sqrt(3).
+    cubes = 2 * (2 * 0.1 / math.sqrt(3)) ** 3
+    checker.check(abs(flat[0] - cubes) <= 1e-12 * cubes, "two balls flat(): "
+                  "volume %.15g = two inscribed cubes' %.15g" % (flat[0],
+                                                                  cubes))
+    if args.mpiexec:
+        _, two_ranks = bodies_volumes(checker, args, work, (2,), ranks=2)
+        checker.check(abs(two_ranks[0] - errors[1]) <= 1e-12, "two balls on "
+                      "2 ranks, 2 refinements: %.15g = one rank's %.15g" % (
+                          two_ranks[0], errors[1]))
 
 
 def curved_output(checker, args, work):
@@ -198,6 +251,7 @@ def main():
     checker.check(q2[-1] < 1e-4, "ball volume, Q2 curved at 3 refinements: "
                   "relative error %.3g < 1e-4" % q2[-1])
 
+    curved_bodies(checker, args, work, q2)
     curved_output(checker, args, work)
     gmsh_second_order(checker, args, work)
     cylinder_volumes(checker, args, work)

@@ -2,8 +2,9 @@
 // boxes give the sum of their cells, each its material id, each face the
 // boundary id its own box gave it (merge_triangulations drops them), the
 // shifted bounding boxes, also split into simplices and as a
-// Discretization; one body without shift is the Generator's mesh; every
-// bad body is an InputError naming Mesh/Bodies and the body.
+// Discretization; one body without shift is the Generator's mesh; curved
+// bodies refine onto their moved surfaces (flat() onto their coarse
+// faces); every bad body is an InputError naming Mesh/Bodies and the body.
 
 #include <vbe/base/input_error.h>
 #include <vbe/experiment/scene.h>
@@ -209,25 +210,141 @@ TEST(MeshBodies, SimplexCellsSplitTheMergedMesh)
 TEST(MeshBodies, TwoBallsIn2dAndADiscretization)
 {
   // The example of the entry's documentation, in 2D: 5 cells a ball.
-  const auto mesh =
-    parse_mesh("set Bodies = hyper_ball(0, 0 : 0.5 : false) shift(-0.6, 0) "
-               "material(1); hyper_ball(0, 0 : 0.5 : false) shift(0.6, 0) "
-               "material(2)\nset Global refinements = 1",
-               2);
-  Scene s = vbe_test::neo_hookean_box(2, 1, "1, 1 : 0, 0 : 1, 1 : false");
-  s.mesh                 = mesh;
-  s.boundary.clamped_ids = {0};
-  s.materials[0].id      = 1;
-  s.materials.push_back(s.materials[0]);
-  s.materials[1].id = 2;
-  const Discretization<2> disc(discretization_settings(s), MPI_COMM_WORLD);
-  EXPECT_EQ(disc.triangulation.n_global_active_cells(), 2u * 5u * 4u);
-  // The coarse ball's outer vertices lie on its diagonals, and the merged
-  // mesh has no curved manifold to move new vertices outwards.
-  const double reach = 0.6 + 0.5 / std::sqrt(2.0);
-  const auto box = dealii::GridTools::compute_bounding_box(disc.triangulation);
-  EXPECT_NEAR(box.get_boundary_points().first[0], -reach, 1e-12);
-  EXPECT_NEAR(box.get_boundary_points().second[0], reach, 1e-12);
+  for (const std::string flat : {"", " flat()"})
+    {
+      const auto mesh = parse_mesh(
+        "set Bodies = hyper_ball(0, 0 : 0.5 : false) shift(-0.6, 0) "
+        "material(1)" + flat + "; hyper_ball(0, 0 : 0.5 : false) shift(0.6, "
+        "0) material(2)" + flat + "\nset Global refinements = 1",
+        2);
+      Scene s = vbe_test::neo_hookean_box(2, 1, "1, 1 : 0, 0 : 1, 1 : false");
+      s.mesh                 = mesh;
+      s.boundary.clamped_ids = {0};
+      s.materials[0].id      = 1;
+      s.materials.push_back(s.materials[0]);
+      s.materials[1].id = 2;
+      const Discretization<2> disc(discretization_settings(s), MPI_COMM_WORLD);
+      EXPECT_EQ(disc.triangulation.n_global_active_cells(), 2u * 5u * 4u);
+      // The coarse ball's outer vertices lie on its diagonals; refinement
+      // puts the new ones on the circle (its manifold, shifted with the
+      // ball), or with flat() halfway between them.
+      const double reach = 0.6 + (flat.empty() ? 0.5 : 0.5 / std::sqrt(2.0));
+      const auto   box =
+        dealii::GridTools::compute_bounding_box(disc.triangulation);
+      EXPECT_NEAR(box.get_boundary_points().first[0], -reach, 1e-12) << flat;
+      EXPECT_NEAR(box.get_boundary_points().second[0], reach, 1e-12) << flat;
+    }
+}
+
+namespace
+{
+  // The rotation by @p degrees about @p axis (Rodrigues' formula, written
+  // out here so that the test does not share the code's rotation).
+  dealii::Tensor<2, 3>
+  rodrigues(const double degrees, dealii::Tensor<1, 3> axis)
+  {
+    axis /= axis.norm();
+    const double         a = degrees * dealii::numbers::PI / 180;
+    dealii::Tensor<2, 3> r;
+    for (unsigned int i = 0; i < 3; ++i)
+      for (unsigned int j = 0; j < 3; ++j)
+        r[i][j] = std::cos(a) * (i == j) + (1 - std::cos(a)) * axis[i] * axis[j];
+    r[0][1] -= std::sin(a) * axis[2];
+    r[1][0] += std::sin(a) * axis[2];
+    r[0][2] += std::sin(a) * axis[1];
+    r[2][0] -= std::sin(a) * axis[1];
+    r[1][2] -= std::sin(a) * axis[0];
+    r[2][1] += std::sin(a) * axis[0];
+    return r;
+  }
+
+  // The largest |distance(v)| over boundary vertices v of cells that
+  // @p mine selects.
+  template <typename Distance, typename Mine>
+  double
+  farthest_boundary_vertex(const dealii::Triangulation<3> &tria,
+                           const Distance                 &distance,
+                           const Mine                     &mine)
+  {
+    double farthest = 0;
+    for (const auto &cell : tria.active_cell_iterators())
+      if (mine(cell->center()))
+        for (const auto &face : cell->face_iterators())
+          if (face->at_boundary())
+            for (const unsigned int v : face->vertex_indices())
+              farthest = std::max(farthest, std::abs(distance(face->vertex(v))));
+    return farthest;
+  }
+} // namespace
+
+TEST(MeshBodies, CurvedBodiesRefineOntoTheirMovedSurfaces)
+{
+  // A ball turned about a skew axis and shifted, and a cylinder (axis x,
+  // radius 0.1, half length 0.2) turned by 40 degrees about (1, 1, 0) and
+  // shifted: after two refinements every boundary vertex lies on the moved
+  // sphere, or on the moved cylinder's hull or caps, to round-off. With
+  // flat() the ball's refined vertices lie inside the sphere.
+  const dealii::Point<3>     ball_centre(0.5, 0, 0);
+  const dealii::Tensor<1, 3> cylinder_shift({-0.5, 0.1, 0});
+  const dealii::Tensor<1, 3> axis =
+    rodrigues(40, dealii::Tensor<1, 3>({1, 1, 0})) *
+    dealii::Tensor<1, 3>({1, 0, 0});
+  const auto ball_distance = [&](const dealii::Point<3> &p) {
+    return p.distance(ball_centre) - 0.1;
+  };
+  const auto cylinder_distance = [&](const dealii::Point<3> &p) {
+    const dealii::Tensor<1, 3> q      = p - dealii::Point<3>(cylinder_shift);
+    const double               along  = q * axis;
+    const double               radial = (q - along * axis).norm();
+    return std::min(std::abs(radial - 0.1), std::abs(std::abs(along) - 0.2));
+  };
+  for (const std::string flat : {"", " flat()"})
+    {
+      const auto mesh = parse_mesh(
+        "set Bodies = hyper_ball(0, 0, 0 : 0.1 : false) rotate(30, 1, 2, 3) "
+        "shift(0.5, 0, 0)" + flat + "; cylinder(0.1 : 0.2) rotate(40, 1, 1, "
+        "0) shift(-0.5, 0.1, 0)");
+      dealii::Triangulation<3> tria;
+      create_coarse_mesh(settings_of(mesh), tria);
+      tria.refine_global(2);
+      const auto in_ball = [](const dealii::Point<3> &c) { return c[0] > 0; };
+      const auto in_cylinder = [](const dealii::Point<3> &c) {
+        return c[0] < 0;
+      };
+      const double off_sphere =
+        farthest_boundary_vertex(tria, ball_distance, in_ball);
+      if (flat.empty())
+        EXPECT_LT(off_sphere, 1e-12);
+      else
+        EXPECT_GT(off_sphere, 0.1 * 0.05); // the coarse faces are planes
+      EXPECT_LT(farthest_boundary_vertex(tria, cylinder_distance, in_cylinder),
+                1e-12)
+        << flat;
+    }
+}
+
+TEST(MeshBodies, OneCurvedBodyIsTheGeneratorsMesh)
+{
+  // Unmoved, a body's manifolds are the generator's: refinement puts every
+  // vertex where it puts the Generator's, to the bit.
+  const std::string        ball = "0, 0, 0 : 0.1 : false";
+  dealii::Triangulation<3> from_generator, from_body;
+  create_coarse_mesh(settings_of(parse_mesh("set Generator = hyper_ball\n"
+                                            "set Generator arguments = " +
+                                            ball)),
+                     from_generator);
+  create_coarse_mesh(settings_of(parse_mesh("set Bodies = hyper_ball(" +
+                                            ball + ")")),
+                     from_body);
+  from_generator.refine_global(2);
+  from_body.refine_global(2);
+  std::set<std::vector<double>> generator_vertices, body_vertices;
+  for (const auto &v : from_generator.get_vertices())
+    generator_vertices.insert({v[0], v[1], v[2]});
+  for (const auto &v : from_body.get_vertices())
+    body_vertices.insert({v[0], v[1], v[2]});
+  EXPECT_EQ(body_vertices.size(), from_body.n_vertices());
+  EXPECT_EQ(body_vertices, generator_vertices);
 }
 
 TEST(MeshBodies, OneBodyIsTheGeneratorsMesh)
@@ -297,6 +414,10 @@ TEST(MeshBodies, BadBodiesNameTheEntryAndTheBody)
   expect_input_error(mesh_of(box + " rotate(90, 0, 0, 0)"),
                      {"Mesh/Bodies", "body 1", "zero axis"});
   expect_input_error(mesh_of(box + " rotate(90, 0, 0, 1) rotate(9, 1, 0, 0)"),
+                     {"Mesh/Bodies", "body 1", "twice"});
+  expect_input_error(mesh_of(box + " flat(1)"),
+                     {"Mesh/Bodies", "body 1", "flat()"});
+  expect_input_error(mesh_of(box + " flat() flat()"),
                      {"Mesh/Bodies", "body 1", "twice"});
   expect_input_error(mesh_of(box + " spin(90)"),
                      {"Mesh/Bodies", "body 1", "spin(90)"});

@@ -51,6 +51,9 @@ namespace vbe
        * none. Applied about the origin, before the shift. */
       std::vector<double> rotation;
       unsigned int        material_id = 0;
+      /** flat(): the body's manifolds dropped, its coarse cells refined
+       * flat (a polyhedron); otherwise they follow it rotated and shifted. */
+      bool flat = false;
     };
     /** Mesh/Bodies; empty: the one body of Generator and its arguments. */
     std::vector<Body> bodies;
