@@ -14,6 +14,11 @@ vbe_python_test(NAME scene_minimal_2d SCRIPT check_minimal_2d.py
 
 # Every 2D/3D volume generator of deal.II: runs at two refinements or is
 # refused in one line; known volumes converge (issue 27).
+# Inexact Newton: the Eisenstat-Walker forcing, tied to the stopping test,
+# costs no Newton iteration against near-exact solves (issue 28).
+vbe_python_test(NAME scene_forcing_costs_no_newton_iteration
+  SCRIPT check_forcing.py LABELS scene TIMEOUT 300
+  ARGS --scene ${CMAKE_SOURCE_DIR}/bench/performance/cantilever.prm)
 # Curved geometry: the ball's volume and Lame's thick sphere converge at
 # the mapping's order (issue 27).
 if(VBE_MPIEXEC)

@@ -57,7 +57,11 @@ namespace vbe
         "Inexact Newton: 'fixed' uses Relative tolerance in every solve; "
         "'eisenstat_walker' ties it to the Newton residual (Eisenstat & "
         "Walker 1996, choice 2: eta_k = 0.9 (|g_k| / |g_k-1|)^2, safeguarded, "
-        "in [Relative tolerance, 0.1]).");
+        "in [Relative tolerance, 0.1]) and to the stopping test: the first "
+        "solve asks for the square root of the reduction the test wants "
+        "(sqrt(Tolerance) for relative_gradient), and the solve after which "
+        "the model expects the test to pass for half of what it leaves of "
+        "the test's |g|.");
     }
 
     // The ML AMG hierarchy: when it is rebuilt and how it smooths.

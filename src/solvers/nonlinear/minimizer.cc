@@ -21,6 +21,16 @@ namespace vbe
     return false;
   }
 
+  double
+  ConvergenceTest::gradient_target(const double initial_gradient_norm) const
+  {
+    if (test == "gradient")
+      return std::max(absolute_tolerance, tolerance);
+    if (test == "relative_gradient")
+      return std::max(absolute_tolerance, tolerance * initial_gradient_norm);
+    return absolute_tolerance;
+  }
+
   bool
   ConvergenceTest::step_converged(const double max_step,
                                   const double time_step) const

@@ -248,7 +248,8 @@ namespace vbe
 
     /**
      * Inexact Newton: the linear tolerance follows the residual
-     * (Eisenstat-Walker, if the scene asks for it).
+     * (Eisenstat-Walker, if the scene asks for it), and in the iteration
+     * expected to be the last, the stopping test.
      */
     double
     linear_tolerance(const unsigned int iteration, const double gradient_norm)
@@ -263,11 +264,59 @@ namespace vbe
             eta = std::max(eta, 0.9 * forcing * forcing);
           forcing   = std::min(0.1, eta);
           tolerance = std::max(tolerance, forcing);
+          tolerance = last_iteration_tolerance(tolerance, ratio, gradient_norm);
         }
       else if (linear.forcing_term == "eisenstat_walker")
-        tolerance = std::max(tolerance, forcing);
+        {
+          forcing   = first_forcing(gradient_norm);
+          tolerance = std::max(tolerance, forcing);
+        }
       previous_gradient_norm = gradient_norm;
       return tolerance;
+    }
+
+    /**
+     * The first solve has no history. Newton's convergence doubles the
+     * decades of |g| it gains each iteration, so the first iteration's
+     * decades set how many follow: 0.1 (one decade) costs a strict test
+     * one more iteration on a mildly nonlinear step. The first solve
+     * therefore asks for the square root of the reduction the stopping
+     * test wants (sqrt(Tolerance) for the relative test), within
+     * [Relative tolerance, 0.1]; a more nonlinear step loosens the next
+     * solves through Eisenstat-Walker's ratio.
+     */
+    double
+    first_forcing(const double gradient_norm) const
+    {
+      const double target =
+        newton.convergence.gradient_target(report.initial_gradient_norm);
+      return std::clamp(std::sqrt(target / gradient_norm),
+                        newton.linear_parameters.relative_tolerance,
+                        0.1);
+    }
+
+    /**
+     * Eisenstat-Walker's model knows the residual's history, not the
+     * stopping test. Where the model expects the next |g| (|g| ratio^2,
+     * quadratic convergence) to pass the test, a linear residual above what
+     * the model leaves of the test's target would cost one more Newton
+     * iteration, and one far below it CG iterations no test needs: that
+     * solve goes to half of what is left (after Kelley 1995, sec. 6.3),
+     * within [Relative tolerance, 0.1].
+     */
+    double
+    last_iteration_tolerance(const double tolerance,
+                             const double ratio,
+                             const double gradient_norm) const
+    {
+      const double target =
+        newton.convergence.gradient_target(report.initial_gradient_norm);
+      const double predicted = gradient_norm * ratio * ratio;
+      if (!(predicted <= target))
+        return tolerance;
+      return std::clamp(0.5 * (target - predicted) / gradient_norm,
+                        newton.linear_parameters.relative_tolerance,
+                        0.1);
     }
 
     /**

@@ -85,6 +85,10 @@ namespace vbe
                        double initial_gradient_norm) const;
     bool
     step_converged(double max_step, double time_step) const;
+    /** The largest |g| gradient_converged accepts (for the step test, which
+     * looks at |g| only through the absolute tolerance, that one). */
+    double
+    gradient_target(double initial_gradient_norm) const;
   };
 
   /** The scene's 'Hessian projection' name as the enum. */
