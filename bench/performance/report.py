@@ -16,6 +16,45 @@ def fmt(x, digits=3):
     return f"{x:.{digits}g}"
 
 
+def target_lines(find, cases):
+    """The target table: vbe against FEniCSx on equal cores (issue 28), one
+    core against one and two against two."""
+    lines = ["## Targets (equal cores)", "",
+             "vbe's time over FEniCSx CG+GAMG's, each on the same cores: one "
+             "core (vbe one rank of one thread, FEniCSx one rank) and two "
+             "(vbe `mpirun -np 2`, one thread per rank, its recommended way; "
+             "and vbe's default single process, one rank of two assembly "
+             "threads; FEniCSx `mpirun -np 2`). Target: <= 0.5 on two cores.",
+             "",
+             "| dofs | degree | 1 core: vbe / FEniCSx | 2 cores: vbe np2 / FEniCSx np2 | "
+             "2 cores: vbe 1 rank x 2 threads / FEniCSx np2 | vbe np2 s/step | "
+             "FEniCSx np2 s/step | vbe np2 / np1 x 1 thread | FEniCSx np2 / np1 |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for d, n, k in cases:
+        threads = find("vbe default (auto)", k, d)
+        one = find("vbe default, 1 thread", k, d)
+        two = find("vbe default (auto)", k, d, 2)
+        peer_one = find("FEniCSx cg+gamg", k, d)
+        peer_two = find("FEniCSx cg+gamg", k, d, 2)
+
+        def over(a, b):
+            return a["seconds_per_step"] / b["seconds_per_step"] if a and b else None
+
+        lines.append(f"| {n:,} | Q{d} | {fmt(over(one, peer_one), 2)} | "
+                     f"{fmt(over(two, peer_two), 2)} | {fmt(over(threads, peer_two), 2)} | "
+                     f"{fmt(two and two['seconds_per_step'])} | "
+                     f"{fmt(peer_two and peer_two['seconds_per_step'])} | "
+                     f"{fmt(over(one, two), 2)} | {fmt(over(peer_one, peer_two), 2)} |")
+    lines += ["", "The np 1 runs are unpinned: one process runs at the speed of "
+              "whichever core it lands on, and this machine's two cores need not be "
+              "equally fast. [scaling.md](scaling.md) (`bench/performance/scaling.py`) "
+              "measures two ranks against one rank pinned to each core; "
+              "[equal_cores.md](equal_cores.md) (`bench/performance/equal_cores.py`) "
+              "the same comparison with every step counted, under a strict and a "
+              "loose stopping test.", ""]
+    return lines
+
+
 def main():
     path, doc, machine = sys.argv[1], sys.argv[2], sys.argv[3]
     with open(path) as f:
@@ -72,26 +111,7 @@ def main():
             lines.append(f"| {n:,} | " + " | ".join(cells) + " |")
         lines.append("")
 
-    lines += ["## Targets", "",
-              "| dofs | degree | vbe default s/step | FEniCSx cg+gamg s/step | ratio (target <= 0.5) | vbe np2 / np1 x 1 thread (target >= 1.7 at 70k) | vbe np2 / np1 x 2 threads | FEniCSx np2 / np1 |",
-              "|---|---|---|---|---|---|---|---|"]
-    for d, n, k in cases:
-        v = find("vbe default (auto)", k, d)
-        v1 = find("vbe default, 1 thread", k, d)
-        f = find("FEniCSx cg+gamg", k, d)
-        f2 = find("FEniCSx cg+gamg", k, d, 2)
-        v2 = find("vbe default (auto)", k, d, 2)
-        ratio = v["seconds_per_step"] / f["seconds_per_step"] if v and f else None
-        speedup = v["seconds_per_step"] / v2["seconds_per_step"] if v and v2 else None
-        speedup1 = v1["seconds_per_step"] / v2["seconds_per_step"] if v1 and v2 else None
-        peer = f["seconds_per_step"] / f2["seconds_per_step"] if f and f2 else None
-        lines.append(f"| {n:,} | Q{d} | {fmt(v and v['seconds_per_step'])} | "
-                     f"{fmt(f and f['seconds_per_step'])} | {fmt(ratio, 2)} | {fmt(speedup1, 2)} | "
-                     f"{fmt(speedup, 2)} | {fmt(peer, 2)} |")
-    lines += ["", "The np 1 columns are unpinned: one process runs at the speed of "
-              "whichever core it lands on, and this machine's two cores need not be "
-              "equally fast. [scaling.md](scaling.md) (`bench/performance/scaling.py`) "
-              "measures two ranks against one rank pinned to each core.", ""]
+    lines += target_lines(find, cases)
 
     lines += ["## Where vbe's time goes (seconds per Newton iteration, one rank)", "",
               "| run | dofs | Newton its | CG its / Newton it | assembly | linear setup (factorization / AMG) | linear solve | line search | output (whole run) | peak RSS MB | bytes / dof |",
