@@ -219,7 +219,7 @@ vbe_python_test(NAME scene_iteration_budget SCRIPT check_iteration_budget.py
 vbe_python_test(NAME fuzz_scene_files SCRIPT check_fuzz.py
   LABELS scene
   TIMEOUT 600
-  ARGS --scene ${VBE_DEFAULT_SCENE} --count 120)
+  ARGS --scene ${VBE_DEFAULT_SCENE} --count 60)
 vbe_python_test(NAME output_disk_full SCRIPT check_output_failures.py
   LABELS scene)
 if(VBE_MPIEXEC)

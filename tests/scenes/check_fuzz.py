@@ -15,7 +15,7 @@ must be one of
 never a signal (segfault, abort), exit 3 (internal error), another code,
 or a hang (60 s). The same seed gives the same mutations, so a failure
 prints its seed and case number and the mutated file is kept in the work
-folder. --count sets the number of cases (ctest runs a few hundred; the
+folder. --count sets the number of cases (ctest runs 60; the
 longer run in bench/fuzz.py runs thousands).
 """
 
