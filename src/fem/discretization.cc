@@ -275,7 +275,6 @@ namespace vbe
                dim, dim, dealii::TrilinosWrappers::MPI::Vector> *>(&mapping))
       degree_of_mapping = 2; // curved simplices
 
-
     dof_handler.distribute_dofs(fe);
     owned_dofs = dof_handler.locally_owned_dofs();
     dealii::DoFTools::extract_locally_relevant_dofs(dof_handler, relevant_dofs);

@@ -180,7 +180,8 @@ namespace vbe
       });
     }
 
-    // rotate(degrees[, axis]) as the matrix GridTools::rotate applies.
+    // rotate(degrees[, axis]) as a matrix: about the origin, the axis
+    // normalized; the identity for none.
     template <int dim>
     dealii::Tensor<2, dim>
     rotation_matrix(const std::vector<double> &rotation)
@@ -196,41 +197,6 @@ namespace vbe
           const dealii::Tensor<1, 3> axis({rotation[1], rotation[2], rotation[3]});
           return Rotations::rotation_matrix_3d(axis / axis.norm(), angle);
         }
-    }
-
-    template <int dim>
-    void
-    rotate(const std::vector<double> &rotation, dealii::Triangulation<dim> &body)
-    {
-      if (rotation.empty())
-        return;
-      const double angle = rotation[0] * dealii::numbers::PI / 180.0;
-      if constexpr (dim == 2)
-        dealii::GridTools::rotate(angle, body);
-      else
-        {
-          const dealii::Tensor<1, 3> axis({rotation[1], rotation[2], rotation[3]});
-          dealii::GridTools::rotate(axis / axis.norm(), angle, body);
-        }
-    }
-
-    // The manifolds are moved by (rotation, shift); the vertices were moved
-    // by GridTools. Both must be one motion, or refined points would leave
-    // the body's surface.
-    template <int dim>
-    void
-    check_same_motion(const std::vector<dealii::Point<dim>> &before,
-                      const dealii::Triangulation<dim>      &body,
-                      const dealii::Tensor<2, dim>          &rotation,
-                      const dealii::Tensor<1, dim>          &shift)
-    {
-      const auto  &after = body.get_vertices();
-      const double size =
-        dealii::GridTools::diameter(body) + shift.norm() + 1e-300;
-      for (std::size_t v = 0; v < before.size(); ++v)
-        if ((rotation * before[v] + shift - after[v]).norm() > 1e-12 * size)
-          throw std::logic_error(
-            "place_body: the manifolds' motion is not the vertices' motion");
     }
 
     // New manifold ids of @p body's objects; user flags visit each once.
@@ -265,10 +231,12 @@ namespace vbe
     dealii::Tensor<1, dim> shift; // no shift(...) given: none
     for (unsigned int d = 0; d < dim && d < placement.shift.size(); ++d)
       shift[d] = placement.shift[d];
-    const std::vector<dealii::Point<dim>> before = body.get_vertices();
-    rotate(placement.rotation, body);
-    dealii::GridTools::shift(shift, body);
-    check_same_motion(before, body, rotation, shift);
+    // One motion for the vertices and (below) for the manifolds.
+    dealii::GridTools::transform(
+      [&](const dealii::Point<dim> &p) {
+        return dealii::Point<dim>(rotation * p + shift);
+      },
+      body);
     if (placement.flat)
       {
         body.set_all_manifold_ids(dealii::numbers::flat_manifold_id);
