@@ -1,3 +1,4 @@
+#include <vbe/fem/coarse_cell_maps.h>
 #include <vbe/fem/curved_coarse_cells.h>
 
 #include <deal.II/base/geometry_info.h>
@@ -256,19 +257,13 @@ namespace vbe
     const dealii::MappingQ1<dim> straight;
     // The coarse cell's map at unit point @p xi of @p cell (straight).
     const auto curved_point = [&](const auto &cell, const dealii::Point<dim> &xi) {
-      auto coarse = cell;
-      while (coarse->level() > 0)
-        coarse = coarse->parent();
+      const auto               coarse    = coarse_ancestor(cell);
       const dealii::Point<dim> xi_coarse =
         cell->level() == 0 ?
           xi :
           straight.transform_real_to_unit_cell(
             coarse, straight.transform_unit_to_real_cell(cell, xi));
-      const auto        &nodes = curved.support_points[coarse->index()];
-      dealii::Point<dim> x;
-      for (unsigned int k = 0; k < nodes.size(); ++k)
-        x += fe.shape_value(k, xi_coarse) * nodes[k];
-      return x;
+      return coarse_map_point(curved, fe, coarse, xi_coarse);
     };
     // MappingQ's support points: Gauss-Lobatto points, hierarchic order.
     std::unique_ptr<const dealii::Mapping<dim>> mapping;
@@ -298,13 +293,7 @@ namespace vbe
         for (const unsigned int v : cell->vertex_indices())
           moved[cell->vertex_index(v)] = curved_point(
             cell, dealii::GeometryInfo<dim>::unit_cell_vertex(v));
-    for (const auto &cell : triangulation.cell_iterators())
-      for (const unsigned int v : cell->vertex_indices())
-        {
-          const auto found = moved.find(cell->vertex_index(v));
-          if (found != moved.end())
-            cell->vertex(v) = found->second;
-        }
+    move_vertices(triangulation, moved);
     return mapping;
   }
 

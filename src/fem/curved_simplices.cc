@@ -1,3 +1,4 @@
+#include <vbe/fem/coarse_cell_maps.h>
 #include <vbe/fem/curved_coarse_cells.h>
 
 #include <deal.II/dofs/dof_handler.h>
@@ -147,18 +148,12 @@ namespace vbe
   {
     const dealii::FE_SimplexP<dim> fe(2);
     const auto curved_point = [&](const auto &cell, const dealii::Point<dim> &xi) {
-      auto coarse = cell;
-      while (coarse->level() > 0)
-        coarse = coarse->parent();
+      const auto         coarse   = coarse_ancestor(cell);
       dealii::Point<dim> straight = cell->vertex(0);
       for (unsigned int i = 0; i < dim; ++i)
         straight += xi[i] * (cell->vertex(i + 1) - cell->vertex(0));
-      const dealii::Point<dim> xi_coarse = unit_point<dim>(coarse, straight);
-      const auto        &nodes = curved.support_points[coarse->index()];
-      dealii::Point<dim> x;
-      for (unsigned int k = 0; k < nodes.size(); ++k)
-        x += fe.shape_value(k, xi_coarse) * nodes[k];
-      return x;
+      return coarse_map_point(curved, fe, coarse,
+                              unit_point<dim>(coarse, straight));
     };
     std::map<unsigned int, dealii::Point<dim>> moved;
     std::vector<std::pair<std::array<unsigned int, 2>, dealii::Point<dim>>>
@@ -181,13 +176,7 @@ namespace vbe
     for (const auto &[ends, x] : midpoints)
       curved.edge_midpoints[edge_key(moved.at(ends[0]), moved.at(ends[1]))] =
         x;
-    for (const auto &cell : triangulation.cell_iterators())
-      for (const unsigned int v : cell->vertex_indices())
-        {
-          const auto found = moved.find(cell->vertex_index(v));
-          if (found != moved.end())
-            cell->vertex(v) = found->second;
-        }
+    move_vertices(triangulation, moved);
   }
 
   template <int dim>
