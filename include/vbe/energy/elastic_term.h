@@ -47,6 +47,14 @@ namespace vbe
     const Material<dim> &
     material(dealii::types::material_id id) const;
 
+    /** The model of each material id. */
+    const std::map<dealii::types::material_id,
+                   std::shared_ptr<const Material<dim>>> &
+    models() const
+    {
+      return materials;
+    }
+
   private:
     std::map<dealii::types::material_id, std::shared_ptr<const Material<dim>>>
       materials;

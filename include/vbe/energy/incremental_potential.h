@@ -54,6 +54,13 @@ namespace vbe
       return energy_terms;
     }
 
+    /** Whether any term couples dofs across cells (contact pairs). */
+    bool
+    has_global_terms() const
+    {
+      return !global_terms.empty();
+    }
+
     /** Times the global terms (their evaluations, the Hessian's widened
      * pattern, their part of max_feasible_step: broad phase, narrow phase,
      * CCD, pair assembly) in the section "surface contact" of @p timer,

@@ -37,6 +37,26 @@ namespace vbe
                           EvaluationLevel      level,
                           CellContribution    &out) const override;
 
+    /** The density of material @p id. */
+    double
+    density(const dealii::types::material_id id) const
+    {
+      return densities.at(id);
+    }
+
+    /** 1 / dt^2 of the current step: the weight of the mass in H. */
+    double
+    mass_weight() const
+    {
+      return inverse_dt_squared;
+    }
+
+    bool
+    is_lumped() const
+    {
+      return lumped;
+    }
+
   private:
     std::map<dealii::types::material_id, double> densities;
     bool                                         lumped;

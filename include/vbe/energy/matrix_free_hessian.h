@@ -1,0 +1,164 @@
+#pragma once
+
+#include <vbe/energy/incremental_potential.h>
+#include <vbe/material/material.h>
+
+#include <deal.II/base/vectorization.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/fe/fe_system.h>
+#include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/la_parallel_vector.h>
+#include <deal.II/matrix_free/matrix_free.h>
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace vbe
+{
+  template <int dim>
+  class ElasticTerm;
+  template <int dim>
+  class InertiaTerm;
+
+  /** The vectors of the matrix-free levels (MatrixFree needs deal.II's own
+   * distributed vectors; Trilinos vectors do not work with it in parallel). */
+  using LevelVector = dealii::LinearAlgebra::distributed::Vector<double>;
+
+  /**
+   * @brief H(u) v without a matrix, for Q_p (p >= 1) on hexahedra: the
+   * elastic tangent and the consistent mass of the potential's terms,
+   * applied cell by cell with sum factorization (FEEvaluation).
+   *
+   * linearize(u) evaluates the material tangent dP/dF at every quadrature
+   * point (projected there where asked) and keeps it as the upper triangle of the symmetric dim^2 x dim^2 matrix: 45 numbers per
+   * point in 3D, whatever the model, so that every material works and the
+   * product needs no material call. The mass term keeps rho per point.
+   *
+   * The same cached points serve a hierarchy of degrees p, ..., 1 (the
+   * degree halved each level) on one MatrixFree object with one DoFHandler
+   * per degree: the levels' cell batches are the same, so the coarse
+   * levels are the fine tangent rediscretized, which the p-multigrid
+   * (MatrixFreeMultigrid) smooths on. Level 0 is Q1, the last level the
+   * discretization's own space. Constrained rows are identity rows (the
+   * assembled Hessian's are too, up to their diagonal value).
+   */
+  template <int dim>
+  class MatrixFreeHessian
+  {
+  public:
+    /**
+     * Why @p potential's Hessian cannot be applied matrix-free with
+     * @p projection (a term other than elasticity, inertia and dead loads,
+     * contact pairs, simplices, element projection, lumped mass), or ""
+     * if it can.
+     */
+    static std::string
+    unsupported_reason(const IncrementalPotential<dim> &potential,
+                       HessianProjection                projection);
+
+    /** The levels of @p potential's discretization; throws if
+     * unsupported_reason() is not empty for HessianProjection::none. */
+    explicit MatrixFreeHessian(const IncrementalPotential<dim> &potential);
+    ~MatrixFreeHessian();
+
+    /** Caches the tangent at the owned vector @p u, projected at each
+     * quadrature point if @p projection says so. */
+    void
+    linearize(const VectorType &u, HessianProjection projection);
+
+    /** H + @p w M from the next product on (the regularized fallback). */
+    void
+    set_mass_shift(double w)
+    {
+      mass_shift = w;
+    }
+
+    unsigned int
+    n_levels() const
+    {
+      return level_degrees.size();
+    }
+
+    unsigned int
+    degree(const unsigned int level) const
+    {
+      return level_degrees[level];
+    }
+
+    /** dst = H src on @p level (src's ghosts are updated here). */
+    void
+    vmult(unsigned int level, LevelVector &dst, const LevelVector &src) const;
+
+    /** The diagonal of H on @p level (1 on constrained rows). */
+    void
+    compute_diagonal(unsigned int level, LevelVector &diagonal) const;
+
+    /** H on @p level as a Trilinos matrix (for ML on the coarsest level);
+     * reinitializes @p matrix with the level's sparsity. */
+    void
+    assemble(unsigned int level, MatrixType &matrix) const;
+
+    /** A vector of @p level's partition (owned + ghosts), zeroed. */
+    void
+    initialize_vector(unsigned int level, LevelVector &v) const;
+
+    const dealii::DoFHandler<dim> &
+    dof_handler(unsigned int level) const;
+
+    const dealii::AffineConstraints<double> &
+    constraints(unsigned int level) const;
+
+    /** Rigid-body modes of @p level's space (ML's near-null space). */
+    std::vector<VectorType>
+    rigid_body_modes(unsigned int level) const;
+
+    const Discretization<dim> &
+    discretization() const
+    {
+      return disc;
+    }
+
+    /** Bytes of the cached quadrature-point data. */
+    std::size_t
+    cache_bytes() const;
+
+    /** Bytes of the MatrixFree object (index and mapping data). */
+    std::size_t
+    matrix_free_bytes() const;
+
+    /** The number of doubles kept per quadrature point for the tangent. */
+    static constexpr unsigned int n_tangent_entries =
+      dim * dim * (dim * dim + 1) / 2;
+
+    /** What one cell batch's kernels need: the cache and the scalars. */
+    struct PointData;
+
+  private:
+    PointData
+    point_data(unsigned int batch) const;
+
+    /** Calls @p kernel with the FEEvaluation of @p level's degree. */
+    template <typename Kernel>
+    void
+    with_evaluator(unsigned int level, const Kernel &kernel) const;
+
+    const Discretization<dim>                      &disc;
+    std::map<dealii::types::material_id, std::shared_ptr<const Material<dim>>>
+                                                    materials;
+    std::shared_ptr<const InertiaTerm<dim>>         inertia;
+    std::vector<unsigned int>                       level_degrees;
+    std::vector<std::unique_ptr<dealii::FESystem<dim>>> level_fe;
+    std::vector<std::unique_ptr<dealii::DoFHandler<dim>>> level_dofs;
+    std::vector<dealii::AffineConstraints<double>>  level_constraints;
+    unsigned int                                    n_q_points_1d = 0;
+    dealii::MatrixFree<dim, double>                 matrix_free;
+    // Per cell batch and quadrature point: the tangent's upper triangle;
+    // the density (1 without inertia: the mass of the H + w M fallback).
+    std::vector<dealii::VectorizedArray<double>>    tangent;
+    std::vector<dealii::VectorizedArray<double>>    density;
+    double                                          mass_shift = 0.0;
+    mutable LevelVector                             ghosted_u;
+  };
+} // namespace vbe

@@ -1,0 +1,79 @@
+#pragma once
+
+#include <vbe/energy/matrix_free_hessian.h>
+#include <vbe/solvers/linear/linear_solver.h>
+#include <vbe/solvers/linear/linear_solver_parameters.h>
+
+#include <deal.II/lac/trilinos_precondition.h>
+
+#include <memory>
+
+class Epetra_MultiVector;
+
+namespace vbe
+{
+  /**
+   * @brief CG on the matrix-free Hessian (MatrixFreeHessian), preconditioned
+   * by a p-multigrid V-cycle on matrix-free levels: Chebyshev smoothing in
+   * D^-1 H on every level of degree >= 2 (D the diagonal, computed without
+   * a matrix), polynomial transfer between the degrees
+   * (MGTransferGlobalCoarsening), and one ML V-cycle (rigid-body modes as
+   * near-null space) on the Q1 level, whose matrix is the only one
+   * assembled, from the same cached quadrature-point tangent.
+   *
+   * The Newton minimizer calls linearize() where it would assemble H,
+   * setup() where it would factorize or build a preconditioner, and
+   * solve() with the forcing tolerance; vectors are the minimizer's
+   * Trilinos vectors, copied to the levels' distributed vectors at the
+   * ends of a solve.
+   */
+  template <int dim>
+  class MatrixFreeMultigrid
+  {
+  public:
+    MatrixFreeMultigrid(const IncrementalPotential<dim> &potential,
+                        const LinearSolverParameters    &parameters);
+    ~MatrixFreeMultigrid();
+
+    /** H at @p u (projected per quadrature point if asked), no shift. */
+    void
+    linearize(const VectorType &u, HessianProjection projection);
+
+    /** Smoothers and coarse solve for H + @p mass_shift M (kept while
+     * neither the linearization nor the shift change). */
+    LinearSolveReport
+    setup(double mass_shift);
+
+    /** x = (H + shift M)^-1 b to the relative residual @p tolerance. */
+    LinearSolveReport
+    solve(VectorType &x, const VectorType &b, double tolerance);
+
+    /** The largest diagonal entry of H (unshifted) on the finest level:
+     * the stiffness scale of the regularized fallback. */
+    double
+    max_diagonal() const
+    {
+      return largest_diagonal;
+    }
+
+    const MatrixFreeHessian<dim> &
+    hessian() const
+    {
+      return *operator_levels;
+    }
+
+    /** Bytes held: cached tangent, MatrixFree data, coarse matrix. */
+    std::size_t
+    memory_bytes() const;
+
+    class Levels;
+
+  private:
+    LinearSolverParameters                  parameters;
+    std::unique_ptr<MatrixFreeHessian<dim>> operator_levels;
+    std::unique_ptr<Levels>                 levels;
+    bool                                    ready = false;
+    double                                  prepared_shift = 0.0;
+    double                                  largest_diagonal = 0.0;
+  };
+} // namespace vbe

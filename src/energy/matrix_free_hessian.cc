@@ -1,0 +1,520 @@
+#include <vbe/energy/dead_load_terms.h>
+#include <vbe/energy/elastic_term.h>
+#include <vbe/energy/gravity_term.h>
+#include <vbe/energy/inertia_term.h>
+#include <vbe/energy/matrix_free_hessian.h>
+#include <vbe/fem/rigid_body_modes.h>
+#include <vbe/material/tangent_projection.h>
+
+#include <deal.II/base/parallel.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/matrix_free/fe_evaluation.h>
+#include <deal.II/matrix_free/tools.h>
+#include <deal.II/lac/trilinos_sparsity_pattern.h>
+
+#include <stdexcept>
+#include <type_traits>
+
+namespace vbe
+{
+  using dealii::VectorizedArray;
+  using VA = VectorizedArray<double>;
+
+  template <int dim>
+  std::string
+  MatrixFreeHessian<dim>::unsupported_reason(
+    const IncrementalPotential<dim> &potential,
+    const HessianProjection          projection)
+  {
+    const Discretization<dim> &disc = potential.discretization();
+    if (disc.is_simplex())
+      return "the cells are simplices (sum factorization needs hexahedra)";
+    if (!disc.quadrature.is_tensor_product())
+      return "the quadrature is not a tensor product";
+    if (projection == HessianProjection::element)
+      return "'Hessian projection = element' needs the cell matrices";
+    if (potential.has_global_terms())
+      return "contact between surfaces couples dofs of different cells";
+    for (const auto &term : potential.terms())
+      {
+        if (dynamic_cast<const ElasticTerm<dim> *>(term.get()) ||
+            dynamic_cast<const GravityTerm<dim> *>(term.get()) ||
+            dynamic_cast<const DeadLoadTerm<dim> *>(term.get()))
+          continue;
+        if (const auto *inertia =
+              dynamic_cast<const InertiaTerm<dim> *>(term.get()))
+          {
+            if (inertia->is_lumped())
+              return "the mass is lumped";
+            continue;
+          }
+        return "the term '" + term->name() + "' has no matrix-free Hessian";
+      }
+    return "";
+  }
+
+  namespace
+  {
+    /** The degrees of the levels, coarsest first: p, p/2, ..., 1 reversed. */
+    std::vector<unsigned int>
+    halved_degrees(unsigned int p)
+    {
+      std::vector<unsigned int> degrees{p};
+      while (p > 1)
+        degrees.insert(degrees.begin(), p /= 2);
+      return degrees;
+    }
+
+    /**
+     * The zero boundary values of a coarse level, read off the fine
+     * constraints: a boundary face whose fine dofs of a component are all
+     * constrained, not all by hanging nodes, is clamped in that component,
+     * and so are the coarse dofs of that face and component.
+     */
+    template <int dim>
+    void
+    add_clamped_faces(const dealii::DoFHandler<dim>           &fine,
+                      const dealii::AffineConstraints<double> &fine_constraints,
+                      const dealii::DoFHandler<dim>           &coarse,
+                      dealii::AffineConstraints<double>       &constraints)
+    {
+      const dealii::IndexSet relevant =
+        dealii::DoFTools::extract_locally_relevant_dofs(fine);
+      dealii::AffineConstraints<double> hanging(relevant);
+      dealii::DoFTools::make_hanging_node_constraints(fine, hanging);
+      hanging.close();
+
+      const auto &fine_fe   = fine.get_fe();
+      const auto &coarse_fe = coarse.get_fe();
+      std::vector<dealii::types::global_dof_index> fine_face(
+        fine_fe.n_dofs_per_face()),
+        coarse_face(coarse_fe.n_dofs_per_face());
+      auto coarse_cell = coarse.begin_active();
+      for (const auto &cell : fine.active_cell_iterators())
+        {
+          if (!cell->is_artificial() && cell->at_boundary())
+            for (const unsigned int f : cell->face_indices())
+              {
+                if (!cell->face(f)->at_boundary())
+                  continue;
+                cell->face(f)->get_dof_indices(fine_face);
+                coarse_cell->face(f)->get_dof_indices(coarse_face);
+                for (unsigned int c = 0; c < dim; ++c)
+                  {
+                    bool all = true, one_not_hanging = false;
+                    for (unsigned int i = 0; i < fine_face.size(); ++i)
+                      if (fine_fe.face_system_to_component_index(i).first == c)
+                        {
+                          all = all && fine_constraints.is_constrained(fine_face[i]);
+                          one_not_hanging = one_not_hanging ||
+                                            !hanging.is_constrained(fine_face[i]);
+                        }
+                    if (!all || !one_not_hanging)
+                      continue;
+                    for (unsigned int i = 0; i < coarse_face.size(); ++i)
+                      if (coarse_fe.face_system_to_component_index(i).first == c &&
+                          constraints.can_store_line(coarse_face[i]) &&
+                          !constraints.is_constrained(coarse_face[i]))
+                        constraints.add_line(coarse_face[i]);
+                  }
+              }
+          ++coarse_cell;
+        }
+    }
+
+    /** Calls kernel(integral_constant<degree>, integral_constant<n_q>)
+     * with compile-time sizes where they are instantiated, (-1, 0): the
+     * runtime-degree FEEvaluation otherwise. */
+    template <typename Kernel>
+    void
+    dispatch_degree(const unsigned int degree,
+                    const unsigned int n_q,
+                    const Kernel      &kernel)
+    {
+      using std::integral_constant;
+      if (n_q == 2 && degree == 1)
+        kernel(integral_constant<int, 1>(), integral_constant<int, 2>());
+      else if (n_q == 3 && degree == 1)
+        kernel(integral_constant<int, 1>(), integral_constant<int, 3>());
+      else if (n_q == 3 && degree == 2)
+        kernel(integral_constant<int, 2>(), integral_constant<int, 3>());
+      else if (n_q == 4 && degree == 1)
+        kernel(integral_constant<int, 1>(), integral_constant<int, 4>());
+      else if (n_q == 4 && degree == 3)
+        kernel(integral_constant<int, 3>(), integral_constant<int, 4>());
+      else if (n_q == 5 && degree == 1)
+        kernel(integral_constant<int, 1>(), integral_constant<int, 5>());
+      else if (n_q == 5 && degree == 2)
+        kernel(integral_constant<int, 2>(), integral_constant<int, 5>());
+      else if (n_q == 5 && degree == 4)
+        kernel(integral_constant<int, 4>(), integral_constant<int, 5>());
+      else
+        kernel(integral_constant<int, -1>(), integral_constant<int, 0>());
+    }
+  } // namespace
+
+  template <int dim>
+  struct MatrixFreeHessian<dim>::PointData
+  {
+    const VA    *tangent; // n_q_points x n_tangent_entries
+    const VA    *density; // n_q_points
+    double       mass_coefficient;
+  };
+
+  namespace
+  {
+    /**
+     * The quadrature-point work of H v on an evaluated FEEvaluation:
+     * A : grad v from the cached upper triangle, and the mass.
+     */
+    template <int dim, typename Evaluator, typename Data>
+    void
+    submit_hessian_action(Evaluator &phi, const Data &data)
+    {
+      constexpr unsigned int n = dim * dim;
+      const bool mass = data.mass_coefficient != 0.0;
+      for (const unsigned int q : phi.quadrature_point_indices())
+        {
+          const auto grad = phi.get_gradient(q);
+          VA         g[n], o[n];
+          for (unsigned int c = 0; c < dim; ++c)
+            for (unsigned int J = 0; J < dim; ++J)
+              {
+                g[c * dim + J] = grad[c][J];
+                o[c * dim + J] = 0.0;
+              }
+          const VA *t = data.tangent + q * (n * (n + 1) / 2);
+          for (unsigned int I = 0; I < n; ++I)
+            {
+              o[I] += (*t) * g[I];
+              ++t;
+              for (unsigned int K = I + 1; K < n; ++K, ++t)
+                {
+                  o[I] += (*t) * g[K];
+                  o[K] += (*t) * g[I];
+                }
+            }
+          dealii::Tensor<1, dim, dealii::Tensor<1, dim, VA>> flux;
+          for (unsigned int c = 0; c < dim; ++c)
+            for (unsigned int J = 0; J < dim; ++J)
+              flux[c][J] = o[c * dim + J];
+          phi.submit_gradient(flux, q);
+          if (mass)
+            phi.submit_value(phi.get_value(q) *
+                               (data.mass_coefficient * data.density[q]),
+                             q);
+        }
+    }
+
+    dealii::EvaluationFlags::EvaluationFlags
+    hessian_flags(const bool mass)
+    {
+      return mass ? dealii::EvaluationFlags::values |
+                      dealii::EvaluationFlags::gradients :
+                    dealii::EvaluationFlags::gradients;
+    }
+  } // namespace
+
+  template <int dim>
+  MatrixFreeHessian<dim>::MatrixFreeHessian(
+    const IncrementalPotential<dim> &potential)
+    : disc(potential.discretization())
+  {
+    const std::string reason =
+      unsupported_reason(potential, HessianProjection::none);
+    if (!reason.empty())
+      throw std::invalid_argument("no matrix-free Hessian: " + reason);
+    for (const auto &term : potential.terms())
+      if (const auto *elastic =
+            dynamic_cast<const ElasticTerm<dim> *>(term.get()))
+        for (const auto &[id, model] : elastic->models())
+          materials[id] = model;
+      else if (auto inertia_term =
+                 std::dynamic_pointer_cast<const InertiaTerm<dim>>(term))
+        inertia = inertia_term;
+
+    const dealii::Quadrature<1> quadrature_1d =
+      disc.quadrature.get_tensor_basis()[0];
+    n_q_points_1d = quadrature_1d.size();
+    level_degrees = halved_degrees(disc.fe.degree);
+
+    const unsigned int n = level_degrees.size();
+    level_fe.resize(n);
+    level_dofs.resize(n);
+    level_constraints.resize(n);
+    for (unsigned int l = 0; l + 1 < n; ++l)
+      {
+        level_fe[l] = std::make_unique<dealii::FESystem<dim>>(
+          dealii::FE_Q<dim>(level_degrees[l]), dim);
+        level_dofs[l] =
+          std::make_unique<dealii::DoFHandler<dim>>(disc.triangulation);
+        level_dofs[l]->distribute_dofs(*level_fe[l]);
+        auto &constraints = level_constraints[l];
+        constraints.reinit(
+          dealii::DoFTools::extract_locally_relevant_dofs(*level_dofs[l]));
+        dealii::DoFTools::make_hanging_node_constraints(*level_dofs[l],
+                                                        constraints);
+        add_clamped_faces(disc.dof_handler, disc.homogeneous_constraints,
+                          *level_dofs[l], constraints);
+        constraints.close();
+      }
+
+    std::vector<const dealii::DoFHandler<dim> *>           dofs;
+    std::vector<const dealii::AffineConstraints<double> *> constraints;
+    for (unsigned int l = 0; l < n; ++l)
+      {
+        dofs.push_back(&dof_handler(l));
+        constraints.push_back(&this->constraints(l));
+      }
+    typename dealii::MatrixFree<dim, double>::AdditionalData data;
+    data.mapping_update_flags = dealii::update_values |
+                                dealii::update_gradients |
+                                dealii::update_JxW_values;
+    matrix_free.reinit(disc.mapping, dofs, constraints, quadrature_1d, data);
+  }
+
+  template <int dim>
+  MatrixFreeHessian<dim>::~MatrixFreeHessian() = default;
+
+  template <int dim>
+  const dealii::DoFHandler<dim> &
+  MatrixFreeHessian<dim>::dof_handler(const unsigned int level) const
+  {
+    return level + 1 == n_levels() ? disc.dof_handler : *level_dofs[level];
+  }
+
+  template <int dim>
+  const dealii::AffineConstraints<double> &
+  MatrixFreeHessian<dim>::constraints(const unsigned int level) const
+  {
+    return level + 1 == n_levels() ? disc.homogeneous_constraints :
+                                     level_constraints[level];
+  }
+
+  template <int dim>
+  void
+  MatrixFreeHessian<dim>::initialize_vector(const unsigned int level,
+                                            LevelVector       &v) const
+  {
+    matrix_free.initialize_dof_vector(v, level);
+  }
+
+  template <int dim>
+  std::vector<VectorType>
+  MatrixFreeHessian<dim>::rigid_body_modes(const unsigned int level) const
+  {
+    return make_rigid_body_modes(disc.mapping, dof_handler(level));
+  }
+
+  template <int dim>
+  std::size_t
+  MatrixFreeHessian<dim>::cache_bytes() const
+  {
+    return (tangent.capacity() + density.capacity()) * sizeof(VA);
+  }
+
+  template <int dim>
+  std::size_t
+  MatrixFreeHessian<dim>::matrix_free_bytes() const
+  {
+    return matrix_free.memory_consumption();
+  }
+
+  template <int dim>
+  template <typename Kernel>
+  void
+  MatrixFreeHessian<dim>::with_evaluator(const unsigned int level,
+                                         const Kernel      &kernel) const
+  {
+    dispatch_degree(level_degrees[level], n_q_points_1d, kernel);
+  }
+
+  template <int dim>
+  void
+  MatrixFreeHessian<dim>::linearize(const VectorType       &u,
+                                    const HessianProjection projection)
+  {
+    const unsigned int fine      = n_levels() - 1;
+    const unsigned int n_batches = matrix_free.n_cell_batches();
+    const unsigned int n_q = dealii::Utilities::fixed_power<dim>(n_q_points_1d);
+    initialize_vector(fine, ghosted_u);
+    std::copy(u.begin(), u.end(), ghosted_u.begin());
+    ghosted_u.update_ghost_values();
+    tangent.resize(std::size_t(n_batches) * n_q * n_tangent_entries);
+    density.resize(std::size_t(n_batches) * n_q);
+    constexpr unsigned int n = dim * dim;
+
+    // One batch: F = I + grad u per lane, the model's (projected) tangent,
+    // its upper triangle (submit_gradient/submit_value multiply by JxW).
+    const auto linearize_batch = [&](auto &phi, const unsigned int batch) {
+      phi.reinit(batch);
+      // The iterate as it is: its boundary values are not zero.
+      phi.read_dof_values_plain(ghosted_u);
+      phi.evaluate(dealii::EvaluationFlags::gradients);
+      const unsigned int n_lanes =
+        matrix_free.n_active_entries_per_cell_batch(batch);
+      std::vector<const Material<dim> *> model(n_lanes);
+      std::vector<double>                rho(n_lanes, 1.0);
+      for (unsigned int lane = 0; lane < n_lanes; ++lane)
+        {
+          const auto id =
+            matrix_free.get_cell_iterator(batch, lane, fine)->material_id();
+          const auto it = materials.find(id);
+          if (it == materials.end())
+            throw std::invalid_argument("no material for material id " +
+                                        std::to_string(id));
+          model[lane] = it->second.get();
+          if (inertia)
+            rho[lane] = inertia->density(id);
+        }
+      for (unsigned int q = 0; q < n_q; ++q)
+        {
+          const auto grad = phi.get_gradient(q);
+          VA *t = &tangent[(std::size_t(batch) * n_q + q) * n_tangent_entries];
+          VA &m = density[std::size_t(batch) * n_q + q];
+          for (unsigned int k = 0; k < n_tangent_entries; ++k)
+            t[k] = 0.0;
+          m = 0.0;
+          for (unsigned int lane = 0; lane < n_lanes; ++lane)
+            {
+              dealii::Tensor<2, dim> F;
+              for (unsigned int c = 0; c < dim; ++c)
+                for (unsigned int J = 0; J < dim; ++J)
+                  F[c][J] = (c == J ? 1.0 : 0.0) + grad[c][J][lane];
+              const Material<dim> &material = *model[lane];
+              dealii::Tensor<4, dim> A;
+              if (projection == HessianProjection::quadrature_point)
+                A = material.has_analytic_projected_tangent() ?
+                      material.projected_tangent(F) :
+                      project_tangent_to_psd(material.tangent(F));
+              else
+                A = material.tangent(F);
+              unsigned int k = 0;
+              for (unsigned int I = 0; I < n; ++I)
+                for (unsigned int K = I; K < n; ++K, ++k)
+                  t[k][lane] =
+                    A[I / dim][I % dim][K / dim][K % dim];
+              m[lane] = rho[lane];
+            }
+        }
+    };
+    const auto linearize_batches = [&](const auto degree, const auto n_q_1d) {
+      const auto range = [&](const unsigned int begin, const unsigned int end) {
+        dealii::FEEvaluation<dim, decltype(degree)::value,
+                             decltype(n_q_1d)::value, dim, double>
+          phi(matrix_free, fine);
+        for (unsigned int batch = begin; batch < end; ++batch)
+          linearize_batch(phi, batch);
+      };
+      dealii::parallel::apply_to_subranges(0u, n_batches, range, 8);
+    };
+    with_evaluator(fine, linearize_batches);
+  }
+
+  template <int dim>
+  typename MatrixFreeHessian<dim>::PointData
+  MatrixFreeHessian<dim>::point_data(const unsigned int batch) const
+  {
+    const unsigned int n_q = dealii::Utilities::fixed_power<dim>(n_q_points_1d);
+    const double inertia_weight = inertia ? inertia->mass_weight() : 0.0;
+    return {&tangent[std::size_t(batch) * n_q * n_tangent_entries],
+            &density[std::size_t(batch) * n_q],
+            inertia_weight + mass_shift};
+  }
+
+  template <int dim>
+  void
+  MatrixFreeHessian<dim>::vmult(const unsigned int level,
+                                LevelVector       &dst,
+                                const LevelVector &src) const
+  {
+    AssertThrow(!tangent.empty(),
+                dealii::ExcMessage("MatrixFreeHessian: linearize() first"));
+    const auto apply = [&](const auto degree, const auto n_q_1d) {
+      using Evaluator = dealii::FEEvaluation<dim, decltype(degree)::value,
+                                             decltype(n_q_1d)::value, dim,
+                                             double>;
+      const auto cells = [&](const dealii::MatrixFree<dim, double> &data,
+                             LevelVector                           &out,
+                             const LevelVector                     &in,
+                             const std::pair<unsigned int, unsigned int> &range) {
+        Evaluator phi(data, level);
+        for (unsigned int batch = range.first; batch < range.second; ++batch)
+          {
+            const PointData point = point_data(batch);
+            const auto      flags = hessian_flags(point.mass_coefficient != 0);
+            phi.reinit(batch);
+            phi.gather_evaluate(in, flags);
+            submit_hessian_action<dim>(phi, point);
+            phi.integrate_scatter(flags, out);
+          }
+      };
+      matrix_free.template cell_loop<LevelVector, LevelVector>(cells, dst, src,
+                                                               true);
+    };
+    with_evaluator(level, apply);
+    for (const unsigned int i : matrix_free.get_constrained_dofs(level))
+      dst.local_element(i) = src.local_element(i);
+  }
+
+  template <int dim>
+  void
+  MatrixFreeHessian<dim>::compute_diagonal(const unsigned int level,
+                                           LevelVector       &diagonal) const
+  {
+    initialize_vector(level, diagonal);
+    const auto compute = [&](const auto degree, const auto n_q_1d) {
+      using Evaluator = dealii::FEEvaluation<dim, decltype(degree)::value,
+                                             decltype(n_q_1d)::value, dim,
+                                             double>;
+      const std::function<void(Evaluator &)> local = [&](Evaluator &phi) {
+        const PointData point = point_data(phi.get_current_cell_index());
+        const auto      flags = hessian_flags(point.mass_coefficient != 0);
+        phi.evaluate(flags);
+        submit_hessian_action<dim>(phi, point);
+        phi.integrate(flags);
+      };
+      dealii::MatrixFreeTools::compute_diagonal(matrix_free, diagonal, local,
+                                                level);
+    };
+    with_evaluator(level, compute);
+    for (const unsigned int i : matrix_free.get_constrained_dofs(level))
+      diagonal.local_element(i) = 1.0;
+  }
+
+  template <int dim>
+  void
+  MatrixFreeHessian<dim>::assemble(const unsigned int level,
+                                   MatrixType        &matrix) const
+  {
+    const auto &dofs = dof_handler(level);
+    const dealii::IndexSet owned = dofs.locally_owned_dofs();
+    dealii::TrilinosWrappers::SparsityPattern pattern(
+      owned, owned, dealii::DoFTools::extract_locally_relevant_dofs(dofs),
+      disc.communicator());
+    dealii::DoFTools::make_sparsity_pattern(dofs, pattern, constraints(level),
+                                            false);
+    pattern.compress();
+    matrix.reinit(pattern);
+    const auto compute = [&](const auto degree, const auto n_q_1d) {
+      using Evaluator = dealii::FEEvaluation<dim, decltype(degree)::value,
+                                             decltype(n_q_1d)::value, dim,
+                                             double>;
+      const std::function<void(Evaluator &)> local = [&](Evaluator &phi) {
+        const PointData point = point_data(phi.get_current_cell_index());
+        const auto      flags = hessian_flags(point.mass_coefficient != 0);
+        phi.evaluate(flags);
+        submit_hessian_action<dim>(phi, point);
+        phi.integrate(flags);
+      };
+      dealii::MatrixFreeTools::compute_matrix(matrix_free, constraints(level),
+                                              matrix, local, level);
+    };
+    with_evaluator(level, compute);
+    matrix.compress(dealii::VectorOperation::add);
+  }
+
+  template class MatrixFreeHessian<2>;
+  template class MatrixFreeHessian<3>;
+} // namespace vbe

@@ -1,0 +1,328 @@
+#include <vbe/solvers/linear/amg.h>
+#include <vbe/solvers/linear/matrix_free_multigrid.h>
+
+#include <deal.II/lac/diagonal_matrix.h>
+#include <deal.II/lac/precondition.h>
+#include <deal.II/lac/solver_cg.h>
+#include <deal.II/lac/solver_control.h>
+#include <deal.II/multigrid/mg_base.h>
+#include <deal.II/multigrid/mg_coarse.h>
+#include <deal.II/multigrid/mg_matrix.h>
+#include <deal.II/multigrid/mg_smoother.h>
+#include <deal.II/multigrid/mg_transfer_global_coarsening.h>
+#include <deal.II/multigrid/multigrid.h>
+
+#include <Epetra_MultiVector.h>
+
+#include <cmath>
+
+namespace vbe
+{
+  namespace
+  {
+    /** One level of the hierarchy as the multigrid classes see it. */
+    template <int dim>
+    class LevelOperator : public dealii::Subscriptor
+    {
+    public:
+      LevelOperator() = default;
+      LevelOperator(const MatrixFreeHessian<dim> &hessian,
+                    const unsigned int            level)
+        : hessian(&hessian)
+        , level(level)
+      {}
+
+      void
+      vmult(LevelVector &dst, const LevelVector &src) const
+      {
+        hessian->vmult(level, dst, src);
+      }
+      void
+      Tvmult(LevelVector &dst, const LevelVector &src) const
+      {
+        vmult(dst, src); // H is symmetric
+      }
+      void
+      vmult_add(LevelVector &dst, const LevelVector &src) const
+      {
+        LevelVector product;
+        product.reinit(dst, true);
+        vmult(product, src);
+        dst += product;
+      }
+      void
+      Tvmult_add(LevelVector &dst, const LevelVector &src) const
+      {
+        vmult_add(dst, src);
+      }
+      dealii::types::global_dof_index
+      m() const
+      {
+        return hessian->dof_handler(level).n_dofs();
+      }
+      dealii::types::global_dof_index
+      n() const
+      {
+        return m();
+      }
+      /** Chebyshev asks for entries only when it has no diagonal: it
+       * always gets one here. */
+      double
+      el(const unsigned int, const unsigned int) const
+      {
+        AssertThrow(false, dealii::ExcMessage("a matrix-free level has no entries"));
+        return 0;
+      }
+      void
+      initialize_dof_vector(LevelVector &v) const
+      {
+        hessian->initialize_vector(level, v);
+      }
+
+    private:
+      const MatrixFreeHessian<dim> *hessian = nullptr;
+      unsigned int                  level   = 0;
+    };
+
+    /** Copies the owned entries between equally partitioned vectors. */
+    template <typename To, typename From>
+    void
+    copy_owned(To &to, const From &from)
+    {
+      AssertThrow(to.locally_owned_size() == from.locally_owned_size(),
+                  dealii::ExcMessage("vectors of different partitions"));
+      std::copy(from.begin(), from.end(), to.begin());
+    }
+
+    /** One ML V-cycle on the assembled Q1 level. */
+    class AmgCoarseSolve : public dealii::MGCoarseGridBase<LevelVector>
+    {
+    public:
+      void
+      operator()(const unsigned int,
+                 LevelVector       &dst,
+                 const LevelVector &src) const override
+      {
+        copy_owned(rhs, src);
+        amg.vmult(solution, rhs);
+        copy_owned(dst, solution);
+      }
+
+      MatrixType                                matrix;
+      dealii::TrilinosWrappers::PreconditionAMG amg;
+      std::unique_ptr<Epetra_MultiVector>       null_space;
+      std::vector<VectorType>                   rigid_body_modes;
+      mutable VectorType                        rhs, solution;
+    };
+  } // namespace
+
+  template <int dim>
+  class MatrixFreeMultigrid<dim>::Levels
+  {
+  public:
+    using Smoother =
+      dealii::PreconditionChebyshev<LevelOperator<dim>,
+                                    LevelVector,
+                                    dealii::DiagonalMatrix<LevelVector>>;
+    using Transfer = dealii::MGTransferGlobalCoarsening<dim, LevelVector>;
+
+    Levels(const MatrixFreeHessian<dim> &hessian)
+      : hessian(hessian)
+      , operators(0, hessian.n_levels() - 1)
+      , two_level_transfers(0, hessian.n_levels() - 1)
+    {
+      const unsigned int top = hessian.n_levels() - 1;
+      for (unsigned int l = 0; l <= top; ++l)
+        operators[l] = LevelOperator<dim>(hessian, l);
+      for (unsigned int l = 1; l <= top; ++l)
+        two_level_transfers[l].reinit(hessian.dof_handler(l),
+                                      hessian.dof_handler(l - 1),
+                                      hessian.constraints(l),
+                                      hessian.constraints(l - 1));
+      transfer = std::make_unique<Transfer>(
+        two_level_transfers,
+        [&hessian](const unsigned int level, LevelVector &v) {
+          hessian.initialize_vector(level, v);
+        });
+      coarse.rigid_body_modes = hessian.rigid_body_modes(0);
+      const auto &owned = hessian.dof_handler(0).locally_owned_dofs();
+      const MPI_Comm comm = hessian.discretization().communicator();
+      coarse.rhs.reinit(owned, comm);
+      coarse.solution.reinit(owned, comm);
+    }
+
+    /** Diagonals, Chebyshev bounds, the Q1 matrix and its AMG. */
+    void
+    setup(const LinearSolverParameters &parameters, double &largest_diagonal,
+          const bool record_diagonal)
+    {
+      const unsigned int top = hessian.n_levels() - 1;
+      dealii::MGLevelObject<typename Smoother::AdditionalData> data(0, top);
+      for (unsigned int l = 0; l <= top; ++l)
+        {
+          auto diagonal = std::make_shared<dealii::DiagonalMatrix<LevelVector>>();
+          if (l > 0)
+            {
+              hessian.compute_diagonal(l, diagonal->get_vector());
+              if (l == top && record_diagonal)
+                largest_diagonal = diagonal->get_vector().linfty_norm();
+              for (auto &d : diagonal->get_vector())
+                d = 1.0 / d;
+            }
+          else
+            {
+              // Not smoothed: the coarse solve replaces it.
+              hessian.initialize_vector(0, diagonal->get_vector());
+              diagonal->get_vector() = 1.0;
+            }
+          data[l].preconditioner      = diagonal;
+          data[l].degree              = l > 0 ? parameters.pmg_smoother_degree : 1;
+          data[l].smoothing_range     = parameters.pmg_smoothing_range;
+          data[l].eig_cg_n_iterations = l > 0 ? 12 : 0;
+          if (l == 0)
+            {
+              data[l].max_eigenvalue = 1;
+              data[l].eig_cg_n_iterations = 0;
+            }
+        }
+      smoother.initialize(operators, data);
+
+      hessian.assemble(0, coarse.matrix);
+      LinearSolverParameters coarse_parameters = parameters;
+      coarse_parameters.amg_smoother_sweeps    = parameters.pmg_coarse_sweeps;
+      initialize_amg(coarse.amg, coarse.matrix, coarse.rigid_body_modes,
+                     coarse_parameters, coarse.null_space);
+
+      level_matrices = std::make_unique<dealii::mg::Matrix<LevelVector>>(operators);
+      multigrid      = std::make_unique<dealii::Multigrid<LevelVector>>(
+        *level_matrices, coarse, *transfer, smoother, smoother, 0, top);
+      preconditioner = std::make_unique<
+        dealii::PreconditionMG<dim, LevelVector, Transfer>>(
+        hessian.dof_handler(top), *multigrid, *transfer);
+    }
+
+    LinearSolveReport
+    solve(VectorType &x, const VectorType &b, const LinearSolverParameters &parameters,
+          const double tolerance)
+    {
+      const unsigned int top = hessian.n_levels() - 1;
+      LevelVector        rhs, solution;
+      hessian.initialize_vector(top, rhs);
+      hessian.initialize_vector(top, solution);
+      copy_owned(rhs, b);
+      LinearSolveReport     report;
+      dealii::SolverControl control(parameters.max_iterations,
+                                    tolerance * rhs.l2_norm(), false, false);
+      try
+        {
+          dealii::SolverCG<LevelVector>(control).solve(operators[top], solution,
+                                                       rhs, *preconditioner);
+        }
+      catch (const std::exception &)
+        {
+          report.iterations = control.last_step();
+          report.message    = "matrix-free cg did not converge in " +
+                           std::to_string(control.last_step()) +
+                           " iterations (residual " +
+                           std::to_string(control.last_value()) + ")";
+          return report;
+        }
+      copy_owned(x, solution);
+      report.iterations = control.last_step();
+      report.success    = std::isfinite(solution.l2_norm());
+      if (!report.success)
+        report.message = "matrix-free cg produced a non-finite solution";
+      return report;
+    }
+
+    std::size_t
+    coarse_matrix_bytes() const
+    {
+      return coarse.matrix.memory_consumption();
+    }
+
+  private:
+    const MatrixFreeHessian<dim>                               &hessian;
+    dealii::MGLevelObject<LevelOperator<dim>>                   operators;
+    dealii::MGLevelObject<dealii::MGTwoLevelTransfer<dim, LevelVector>>
+                                                                two_level_transfers;
+    std::unique_ptr<Transfer>                                   transfer;
+    dealii::MGSmootherPrecondition<LevelOperator<dim>, Smoother, LevelVector>
+                                                                smoother;
+    AmgCoarseSolve                                              coarse;
+    std::unique_ptr<dealii::mg::Matrix<LevelVector>>            level_matrices;
+    std::unique_ptr<dealii::Multigrid<LevelVector>>             multigrid;
+    std::unique_ptr<dealii::PreconditionMG<dim, LevelVector, Transfer>>
+                                                                preconditioner;
+  };
+
+  template <int dim>
+  MatrixFreeMultigrid<dim>::MatrixFreeMultigrid(
+    const IncrementalPotential<dim> &potential,
+    const LinearSolverParameters    &parameters_)
+    : parameters(parameters_)
+    , operator_levels(std::make_unique<MatrixFreeHessian<dim>>(potential))
+    , levels(std::make_unique<Levels>(*operator_levels))
+  {}
+
+  template <int dim>
+  MatrixFreeMultigrid<dim>::~MatrixFreeMultigrid() = default;
+
+  template <int dim>
+  void
+  MatrixFreeMultigrid<dim>::linearize(const VectorType       &u,
+                                      const HessianProjection projection)
+  {
+    operator_levels->linearize(u, projection);
+    ready = false;
+  }
+
+  template <int dim>
+  LinearSolveReport
+  MatrixFreeMultigrid<dim>::setup(const double mass_shift)
+  {
+    LinearSolveReport report;
+    if (ready && mass_shift == prepared_shift)
+      {
+        report.success = true;
+        return report;
+      }
+    operator_levels->set_mass_shift(mass_shift);
+    try
+      {
+        levels->setup(parameters, largest_diagonal, mass_shift == 0.0);
+      }
+    catch (const std::exception &e)
+      {
+        report.message = "matrix-free multigrid setup failed: " +
+                         std::string(e.what());
+        ready          = false;
+        return report;
+      }
+    ready          = true;
+    prepared_shift = mass_shift;
+    report.success = true;
+    return report;
+  }
+
+  template <int dim>
+  LinearSolveReport
+  MatrixFreeMultigrid<dim>::solve(VectorType       &x,
+                                  const VectorType &b,
+                                  const double      tolerance)
+  {
+    return levels->solve(x, b, parameters,
+                         tolerance > 0 ? tolerance : parameters.relative_tolerance);
+  }
+
+  template <int dim>
+  std::size_t
+  MatrixFreeMultigrid<dim>::memory_bytes() const
+  {
+    return operator_levels->cache_bytes() +
+           operator_levels->matrix_free_bytes() + levels->coarse_matrix_bytes();
+  }
+
+  template class MatrixFreeMultigrid<2>;
+  template class MatrixFreeMultigrid<3>;
+} // namespace vbe

@@ -1,0 +1,230 @@
+// The matrix-free Hessian and its multigrid.
+//
+// Product: H v from the cached quadrature-point tangent must be the
+// assembled Hessian times v to round-off, for every registered material,
+// with and without the per-quadrature-point projection, with the inertia
+// term's mass, at a deformed state (F far from I, J > 0), on Q2 and Q3.
+// Both sum the same quadrature points with the same tangent, so they agree
+// to the round-off of the sums (1e-12 of |H v|); a wrong index of the
+// symmetric storage, a missed JxW, or a mass from the wrong material is
+// O(1). Rows are compared off the constraints, with v zero on constrained
+// dofs (the subspace Newton's corrections live in); constrained rows are
+// the identity in both.
+//
+// Multigrid: a p-multigrid with a fixed smoother has CG iteration counts
+// independent of h: 8x the dofs may add at most 30% + 1 iterations; the
+// solution matches MUMPS to the CG tolerance times the condition number.
+
+#include <vbe/energy/elastic_term.h>
+#include <vbe/energy/incremental_potential.h>
+#include <vbe/energy/inertia_term.h>
+#include <vbe/energy/matrix_free_hessian.h>
+#include <vbe/fem/discretization.h>
+#include <vbe/material/material_registry.h>
+#include <vbe/solvers/linear/linear_solver.h>
+#include <vbe/solvers/linear/matrix_free_multigrid.h>
+
+#include "box_scene.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace
+{
+  using namespace vbe;
+
+  /** A box clamped at x = 0 with one material, inertia, and a state. */
+  struct DeformedBox
+  {
+    DeformedBox(const unsigned int degree,
+                const unsigned int cells,
+                const std::string &model = "neo_hookean",
+                const bool         deformed = true)
+      : scene(vbe_test::neo_hookean_box(
+          3, degree,
+          std::to_string(2 * cells) + ", " + std::to_string(cells) + ", " +
+            std::to_string(cells) + " : 0, 0, 0 : 1, 0.5, 0.4 : true"))
+      , disc(vbe::discretization_settings(scene), MPI_COMM_WORLD)
+      , potential(disc)
+    {
+      std::map<dealii::types::material_id, std::shared_ptr<const Material<3>>>
+        models;
+      models[0] = create_material<3>(model, scene.materials[0].constants);
+      auto inertia = std::make_shared<InertiaTerm<3>>(
+        disc, std::map<dealii::types::material_id, double>{{0, 1000.0}}, false);
+      disc.reinit_vector(u);
+      if (deformed)
+        // Bending, shear and stretch: F far from I, J > 0; zero at x = 0.
+        disc.interpolate("0.3*x*y + 0.1*x*x; -0.25*x*x + 0.2*x*z; 0.15*x*y*z",
+                         u);
+      inertia->set_step(0.01, u);
+      potential.add_term(std::make_shared<ElasticTerm<3>>(models));
+      potential.add_term(inertia);
+    }
+
+    void
+    assemble(const HessianProjection projection)
+    {
+      VectorType g;
+      disc.reinit_vector(g);
+      disc.reinit_matrix(hessian);
+      potential.evaluate(u, EvaluationLevel::hessian, &g, &hessian, projection);
+    }
+
+    /** A vector with entries sin(1 + i) off the constraints, zero on them. */
+    VectorType
+    free_vector() const
+    {
+      VectorType v;
+      disc.reinit_vector(v);
+      for (const auto i : disc.owned_dofs)
+        v[i] = std::sin(1.0 + i);
+      v.compress(dealii::VectorOperation::insert);
+      disc.homogeneous_constraints.set_zero(v);
+      return v;
+    }
+
+    Scene                   scene;
+    Discretization<3>       disc;
+    IncrementalPotential<3> potential;
+    VectorType              u;
+    MatrixType              hessian;
+  };
+
+  /** max over free owned rows |H v - H_mf v| / max |H v|. */
+  double
+  product_difference(DeformedBox &box, const HessianProjection projection)
+  {
+    box.assemble(projection);
+    MatrixFreeHessian<3> matrix_free(box.potential);
+    matrix_free.linearize(box.u, projection);
+    const VectorType v = box.free_vector();
+    VectorType       assembled;
+    box.disc.reinit_vector(assembled);
+    box.hessian.vmult(assembled, v);
+
+    const unsigned int top = matrix_free.n_levels() - 1;
+    LevelVector        src, dst;
+    matrix_free.initialize_vector(top, src);
+    matrix_free.initialize_vector(top, dst);
+    std::copy(v.begin(), v.end(), src.begin());
+    matrix_free.vmult(top, dst, src);
+
+    double       largest = 0, difference = 0;
+    unsigned int k = 0;
+    for (const auto i : box.disc.owned_dofs)
+      {
+        const double a = assembled[i], b = dst.local_element(k++);
+        if (box.disc.homogeneous_constraints.is_constrained(i))
+          {
+            EXPECT_EQ(b, v[i]) << i; // identity row
+            continue;
+          }
+        largest    = std::max(largest, std::abs(a));
+        difference = std::max(difference, std::abs(a - b));
+      }
+    largest    = dealii::Utilities::MPI::max(largest, MPI_COMM_WORLD);
+    difference = dealii::Utilities::MPI::max(difference, MPI_COMM_WORLD);
+    EXPECT_GT(largest, 0.0);
+    return difference / largest;
+  }
+} // namespace
+
+TEST(MatrixFreeHessian, ProductIsTheAssembledHessianForEveryMaterial)
+{
+  for (const auto &info : registered_materials())
+    for (const auto projection :
+         {HessianProjection::none, HessianProjection::quadrature_point})
+      {
+        DeformedBox box(2, 2, info.name);
+        EXPECT_LE(product_difference(box, projection), 1e-12)
+          << info.name << (projection == HessianProjection::none ?
+                             " unprojected" :
+                             " projected");
+      }
+}
+
+TEST(MatrixFreeHessian, ProductIsTheAssembledHessianAtDegreesThreeAndFour)
+{
+  for (const unsigned int degree : {3u, 4u})
+    {
+      DeformedBox box(degree, 1, "stable_neo_hookean");
+      EXPECT_LE(product_difference(box, HessianProjection::none), 1e-12)
+        << degree;
+    }
+}
+
+TEST(MatrixFreeHessian, RefusesWhatItCannotApply)
+{
+  DeformedBox box(2, 1);
+  EXPECT_EQ(MatrixFreeHessian<3>::unsupported_reason(box.potential,
+                                                     HessianProjection::none),
+            "");
+  EXPECT_NE(MatrixFreeHessian<3>::unsupported_reason(box.potential,
+                                                     HessianProjection::element),
+            "");
+  IncrementalPotential<3> lumped(box.disc);
+  lumped.add_term(std::make_shared<InertiaTerm<3>>(
+    box.disc, std::map<dealii::types::material_id, double>{{0, 1.0}}, true));
+  EXPECT_EQ(MatrixFreeHessian<3>::unsupported_reason(lumped,
+                                                     HessianProjection::none),
+            "the mass is lumped");
+  EXPECT_THROW(MatrixFreeHessian<3> refused(lumped), std::invalid_argument);
+}
+
+namespace
+{
+  /** CG iterations of the matrix-free multigrid on the box Hessian, after
+   * checking its solution against the assembled matrix and MUMPS. */
+  unsigned int
+  multigrid_iterations(const unsigned int degree, const unsigned int cells)
+  {
+    DeformedBox box(degree, cells, "neo_hookean", false);
+    box.assemble(HessianProjection::none);
+    const VectorType b = box.free_vector();
+    VectorType       x, x_direct, r;
+    box.disc.reinit_vector(x);
+    box.disc.reinit_vector(x_direct);
+    box.disc.reinit_vector(r);
+
+    LinearSolverParameters parameters;
+    parameters.solver             = "cg";
+    parameters.relative_tolerance = 1e-10;
+    MatrixFreeMultigrid<3> multigrid(box.potential, parameters);
+    multigrid.linearize(box.u, HessianProjection::none);
+    EXPECT_TRUE(multigrid.setup(0.0).success);
+    const LinearSolveReport solved = multigrid.solve(x, b, 1e-10);
+    EXPECT_TRUE(solved.success) << solved.message;
+
+    parameters.solver = "mumps";
+    LinearSolver direct(parameters);
+    EXPECT_TRUE(direct.setup(box.hessian).success);
+    EXPECT_TRUE(direct.solve(x_direct, b).success);
+    box.hessian.vmult(r, x);
+    r -= b;
+    // The identity rows of the two operators differ in scale; b and x are
+    // zero there.
+    EXPECT_LE(r.l2_norm(), 1.01e-10 * b.l2_norm());
+    r = x;
+    r -= x_direct;
+    EXPECT_LE(r.l2_norm(), 1e-6 * x_direct.l2_norm());
+    return solved.iterations;
+  }
+} // namespace
+
+TEST(MatrixFreeMultigrid, IterationsIndependentOfTheMeshAtDegreeTwo)
+{
+  const unsigned int coarse = multigrid_iterations(2, 2);
+  const unsigned int fine   = multigrid_iterations(2, 4);
+  EXPECT_LE(fine, 1.3 * coarse + 1) << coarse << " -> " << fine;
+  EXPECT_LE(coarse, 30u);
+}
+
+TEST(MatrixFreeMultigrid, ThreeLevelsAtDegreeFour)
+{
+  // 4 -> 2 -> 1: two polynomial transfers and a smoothed middle level.
+  const unsigned int coarse = multigrid_iterations(4, 1);
+  const unsigned int fine   = multigrid_iterations(4, 2);
+  EXPECT_LE(fine, 1.3 * coarse + 1) << coarse << " -> " << fine;
+}
