@@ -1,3 +1,4 @@
+#include <vbe/base/input_error.h>
 #include <vbe/experiment/run.h>
 #include <vbe/experiment/scene_run.h>
 #include <vbe/experiment/scene_summary.h>
@@ -5,6 +6,7 @@
 #include <vbe/fem/linear_coarse_level.h>
 #include <vbe/io/output_error.h>
 #include <vbe/solvers/linear/linear_solver.h>
+#include <vbe/solvers/linear/matrix_free_multigrid.h>
 #include <vbe/solvers/nonlinear/certified_minimizer.h>
 #include <vbe/solvers/nonlinear/kinsol_minimizer.h>
 #include <vbe/solvers/nonlinear/newton.h>
@@ -194,10 +196,19 @@ namespace vbe
     size.n_dofs    = sim.disc.dof_handler.n_dofs();
     size.n_ranks   = dealii::Utilities::MPI::n_mpi_processes(comm);
     linear = resolve_linear_solver(scene.linear, size);
+    const bool every_iteration =
+      scene.nonlinear.certificate.check == "every_iteration";
+    const MatrixFreeChoice matrix_free = choose_matrix_free(
+      scene.linear, linear, size, sim.potential,
+      hessian_projection_from_name(scene.nonlinear.hessian_projection),
+      scene.nonlinear.backend, every_iteration);
+    if (scene.linear.matrix_free == "on" && !matrix_free.use)
+      throw InputError(scene.file, "Linear solver/Matrix free",
+                       "'on', but " + matrix_free.refusal);
     MultigridData multigrid;
     if (linear.preconditioner == "amg" || linear.preconditioner == "pmg")
       multigrid.rigid_body_modes = sim.disc.rigid_body_modes();
-    if (linear.preconditioner == "pmg" && size.degree >= 2)
+    if (linear.preconditioner == "pmg" && size.degree >= 2 && !matrix_free.use)
       multigrid.coarse_level = make_linear_coarse_level(sim.disc);
     std::unique_ptr<Minimizer<dim>> backend;
     if (scene.nonlinear.backend == "kinsol")
@@ -211,8 +222,11 @@ namespace vbe
         auto newton = std::make_unique<NewtonMinimizer<dim>>(
           scene.nonlinear, linear, sim.convergence, multigrid,
           &sim.mass_matrix, &timer);
-        newton->count_inertia_each_iteration(
-          scene.nonlinear.certificate.check == "every_iteration");
+        newton->count_inertia_each_iteration(every_iteration);
+        matrix_free_newton = matrix_free.use;
+        if (matrix_free.use)
+          newton->use_matrix_free(
+            std::make_unique<MatrixFreeMultigrid<dim>>(sim.potential, linear));
         backend = std::move(newton);
       }
     const CertificateParameters certificate =

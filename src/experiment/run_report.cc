@@ -24,10 +24,10 @@ namespace vbe
         << sim.disc.dof_handler.n_dofs() << " dofs, "
         << dealii::Utilities::MPI::n_mpi_processes(comm) << " rank(s) x "
         << dealii::MultithreadInfo::n_threads() << " thread(s), linear solver "
-        << linear.solver
-        << (linear.solver == "cg" || linear.solver == "gmres" ?
-              "+" + linear.preconditioner :
-              std::string())
+        << (matrix_free_newton ? std::string("cg+matrix-free pmg") :
+            linear.solver == "cg" || linear.solver == "gmres" ?
+                                 linear.solver + "+" + linear.preconditioner :
+                                 linear.solver)
         << (scene.linear.solver == "auto" ? " (auto)" : "") << "\n";
     // KLU gathers the matrix on rank 0: more ranks only add transfers.
     if (linear.solver == "klu" &&

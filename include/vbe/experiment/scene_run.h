@@ -74,6 +74,7 @@ namespace vbe
     std::ostringstream                    timing_text;
     dealii::TimerOutput                   timer;
     LinearSolverParameters                linear; // 'auto' resolved
+    bool matrix_free_newton = false; // Newton's systems matrix-free
     std::unique_ptr<Minimizer<dim>>       minimizer;
     std::unique_ptr<TimeIntegrator<dim>>  integrator;
     std::unique_ptr<SolutionWriter<dim>>  writer;

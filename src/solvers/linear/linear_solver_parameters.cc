@@ -155,6 +155,31 @@ namespace vbe
                         "the measured default "
                         "(1000 dofs; doc/performance.md).");
     }
+
+    // The matrix-free Newton systems.
+    void
+    declare_matrix_free_entries(dealii::ParameterHandler &prm)
+    {
+      prm.declare_entry(
+        "Matrix free",
+        "auto",
+        Patterns::Selection("auto|on|off"),
+        "Newton's systems without the Hessian matrix: CG on H v computed "
+        "cell by cell from the tangent cached at the quadrature points, "
+        "preconditioned by a p-multigrid on matrix-free levels (degrees p, "
+        "p/2, ..., 1; Chebyshev smoothing; ML on the assembled Q1 level). "
+        "Hexahedra only, with the elastic, inertia (consistent mass), "
+        "gravity and load terms, Hessian projection none or "
+        "quadrature_point, the newton backend. 'on': always (an error "
+        "where it does not apply), 'off': never, 'auto': where measured "
+        "faster than the assembled Hessian (degree >= 2 from 'Matrix free "
+        "limit' dofs; doc/matrix_free.md).");
+      prm.declare_entry("Matrix free limit",
+                        "0",
+                        Patterns::Integer(0),
+                        "Matrix free = auto: from this many dofs on. 0: the "
+                        "measured default (doc/matrix_free.md).");
+    }
   } // namespace
 
   void
@@ -167,6 +192,7 @@ namespace vbe
       declare_amg_entries(prm);
       declare_p_multigrid_entries(prm);
       declare_direct_solver_entries(prm);
+      declare_matrix_free_entries(prm);
     });
   }
 
@@ -191,6 +217,8 @@ namespace vbe
       pmg_coarse_sweeps    = prm.get_integer("P-multigrid coarse sweeps");
       mumps_ordering       = prm.get("MUMPS ordering");
       auto_direct_limit    = prm.get_integer("Direct solver limit");
+      matrix_free          = prm.get("Matrix free");
+      matrix_free_limit    = prm.get_integer("Matrix free limit");
     });
   }
 } // namespace vbe

@@ -116,6 +116,69 @@ namespace vbe
     };
   } // namespace
 
+  dealii::types::global_dof_index
+  auto_matrix_free_dof_limit(const LinearProblemSize &size)
+  {
+    (void)size;
+    return 100000;
+  }
+
+  template <int dim>
+  MatrixFreeChoice
+  choose_matrix_free(const LinearSolverParameters    &parameters,
+                     const LinearSolverParameters    &resolved,
+                     const LinearProblemSize         &size,
+                     const IncrementalPotential<dim> &potential,
+                     const HessianProjection          projection,
+                     const std::string               &backend,
+                     const bool                       counts_inertia)
+  {
+    MatrixFreeChoice choice;
+    if (parameters.matrix_free == "off")
+      return choice;
+    if (backend != "newton")
+      choice.refusal = "it needs Nonlinear solver/Backend = newton";
+    else if (parameters.solver != "auto" && parameters.solver != "cg")
+      choice.refusal = "it is CG: it needs Solver = cg or auto, not " +
+                       parameters.solver;
+    else if (counts_inertia)
+      choice.refusal = "Certificate check = every_iteration counts the "
+                       "pivots of an assembled Hessian";
+    else
+      choice.refusal =
+        MatrixFreeHessian<dim>::unsupported_reason(potential, projection);
+    if (!choice.refusal.empty())
+      return choice;
+    if (parameters.matrix_free == "on")
+      choice.use = true;
+    else
+      {
+        const dealii::types::global_dof_index limit =
+          parameters.matrix_free_limit > 0 ? parameters.matrix_free_limit :
+                                             auto_matrix_free_dof_limit(size);
+        choice.use = size.degree >= 2 && resolved.solver == "cg" &&
+                     size.n_dofs >= limit;
+      }
+    return choice;
+  }
+
+  template MatrixFreeChoice
+  choose_matrix_free(const LinearSolverParameters &,
+                     const LinearSolverParameters &,
+                     const LinearProblemSize &,
+                     const IncrementalPotential<2> &,
+                     HessianProjection,
+                     const std::string &,
+                     bool);
+  template MatrixFreeChoice
+  choose_matrix_free(const LinearSolverParameters &,
+                     const LinearSolverParameters &,
+                     const LinearProblemSize &,
+                     const IncrementalPotential<3> &,
+                     HessianProjection,
+                     const std::string &,
+                     bool);
+
   template <int dim>
   class MatrixFreeMultigrid<dim>::Levels
   {
@@ -274,7 +337,7 @@ namespace vbe
                                       const HessianProjection projection)
   {
     operator_levels->linearize(u, projection);
-    ready = false;
+    linearized = true;
   }
 
   template <int dim>
@@ -282,12 +345,38 @@ namespace vbe
   MatrixFreeMultigrid<dim>::setup(const double mass_shift)
   {
     LinearSolveReport report;
-    if (ready && mass_shift == prepared_shift)
-      {
-        report.success = true;
-        return report;
-      }
+    report.success = true;
     operator_levels->set_mass_shift(mass_shift);
+    // Like the AMG of the assembled path, the smoothers' diagonals and
+    // bounds and the coarse AMG are kept across linearizations (the
+    // operator they precondition is always the current one) until the CG
+    // iterations per decade grow past 'AMG rebuild factor' times those
+    // after the last rebuild, or a solve with them fails.
+    const bool same_shift = ready && mass_shift == prepared_shift;
+    bool       rebuild    = !same_shift;
+    if (!rebuild && linearized)
+      rebuild = parameters.amg_reuse == "adaptive" ?
+                  rebuild_requested :
+                  parameters.amg_rebuild_interval <= 1 ||
+                    n_setups % parameters.amg_rebuild_interval == 0;
+    if (linearized)
+      ++n_setups;
+    linearized = false;
+    lagged     = !rebuild && n_setups > 1;
+    if (!rebuild)
+      return report;
+    return build(mass_shift);
+  }
+
+  template <int dim>
+  LinearSolveReport
+  MatrixFreeMultigrid<dim>::build(const double mass_shift)
+  {
+    LinearSolveReport report;
+    ready             = false;
+    lagged            = false;
+    rebuild_requested = false;
+    reference_iterations_per_decade = 0;
     try
       {
         levels->setup(parameters, largest_diagonal, mass_shift == 0.0);
@@ -296,7 +385,6 @@ namespace vbe
       {
         report.message = "matrix-free multigrid setup failed: " +
                          std::string(e.what());
-        ready          = false;
         return report;
       }
     ready          = true;
@@ -309,10 +397,33 @@ namespace vbe
   LinearSolveReport
   MatrixFreeMultigrid<dim>::solve(VectorType       &x,
                                   const VectorType &b,
-                                  const double      tolerance)
+                                  const double      relative_tolerance)
   {
-    return levels->solve(x, b, parameters,
-                         tolerance > 0 ? tolerance : parameters.relative_tolerance);
+    const double tolerance =
+      relative_tolerance > 0 ? relative_tolerance : parameters.relative_tolerance;
+    LinearSolveReport report = levels->solve(x, b, parameters, tolerance);
+    if (!report.success && lagged)
+      {
+        // Bounds from an older tangent may be what failed: rebuild.
+        const unsigned int lagged_iterations = report.iterations;
+        report = build(prepared_shift);
+        if (report.success)
+          report = levels->solve(x, b, parameters, tolerance);
+        report.iterations += lagged_iterations;
+        return report;
+      }
+    if (report.success && parameters.amg_reuse == "adaptive")
+      {
+        const double per_decade =
+          std::max(report.iterations, 1u) /
+          std::max(1.0, -std::log10(std::max(tolerance, 1e-16)));
+        if (reference_iterations_per_decade == 0)
+          reference_iterations_per_decade = per_decade;
+        else if (per_decade >
+                 parameters.amg_rebuild_factor * reference_iterations_per_decade)
+          rebuild_requested = true;
+      }
+    return report;
   }
 
   template <int dim>

@@ -1,4 +1,5 @@
 #include <vbe/solvers/linear/inertia_solver.h>
+#include <vbe/solvers/linear/matrix_free_multigrid.h>
 #include <vbe/solvers/nonlinear/newton.h>
 
 #include <algorithm>
@@ -27,6 +28,17 @@ namespace vbe
     , timer(timer_)
     , projection(hessian_projection_from_name(parameters_.hessian_projection))
   {}
+
+  template <int dim>
+  NewtonMinimizer<dim>::~NewtonMinimizer() = default;
+
+  template <int dim>
+  void
+  NewtonMinimizer<dim>::use_matrix_free(
+    std::unique_ptr<MatrixFreeMultigrid<dim>> solver)
+  {
+    matrix_free = std::move(solver);
+  }
 
   template <int dim>
   bool
@@ -64,6 +76,34 @@ namespace vbe
       return false;
     // Descent, with a margin against round-off: an indefinite H (or CG
     // on one) shows up here.
+    const double slope = gradient * direction;
+    return slope < -1e-12 * gradient.l2_norm() * direction.l2_norm();
+  }
+
+  template <int dim>
+  bool
+  NewtonMinimizer<dim>::try_matrix_free_direction(const double      mass_shift,
+                                                  const VectorType &gradient,
+                                                  const double      tolerance,
+                                                  VectorType       &direction,
+                                                  IterationRecord  &record)
+  {
+    LinearSolveReport solve;
+    {
+      auto scope = time_section(timer, "linear setup");
+      solve      = matrix_free->setup(mass_shift);
+    }
+    if (solve.success)
+      {
+        auto       scope = time_section(timer, "linear solve");
+        VectorType rhs(gradient);
+        rhs *= -1.0;
+        direction = 0.0;
+        solve     = matrix_free->solve(direction, rhs, tolerance);
+        record.linear_iterations += solve.iterations;
+      }
+    if (!solve.success || !std::isfinite(direction.l2_norm()))
+      return false;
     const double slope = gradient * direction;
     return slope < -1e-12 * gradient.l2_norm() * direction.l2_norm();
   }
@@ -148,11 +188,7 @@ namespace vbe
     bool
     start()
     {
-      {
-        auto scope = time_section(newton.timer, "assembly");
-        current    = potential.evaluate(u, EvaluationLevel::hessian, &gradient,
-                                     &newton.hessian, newton.projection);
-      }
+      current = assemble(newton.projection);
       ++report.energy_evaluations;
       ++report.hessian_evaluations;
       if (!current.feasible)
@@ -240,10 +276,26 @@ namespace vbe
     void
     reassemble_hessian()
     {
-      auto scope = time_section(newton.timer, "assembly");
-      current    = potential.evaluate(u, EvaluationLevel::hessian, &gradient,
-                                   &newton.hessian, newton.projection);
+      current = assemble(newton.projection);
       ++report.hessian_evaluations;
+    }
+
+    /**
+     * E, g and the Newton matrix at u with @p projection: assembled, or
+     * the matrix-free tangent linearized at u.
+     */
+    PotentialValue
+    assemble(const HessianProjection projection)
+    {
+      auto scope = time_section(newton.timer, "assembly");
+      if (!newton.matrix_free)
+        return potential.evaluate(u, EvaluationLevel::hessian, &gradient,
+                                  &newton.hessian, projection);
+      PotentialValue value =
+        potential.evaluate(u, EvaluationLevel::gradient, &gradient);
+      if (value.feasible)
+        newton.matrix_free->linearize(u, projection);
+      return value;
     }
 
     /**
@@ -329,8 +381,12 @@ namespace vbe
                    const double     gradient_norm,
                    IterationRecord &record)
     {
-      bool found = newton.try_direction(newton.hessian, gradient, tolerance,
-                                        direction, record, true);
+      bool found =
+        newton.matrix_free ?
+          newton.try_matrix_free_direction(0, gradient, tolerance, direction,
+                                           record) :
+          newton.try_direction(newton.hessian, gradient, tolerance, direction,
+                               record, true);
       const bool shifted =
         newton.curvature_shift > 0 && newton.mass_matrix != nullptr;
       if (!found && shifted)
@@ -354,15 +410,14 @@ namespace vbe
     bool
     try_projected_hessian(const double tolerance, IterationRecord &record)
     {
-      {
-        auto scope = time_section(newton.timer, "assembly");
-        potential.evaluate(u, EvaluationLevel::hessian, &gradient,
-                           &newton.hessian,
-                           HessianProjection::quadrature_point);
-        ++report.hessian_evaluations;
-      }
-      const bool found = newton.try_direction(newton.hessian, gradient,
-                                              tolerance, direction, record);
+      assemble(HessianProjection::quadrature_point);
+      ++report.hessian_evaluations;
+      const bool found =
+        newton.matrix_free ?
+          newton.try_matrix_free_direction(0, gradient, tolerance, direction,
+                                           record) :
+          newton.try_direction(newton.hessian, gradient, tolerance, direction,
+                               record);
       if (found)
         {
           record.direction = "projected";
@@ -381,18 +436,28 @@ namespace vbe
       const MatrixType &hessian     = newton.hessian;
       const MatrixType &mass_matrix = *newton.mass_matrix;
       MatrixType       &regularized = newton.regularized;
-      const double      scale =
-        hessian.linfty_norm() / std::max(mass_matrix.linfty_norm(), 1e-300);
+      // Matrix-free: the largest diagonal entry stands for |H|.
+      const double stiffness = newton.matrix_free ?
+                                 newton.matrix_free->max_diagonal() :
+                                 hessian.linfty_norm();
+      const double scale =
+        stiffness / std::max(mass_matrix.linfty_norm(), 1e-300);
       double w     = first_w > 0 ? first_w : 1e-3 * scale;
       bool   found = false;
       for (unsigned int k = 0;
            !found && k < parameters.regularization_attempts;
            ++k, w *= 10)
         {
-          regularized.copy_from(hessian);
-          regularized.add(w, mass_matrix);
-          found = newton.try_direction(regularized, gradient, tolerance,
-                                       direction, record);
+          if (newton.matrix_free)
+            found = newton.try_matrix_free_direction(w, gradient, tolerance,
+                                                     direction, record);
+          else
+            {
+              regularized.copy_from(hessian);
+              regularized.add(w, mass_matrix);
+              found = newton.try_direction(regularized, gradient, tolerance,
+                                           direction, record);
+            }
           if (found)
             {
               record.direction = "regularized";
@@ -572,7 +637,7 @@ namespace vbe
                                  VectorType                      &u,
                                  const double                     time_step)
   {
-    if (!matrices_ready)
+    if (!matrices_ready && !matrix_free)
       {
         const auto &disc = potential.discretization();
         disc.reinit_matrix(hessian);

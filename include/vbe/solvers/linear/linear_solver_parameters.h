@@ -27,6 +27,10 @@ namespace vbe
     /** 'auto' uses a direct solver below this many dofs (per dimension,
      * degree); see auto_direct_dof_limit(). 0: the measured default. */
     unsigned int auto_direct_limit    = 0;
+    /** 'auto', 'on' or 'off': Newton's systems solved matrix-free. */
+    std::string  matrix_free          = "auto";
+    /** 'auto' goes matrix-free from this many dofs (0: measured default). */
+    unsigned int matrix_free_limit    = 0;
 
     static void
     declare_parameters(dealii::ParameterHandler &prm);

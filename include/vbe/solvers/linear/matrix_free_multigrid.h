@@ -12,6 +12,38 @@ class Epetra_MultiVector;
 
 namespace vbe
 {
+  /** Whether Newton goes matrix-free, and why it cannot where it cannot. */
+  struct MatrixFreeChoice
+  {
+    bool        use = false;
+    std::string refusal; // empty where it can
+  };
+
+  /**
+   * The dof count from which 'Matrix free = auto' goes matrix-free at
+   * degree >= 2: where bench/performance/matrix_free.py measured it faster
+   * per step than the assembled Hessian with its p-multigrid
+   * (doc/matrix_free.md).
+   */
+  dealii::types::global_dof_index
+  auto_matrix_free_dof_limit(const LinearProblemSize &size);
+
+  /**
+   * The one place that decides 'Matrix free' (so that no minimizer
+   * branches on names): @p parameters as the scene gave them, @p resolved
+   * with 'Solver = auto' decided, @p backend the nonlinear backend,
+   * @p counts_inertia whether every Newton matrix's pivots are counted.
+   */
+  template <int dim>
+  MatrixFreeChoice
+  choose_matrix_free(const LinearSolverParameters    &parameters,
+                     const LinearSolverParameters    &resolved,
+                     const LinearProblemSize         &size,
+                     const IncrementalPotential<dim> &potential,
+                     HessianProjection                projection,
+                     const std::string               &backend,
+                     bool                             counts_inertia);
+
   /**
    * @brief CG on the matrix-free Hessian (MatrixFreeHessian), preconditioned
    * by a p-multigrid V-cycle on matrix-free levels: Chebyshev smoothing in
@@ -39,8 +71,9 @@ namespace vbe
     void
     linearize(const VectorType &u, HessianProjection projection);
 
-    /** Smoothers and coarse solve for H + @p mass_shift M (kept while
-     * neither the linearization nor the shift change). */
+    /** Smoothers and coarse solve for H + @p mass_shift M: built anew for
+     * a new shift, else kept across linearizations while they serve
+     * ('AMG reuse', 'AMG rebuild factor', as for the assembled AMG). */
     LinearSolveReport
     setup(double mass_shift);
 
@@ -69,10 +102,19 @@ namespace vbe
     class Levels;
 
   private:
+    /** Diagonals, Chebyshev bounds, the Q1 matrix and its AMG, now. */
+    LinearSolveReport
+    build(double mass_shift);
+
     LinearSolverParameters                  parameters;
     std::unique_ptr<MatrixFreeHessian<dim>> operator_levels;
     std::unique_ptr<Levels>                 levels;
     bool                                    ready = false;
+    bool                                    linearized = false; // since setup
+    bool                                    lagged = false; // older tangent
+    bool                                    rebuild_requested = false;
+    unsigned int                            n_setups = 0;
+    double                                  reference_iterations_per_decade = 0;
     double                                  prepared_shift = 0.0;
     double                                  largest_diagonal = 0.0;
   };

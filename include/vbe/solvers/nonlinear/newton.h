@@ -7,6 +7,9 @@
 
 namespace vbe
 {
+  template <int dim>
+  class MatrixFreeMultigrid;
+
   /**
    * @brief Newton's method on E with a filtered backtracking Armijo line
    * search: the reference backend.
@@ -33,6 +36,7 @@ namespace vbe
                     MultigridData                    multigrid,
                     const MatrixType                *mass_matrix,
                     dealii::TimerOutput             *timer = nullptr);
+    ~NewtonMinimizer() override;
 
     MinimizerReport
     minimize(const IncrementalPotential<dim> &potential,
@@ -60,6 +64,12 @@ namespace vbe
     {
       curvature_shift = shift;
     }
+
+    /** Solves the Newton systems with @p solver (CG on the matrix-free
+     * tangent with its p-multigrid) instead of assembling H; the fallback
+     * chain is the same (projected per quadrature point, H + w M). */
+    void
+    use_matrix_free(std::unique_ptr<MatrixFreeMultigrid<dim>> solver);
 
     /** Counts the negative eigenvalues of every Newton matrix (MUMPS'
      * inertia; an extra factorization unless the solver is MUMPS) into
@@ -90,6 +100,14 @@ namespace vbe
                   IterationRecord  &record,
                   bool              newton_matrix = false);
 
+    /** try_direction() with the matrix-free H + @p mass_shift M. */
+    bool
+    try_matrix_free_direction(double            mass_shift,
+                              const VectorType &gradient,
+                              double            tolerance,
+                              VectorType       &direction,
+                              IterationRecord  &record);
+
     NonlinearSolverParameters parameters;
     LinearSolverParameters    linear_parameters;
     ConvergenceTest           convergence;
@@ -105,5 +123,6 @@ namespace vbe
     bool                      count_inertia  = false;
     double                    curvature_shift = 0.0;
     std::unique_ptr<LinearSolver> inertia_solver; // when not MUMPS itself
+    std::unique_ptr<MatrixFreeMultigrid<dim>> matrix_free; // or assembled H
   };
 } // namespace vbe
