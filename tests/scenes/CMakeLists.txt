@@ -19,6 +19,13 @@ vbe_python_test(NAME scene_minimal_2d SCRIPT check_minimal_2d.py
 vbe_python_test(NAME scene_forcing_costs_no_newton_iteration
   SCRIPT check_forcing.py LABELS scene TIMEOUT 300
   ARGS --scene ${CMAKE_SOURCE_DIR}/bench/performance/cantilever.prm)
+# Matrix-free Newton: the assembled Hessian's answer on 1, 2 and 3 ranks
+# and the default scene's, within the stopping test (issue 28).
+if(VBE_MPIEXEC)
+  vbe_python_test(NAME scene_matrix_free_same_answers
+    SCRIPT check_matrix_free.py LABELS scene mpi PROCESSORS 2 TIMEOUT 600
+    ARGS --mpiexec ${VBE_MPIEXEC})
+endif()
 # Curved geometry: the ball's volume and Lame's thick sphere converge at
 # the mapping's order (issue 27).
 if(VBE_MPIEXEC)
