@@ -74,7 +74,8 @@ def cantilever(checker, args, work):
               "Nonlinear solver/Absolute tolerance=1e-12",
               "Linear solver/Solver=cg", "Output/Quiet=false"]
     assembled = run(checker, args, scene, work, "assembled",
-                    common + ["Linear solver/Matrix free=off"])
+                    common + ["Linear solver/Matrix free=off",
+                              "Linear solver/Preconditioner=pmg"])
     checker.check("cg+pmg" in assembled[2], "the assembled run says cg+pmg")
     cell = (1 / 20, 0.2 / 4, 0.2 / 4)
     for ranks in (1, 2, 3):
