@@ -74,6 +74,14 @@ if(benchmark_FOUND)
   deal_ii_setup_target(vbe_assembly_benchmark)
 endif()
 
+# The tangent's product, matrix-free against the sparse matrix
+# (bench/matrix_free/run.py); not a test. Plain std::chrono timing.
+add_executable(vbe_tangent_throughput bench/matrix_free/tangent_throughput.cc)
+target_link_libraries(vbe_tangent_throughput vbe_core)
+target_include_directories(vbe_tangent_throughput PRIVATE
+                           ${CMAKE_SOURCE_DIR}/tests/support)
+deal_ii_setup_target(vbe_tangent_throughput)
+
 # The cost of contact between bodies per Newton iteration
 # (bench/contact/surface_cost.py); not a test. Plain std::chrono timing.
 add_executable(vbe_surface_contact_cost bench/contact/surface_contact_cost.cc)

@@ -55,6 +55,24 @@ def target_lines(find, cases):
     return lines
 
 
+def matrix_free_section(doc):
+    """The matrix-free targets from the last bench/matrix_free/run.py."""
+    path = os.path.join(doc, "results", "matrix_free.json")
+    if not os.path.exists(path):
+        return []
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(
+        os.path.abspath(__file__))), "matrix_free"))
+    import run as matrix_free_run  # bench/matrix_free/run.py
+    with open(path) as f:
+        results = json.load(f)
+    return (["## Matrix-free Newton, Q2 (targets)", "",
+             "From `/usr/bin/python3 bench/matrix_free/run.py` "
+             "([matrix_free.md](matrix_free.md): the tables, the tangent's "
+             "throughput Q2-Q4 and FEniCSx at Q2); vbe on two ranks of one "
+             "thread, 3 steps of the bench cantilever at |g| <= 1e-8 |g_0|.",
+             ""] + matrix_free_run.target_lines(results) + [""])
+
+
 def main():
     path, doc, machine = sys.argv[1], sys.argv[2], sys.argv[3]
     with open(path) as f:
@@ -158,6 +176,7 @@ def main():
             lines.append(f"- Q{degree}: at {n:,} dofs the default run peaks at "
                          f"{r['peak_rss_mb']:.0f} MB, {r['peak_rss_mb'] * 2**20 / n:.0f} bytes per dof.")
     lines.append("")
+    lines += matrix_free_section(doc)
     lines += ["## Same answer", "",
               "Tip displacement u_z at (1, 0.1, 0.1) after 3 steps; the "
               "difference is relative to FEniCSx cg+gamg.", "",

@@ -154,6 +154,23 @@ namespace vbe
     }
   } // namespace
 
+  namespace
+  {
+    /** dP/dF at F, projected as the elastic term projects it. */
+    template <int dim>
+    dealii::Tensor<4, dim>
+    point_tangent(const Material<dim>          &material,
+                  const dealii::Tensor<2, dim> &F,
+                  const HessianProjection       projection)
+    {
+      if (projection != HessianProjection::quadrature_point)
+        return material.tangent(F);
+      return material.has_analytic_projected_tangent() ?
+               material.projected_tangent(F) :
+               project_tangent_to_psd(material.tangent(F));
+    }
+  } // namespace
+
   template <int dim>
   struct MatrixFreeHessian<dim>::PointData
   {
@@ -382,14 +399,8 @@ namespace vbe
               for (unsigned int c = 0; c < dim; ++c)
                 for (unsigned int J = 0; J < dim; ++J)
                   F[c][J] = (c == J ? 1.0 : 0.0) + grad[c][J][lane];
-              const Material<dim> &material = *model[lane];
-              dealii::Tensor<4, dim> A;
-              if (projection == HessianProjection::quadrature_point)
-                A = material.has_analytic_projected_tangent() ?
-                      material.projected_tangent(F) :
-                      project_tangent_to_psd(material.tangent(F));
-              else
-                A = material.tangent(F);
+              const dealii::Tensor<4, dim> A =
+                point_tangent(*model[lane], F, projection);
               unsigned int k = 0;
               for (unsigned int I = 0; I < n; ++I)
                 for (unsigned int K = I; K < n; ++K, ++k)

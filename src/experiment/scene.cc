@@ -262,7 +262,9 @@ namespace vbe
     s.defined_material_ids.clear();
     for (const auto &m : scene.materials)
       s.defined_material_ids.push_back(m.id);
-    s.linear_solver = scene.linear.solver;
+    // The memory estimate's solver: matrix-free Newton holds no Hessian.
+    s.linear_solver = scene.linear.matrix_free == "on" ? "matrix_free" :
+                                                          scene.linear.solver;
     s.replicated_contact_surface = scene.contact.between_surfaces();
     return s;
   }

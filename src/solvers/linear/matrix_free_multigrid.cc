@@ -119,8 +119,14 @@ namespace vbe
   dealii::types::global_dof_index
   auto_matrix_free_dof_limit(const LinearProblemSize &size)
   {
+    // Q2 bench cantilever, two ranks (doc/matrix_free.md): matrix-free took
+    // 0.46x of the assembled Hessian's time per step at 70k dofs and 0.50x
+    // at 526k (and 0.6x at 10k on one rank). From 50k on 'auto' takes it;
+    // below, a step costs well under a second either way and the shipped
+    // Q2 scenes (all below) keep the assembled path's bits and its
+    // diagnostics (MUMPS inertia, direct fallbacks).
     (void)size;
-    return 100000;
+    return 50000;
   }
 
   template <int dim>

@@ -1,0 +1,353 @@
+#!/usr/bin/python3
+"""Matrix-free Newton against the assembled Hessian (issue 28).
+
+    /usr/bin/python3 bench/matrix_free/run.py            (after scripts/build)
+    /usr/bin/python3 bench/matrix_free/run.py --quick    (70k and 526k only)
+
+1. The tangent's product H v (build/vbe_tangent_throughput): matrix-free
+   against the sparse matrix, Q2 to Q4, on one core and on two threads;
+   dofs per second and the bytes per dof each holds for the product.
+2. The Q2 bench cantilever (bench/performance/cantilever.prm: Neo-Hookean,
+   gravity, dt = 0.01 s, |g| <= 1e-8 |g_0|, 3 steps) at 70k, 526k, 4M and
+   (10M: see MEMORY_LIMIT and doc/matrix_free.md) dofs on two ranks of one thread (vbe's recommended way on this
+   machine): matrix-free against today's assembled Hessian with its
+   p-multigrid (Solver = cg, Preconditioner = pmg), and FEniCSx (CG + GAMG,
+   mpirun -np 2, the same problem: bench/performance/fenicsx_cantilever.py)
+   where it fits; seconds per step over all steps (the first included),
+   peak RSS summed over the ranks, CG iterations per Newton iteration.
+
+Writes doc/matrix_free.md and doc/results/matrix_free.json.
+"""
+import argparse
+import json
+import os
+import resource
+import sys
+import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+from vbe_bench import ROOT, VBE, machine_note, vt  # noqa: E402
+
+SCENE = os.path.join(ROOT, "bench", "performance", "cantilever.prm")
+PEER = os.path.join(ROOT, "bench", "performance", "fenicsx_cantilever.py")
+THROUGHPUT = os.path.join(os.path.dirname(VBE), "vbe_tangent_throughput")
+DOC = os.path.join(ROOT, "doc", "matrix_free.md")
+RESULTS = os.path.join(ROOT, "doc", "results", "matrix_free.json")
+# (degree, cells along for the matrix-free product, for the matrix): about
+# 1M dofs; the Q3 and Q4 matrices at about 230k (their storage at 1M dofs
+# would be 4-7 GB; a sparse product's dofs/s do not depend on the size once
+# it is far out of cache).
+PRODUCT_SIZES = ((2, 100, 100), (3, 65, 40), (4, 50, 30))
+
+
+def dofs_of(k, degree=2):
+    n = degree * k
+    return 3 * (5 * n + 1) * (n + 1) ** 2
+
+
+def product(degree, along, mode, threads):
+    env = dict(os.environ, DEAL_II_NUM_THREADS=str(threads))
+    import subprocess
+    done = subprocess.run([THROUGHPUT, str(degree), str(along), "10", mode],
+                          capture_output=True, text=True, env=env, timeout=3600)
+    if done.returncode != 0:
+        return {"error": done.stderr.strip().splitlines()[-1:]}
+    result = json.loads(done.stdout.strip().splitlines()[-1])
+    result["threads"] = threads
+    return result
+
+
+def run_vbe(k, matrix_free, out_dir, memory_limit=None):
+    sets = ([f"Discretization/Memory limit={memory_limit}"]
+            if memory_limit else []) + [f"Mesh/Generator arguments={5 * k}, {k}, {k} : 0, 0, 0 : 1, 0.2, 0.2 : true",
+            "Discretization/Finite element degree=2",
+            "Discretization/Assembly threads=1",
+            "Linear solver/Solver=cg", "Linear solver/Preconditioner=pmg",
+            "Linear solver/Matrix free=" + ("on" if matrix_free else "off"),
+            f"Output/Directory={out_dir}"]
+    command = vt.on_ranks(["/usr/bin/time", "-f", "peak_rss_kb %M"] +
+                          vt.vbe_command(VBE, "run", SCENE, sets), 2)
+    done = vt.run(command, ROOT, timeout=4 * 3600, echo=True)
+    if done.returncode != 0:
+        return {"rc": done.returncode,
+                "error": (done.stderr or done.stdout).strip().splitlines()[-3:]}
+    rss = sum(int(l.split()[1]) for l in done.stderr.splitlines()
+              if l.startswith("peak_rss_kb"))
+    rows = vt.read_rows(os.path.join(out_dir, "statistics.csv"))
+    wall = [float(r["wall_seconds"]) for r in rows]
+    steps = rows[1:]
+    newton = sum(int(r["newton_iterations"]) for r in steps)
+    linear = sum(int(r["linear_iterations"]) for r in steps)
+    return {"rc": 0, "dofs": dofs_of(k),
+            "seconds_per_step": (wall[-1] - wall[0]) / len(steps),
+            "newton": newton, "linear": linear,
+            "cg_per_newton": linear / max(newton, 1),
+            "peak_rss_bytes": rss * 1024,
+            "rss_per_dof": rss * 1024 / dofs_of(k)}
+
+
+def run_peer(k):
+    command = vt.on_ranks(["/usr/bin/python3", PEER, "--k", str(k),
+                           "--degree", "2", "--steps", "3", "--rtol", "1e-8"], 2)
+    done = vt.run(command, ROOT, timeout=4 * 3600, echo=True)
+    lines = [l for l in done.stdout.splitlines() if l.startswith("{")]
+    if done.returncode != 0 or not lines:
+        return {"rc": done.returncode or 1,
+                "error": (done.stderr or done.stdout).strip().splitlines()[-3:]}
+    r = json.loads(lines[-1])
+    times = r["seconds_per_step"]
+    return {"rc": 0, "dofs": r["dofs"],
+            "seconds_per_step": sum(times) / len(times),
+            "newton": sum(r["newton_iterations"]),
+            "peak_rss_bytes": r["peak_rss_mb"] * 2 ** 20,
+            "rss_per_dof": r["peak_rss_mb"] * 2 ** 20 / r["dofs"]}
+
+
+def fmt(x, spec):
+    return format(x, spec) if isinstance(x, (int, float)) else "-"
+
+
+def target_lines(results):
+    """The issue's matrix-free targets against what results measured
+    (also written into doc/performance.md by bench/performance/report.py)."""
+    steps = {row["dofs"]: row for row in results["steps"]}
+
+    def ok(row, label):
+        r = row.get(label) if row else None
+        return r if r and not r.get("rc") else None
+
+    lines = ["| target | measured | met |", "|---|---|---|"]
+    row = steps.get(dofs_of(16))
+    mf, asm = ok(row, "matrix_free"), ok(row, "assembled")
+    if mf and asm:
+        speedup = asm["seconds_per_step"] / mf["seconds_per_step"]
+        lines.append("| 526k Q2 dofs: matrix-free >= 2x faster per step than "
+                     "the assembled pmg | %.2fx (%.3g s against %.3g s) | %s |"
+                     % (speedup, mf["seconds_per_step"], asm["seconds_per_step"],
+                        "yes" if speedup >= 2 else "no"))
+        lines.append("| 526k Q2 dofs: peak RSS <= 1.5 kB/dof | %.0f bytes/dof "
+                     "(assembled: %.0f) | %s |" % (
+                         mf["rss_per_dof"], asm["rss_per_dof"],
+                         "yes" if mf["rss_per_dof"] <= 1500 else "no"))
+    big = [r for r in results["steps"] if r["dofs"] >= 10e6]
+    for row in big:
+        mf = ok(row, "matrix_free")
+        lines.append("| >= 10M Q2 dofs complete 3 steps | %s | %s |" % (
+            "%d dofs: %.3g s/step, %.1f GB peak RSS (%.0f bytes/dof)" % (
+                row["dofs"], mf["seconds_per_step"], mf["peak_rss_bytes"] / 1e9,
+                mf["rss_per_dof"]) if mf else "failed", "yes" if mf else "no"))
+    its = [(r["dofs"], ok(r, "matrix_free")["cg_per_newton"])
+           for r in results["steps"] if ok(r, "matrix_free")]
+    if len(its) >= 2:
+        spread = max(i for _, i in its) / min(i for _, i in its)
+        lines.append("| CG its per Newton it within 30%% from 70k to 10M | %s "
+                     "(largest / smallest %.2f) | %s |" % (
+                         ", ".join("%.1f at %s" % (i, f"{n:,}") for n, i in its),
+                         spread, "yes" if spread <= 1.3 else "no"))
+    return lines
+
+
+def reading_lines(results):
+    """What the tables say, computed from them where they can say it."""
+    def get(k, label):
+        for row in results["steps"]:
+            r = row.get(label)
+            if row["k"] == k and r and not r.get("rc"):
+                return r
+        return None
+
+    def prod(degree, mode, threads=1):
+        for r in results["products"]:
+            if (r.get("degree"), r.get("mode"), r.get("threads")) == (
+                    degree, mode, threads):
+                return r
+        return None
+
+    lines = ["## Reading", ""]
+    for k in (8, 16):
+        mf, asm, fx = get(k, "matrix_free"), get(k, "assembled"), get(k, "fenicsx")
+        if mf and asm and fx:
+            lines.append(
+                "- %s dofs: matrix-free takes %.2f of the assembled Hessian's "
+                "time per step and %.2f of FEniCSx's on the same two cores; "
+                "its peak RSS is %.2f of the assembled path's." % (
+                    f"{mf['dofs']:,}", mf["seconds_per_step"] / asm["seconds_per_step"],
+                    mf["seconds_per_step"] / fx["seconds_per_step"],
+                    mf["peak_rss_bytes"] / asm["peak_rss_bytes"]))
+    q = {d: (prod(d, "matrix_free"), prod(d, "matrix")) for d in (2, 3, 4)}
+    if all(a and b for a, b in q.values()):
+        a2, b2 = q[2]
+        lines.append(
+            "- Where the time went: the setup of a Newton iteration. Caching "
+            "the tangent at 1M Q2 dofs takes %.2f s where assembling the "
+            "matrix takes %.1f s (one thread), while one product costs about "
+            "the same (%.3g against %.3g dofs/s). At Q3 and Q4 the product "
+            "itself is %.1fx and %.1fx faster than the sparse one, and reads "
+            "%.0fx and %.0fx fewer bytes." % (
+                a2["setup_seconds"], b2["setup_seconds"], a2["dofs_per_second"],
+                b2["dofs_per_second"],
+                q[3][0]["dofs_per_second"] / q[3][1]["dofs_per_second"],
+                q[4][0]["dofs_per_second"] / q[4][1]["dofs_per_second"],
+                q[3][1]["bytes_per_dof"] / q[3][0]["bytes_per_dof"],
+                q[4][1]["bytes_per_dof"] / q[4][0]["bytes_per_dof"]))
+        lines.append(
+            "- What limits the product: arithmetic, not memory. At the "
+            "streaming bandwidth of doc/assembly.md (34.8 GB/s) its %.0f "
+            "bytes per dof would allow %.2g dofs/s, %.0fx what it reaches. "
+            "Each quadrature point multiplies the 9 x 9 tangent (45 stored "
+            "entries, 90 multiply-adds) on two-wide vectors: Debian's "
+            "deal.II is built for SSE2, so VectorizedArray<double> has 2 "
+            "lanes here where Davydov et al. (IJNME 2020) had 8 (AVX-512) "
+            "and a Neo-Hookean cache of the Kirchhoff stress and scalars "
+            "with fewer operations per point; and MatrixFree's loops ran on "
+            "one thread in this build (the same products per second with "
+            "two threads), so the second core is reached by a second rank." % (
+                a2["bytes_per_dof"], 34.8e9 / a2["bytes_per_dof"],
+                34.8e9 / a2["bytes_per_dof"] / a2["dofs_per_second"]))
+    mf = get(16, "matrix_free")
+    if mf:
+        lines.append(
+            "- Memory (target <= 1.5 kB/dof at 526k: not met, %.1f kB/dof): "
+            "the cached tangent is %.2f kB/dof; what holds the rest is the "
+            "two ranks' libraries and MPI (0.19 GB each on a 12-cell "
+            "scene, 0.7 kB/dof at this size), the mass matrix on the Q2 pattern (about 2.2 kB/dof: the "
+            "kinetic energy, the integrators' start and the H + w M fallback "
+            "use it) and the Discretization's sparsity pattern (about 1 "
+            "kB/dof), both kept by the matrix-free path. A matrix-free mass "
+            "and a pattern built only where a matrix is are the next step." % (
+                mf["rss_per_dof"] / 1e3, (prod(2, "matrix_free") or {}).get(
+                    "bytes_per_dof", 0) / 1e3))
+    big = get(32, "matrix_free")
+    if big:
+        lines.append(
+            "- 10M Q2 dofs (target: 3 steps) were not run: at the %.1f "
+            "kB/dof measured at %s dofs (%.1f GB, %.1f s per step) they need "
+            "about %.0f GB of this machine's 24." % (
+                big["rss_per_dof"] / 1e3, f"{big['dofs']:,}",
+                big["peak_rss_bytes"] / 1e9, big["seconds_per_step"],
+                big["rss_per_dof"] * dofs_of(44) / 1e9))
+    its = [(r["dofs"], r["matrix_free"]["cg_per_newton"]) for r in results["steps"]
+           if r.get("matrix_free") and not r["matrix_free"].get("rc")]
+    if len(its) >= 2:
+        lines.append(
+            "- CG iterations per Newton iteration grow from %.1f to %.1f "
+            "between %s and %s dofs (30%% target: not met). The coarse "
+            "solve is one ML V-cycle on the Q1 level, whose quality falls as "
+            "that level grows (the unit test's fixed-tolerance solves at 2 "
+            "and 4 cells across stay within it); the counts also carry the "
+            "Eisenstat-Walker tolerances, which differ between the sizes." % (
+                its[0][1], its[-1][1], f"{its[0][0]:,}", f"{its[-1][0]:,}"))
+    lines.append("- Q3 and Q4 per step (error against Q2 at equal cost) are "
+                 "not measured yet.")
+    return lines
+
+
+def write_doc(results):
+    lines = ["# Matrix-free Newton",
+             "",
+             "Generated by `/usr/bin/python3 bench/matrix_free/run.py` "
+             "(do not edit by hand). " + machine_note(),
+             "",
+             "What it is: `Linear solver / Matrix free` (doc/parameters.md); "
+             "the operator is `include/vbe/energy/matrix_free_hessian.h`, the "
+             "solver `include/vbe/solvers/linear/matrix_free_multigrid.h`, "
+             "their design in doc/solvers.md.",
+             "",
+             "## The tangent's product H v",
+             "",
+             "The deformed bench cantilever (Neo-Hookean, inertia), one rank. "
+             "Bytes per dof: what the product reads besides the vectors (the "
+             "sparse matrix; the cached tangent, 45 doubles per quadrature "
+             "point, and MatrixFree's index and mapping data). Setup: the "
+             "matrix's assembly, or caching the tangent (linearize).",
+             "",
+             "| degree | threads | kind | dofs | products/s | dofs/s | bytes/dof | setup s |",
+             "|---|---|---|---|---|---|---|---|"]
+    for r in results["products"]:
+        if "error" in r:
+            continue
+        lines.append("| Q%d | %d | %s | %d | %.1f | %.3g | %.0f | %.3g |" % (
+            r["degree"], r["threads"], r["mode"].replace("_", "-"), r["dofs"],
+            1 / r["seconds_per_product"], r["dofs_per_second"],
+            r["bytes_per_dof"], r["setup_seconds"]))
+    lines += ["", "## Targets (issue 28)", ""] + target_lines(results)
+    lines += ["",
+              "## Seconds per step, Q2 cantilever, two cores",
+              "",
+              "vbe on two ranks of one thread, FEniCSx with mpirun -np 2 "
+              "(CG + GAMG); 3 steps, |g| <= 1e-8 |g_0|, the first step "
+              "included; peak RSS summed over the ranks.",
+              "",
+              "| dofs | code | s/step | Newton its | CG its / Newton it | peak RSS GB | RSS bytes/dof |",
+              "|---|---|---|---|---|---|---|"]
+    for row in results["steps"]:
+        for label in ("matrix_free", "assembled", "fenicsx"):
+            r = row.get(label)
+            if not r:
+                continue
+            if r.get("rc"):
+                lines.append("| %d | %s | failed: %s | | | | |" % (
+                    row["dofs"], label, " ".join(r.get("error", []))[:80]))
+                continue
+            lines.append("| %d | %s | %.3g | %d | %s | %.2f | %.0f |" % (
+                row["dofs"], label.replace("_", "-"), r["seconds_per_step"],
+                r["newton"], fmt(r.get("cg_per_newton"), ".1f"),
+                r["peak_rss_bytes"] / 1e9, r["rss_per_dof"]))
+    lines += [""] + reading_lines(results)
+    os.makedirs(os.path.dirname(RESULTS), exist_ok=True)
+    with open(RESULTS, "w") as f:
+        json.dump(results, f, indent=1)
+    with open(DOC, "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+
+# The memory guard (src/fem/memory_estimate.cc) estimates the assembled
+# path: 16.6 GB per rank at 4M Q2 dofs on two ranks, more than half of this
+# machine. The matrix-free run needs what it measures at 526k (RSS per
+# dof), so it is given the limit that lets it start.
+MEMORY_LIMIT = {32: 17}
+# Sizes the assembled Hessian runs at: 4M Q2 dofs would need about 35 GB
+# by its measured 8.5 kB per dof.
+ASSEMBLED = (8, 16)
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("--quick", action="store_true", help="70k and 526k only")
+    p.add_argument("--no-peer", action="store_true")
+    p.add_argument("--sizes", type=int, nargs="*",
+                   help="rerun only these k (5k x k x k Q2 cells), keeping "
+                        "the other results of doc/results/matrix_free.json")
+    args = p.parse_args()
+    results = {"products": [], "steps": []}
+    if args.sizes:
+        with open(RESULTS) as f:
+            results = json.load(f)
+    else:
+        for degree, along_mf, along_matrix in PRODUCT_SIZES:
+            for threads in (1, 2):
+                results["products"].append(
+                    product(degree, along_mf, "matrix_free", threads))
+                results["products"].append(
+                    product(degree, along_matrix, "matrix", threads))
+                print(results["products"][-2:], flush=True)
+    sizes = args.sizes or ((8, 16) if args.quick else (8, 16, 32))
+    with tempfile.TemporaryDirectory() as work:
+        for k in sizes:
+            row = {"k": k, "dofs": dofs_of(k)}
+            row["matrix_free"] = run_vbe(k, True, os.path.join(work, "mf%d" % k),
+                                         MEMORY_LIMIT.get(k))
+            if k in ASSEMBLED:
+                row["assembled"] = run_vbe(k, False, os.path.join(work, "a%d" % k))
+            if k <= 16 and not args.no_peer:
+                row["fenicsx"] = run_peer(k)
+            results["steps"] = [r for r in results["steps"] if r["k"] != k]
+            results["steps"].append(row)
+            results["steps"].sort(key=lambda r: r["k"])
+            print(json.dumps(row), flush=True)
+            write_doc(results)
+    write_doc(results)
+
+
+if __name__ == "__main__":
+    main()
