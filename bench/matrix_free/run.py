@@ -199,9 +199,12 @@ def reading_lines(results):
             "deal.II is built for SSE2, so VectorizedArray<double> has 2 "
             "lanes here where Davydov et al. (IJNME 2020) had 8 (AVX-512) "
             "and a Neo-Hookean cache of the Kirchhoff stress and scalars "
-            "with fewer operations per point; and MatrixFree's loops ran on "
-            "one thread in this build (the same products per second with "
-            "two threads), so the second core is reached by a second rank." % (
+            "with fewer operations per point; and MatrixFree's loops run on "
+            "one thread: deal.II 9.4 turns its task-parallel loops off when "
+            "built with oneTBB (DEAL_II_TBB_WITH_ONEAPI, Debian's build; "
+            "matrix_free.templates.h), hence the same products per second "
+            "with two threads, and the second core is reached by a second "
+            "rank." % (
                 a2["bytes_per_dof"], 34.8e9 / a2["bytes_per_dof"],
                 34.8e9 / a2["bytes_per_dof"] / a2["dofs_per_second"]))
     mf = get(16, "matrix_free")

@@ -171,9 +171,9 @@ namespace vbe
         "Hexahedra only, with the elastic, inertia (consistent mass), "
         "gravity and load terms, Hessian projection none or "
         "quadrature_point, the newton backend. 'on': always (an error "
-        "where it does not apply), 'off': never, 'auto': where measured "
-        "faster than the assembled Hessian (degree >= 2 from 'Matrix free "
-        "limit' dofs; doc/matrix_free.md).");
+        "where it does not apply), 'off': never, 'auto': with Solver = auto, "
+        "where measured faster than the assembled Hessian (degree >= 2 from "
+        "'Matrix free limit' dofs; doc/matrix_free.md).");
       prm.declare_entry("Matrix free limit",
                         "0",
                         Patterns::Integer(0),

@@ -162,8 +162,10 @@ namespace vbe
         const dealii::types::global_dof_index limit =
           parameters.matrix_free_limit > 0 ? parameters.matrix_free_limit :
                                              auto_matrix_free_dof_limit(size);
-        choice.use = size.degree >= 2 && resolved.solver == "cg" &&
-                     size.n_dofs >= limit;
+        // An explicit Solver = cg keeps its Preconditioner: 'auto' decides
+        // only what 'Solver = auto' leaves to vbe.
+        choice.use = size.degree >= 2 && parameters.solver == "auto" &&
+                     resolved.solver == "cg" && size.n_dofs >= limit;
       }
     return choice;
   }
