@@ -224,12 +224,19 @@ namespace vbe
         }
     }
 
-    dealii::EvaluationFlags::EvaluationFlags
-    hessian_flags(const bool mass)
+    /** H v on one cell batch whose dof values @p phi holds: the same cell
+     * operation for the product, its diagonal and the Q1 matrix. */
+    template <int dim, typename Evaluator, typename Data>
+    void
+    integrate_hessian_action(Evaluator &phi, const Data &data)
     {
-      return mass ? dealii::EvaluationFlags::values |
-                      dealii::EvaluationFlags::gradients :
-                    dealii::EvaluationFlags::gradients;
+      const auto flags = data.mass_coefficient != 0.0 ?
+                           dealii::EvaluationFlags::values |
+                             dealii::EvaluationFlags::gradients :
+                           dealii::EvaluationFlags::gradients;
+      phi.evaluate(flags);
+      submit_hessian_action<dim>(phi, data);
+      phi.integrate(flags);
     }
   } // namespace
 
@@ -453,12 +460,10 @@ namespace vbe
         Evaluator phi(data, level);
         for (unsigned int batch = range.first; batch < range.second; ++batch)
           {
-            const PointData point = point_data(batch);
-            const auto      flags = hessian_flags(point.mass_coefficient != 0);
             phi.reinit(batch);
-            phi.gather_evaluate(in, flags);
-            submit_hessian_action<dim>(phi, point);
-            phi.integrate_scatter(flags, out);
+            phi.read_dof_values(in);
+            integrate_hessian_action<dim>(phi, point_data(batch));
+            phi.distribute_local_to_global(out);
           }
       };
       matrix_free.template cell_loop<LevelVector, LevelVector>(cells, dst, src,
@@ -480,11 +485,8 @@ namespace vbe
                                              decltype(n_q_1d)::value, dim,
                                              double>;
       const std::function<void(Evaluator &)> local = [&](Evaluator &phi) {
-        const PointData point = point_data(phi.get_current_cell_index());
-        const auto      flags = hessian_flags(point.mass_coefficient != 0);
-        phi.evaluate(flags);
-        submit_hessian_action<dim>(phi, point);
-        phi.integrate(flags);
+        integrate_hessian_action<dim>(phi,
+                                      point_data(phi.get_current_cell_index()));
       };
       dealii::MatrixFreeTools::compute_diagonal(matrix_free, diagonal, local,
                                                 level);
@@ -513,11 +515,8 @@ namespace vbe
                                              decltype(n_q_1d)::value, dim,
                                              double>;
       const std::function<void(Evaluator &)> local = [&](Evaluator &phi) {
-        const PointData point = point_data(phi.get_current_cell_index());
-        const auto      flags = hessian_flags(point.mass_coefficient != 0);
-        phi.evaluate(flags);
-        submit_hessian_action<dim>(phi, point);
-        phi.integrate(flags);
+        integrate_hessian_action<dim>(phi,
+                                      point_data(phi.get_current_cell_index()));
       };
       dealii::MatrixFreeTools::compute_matrix(matrix_free, constraints(level),
                                               matrix, local, level);

@@ -306,12 +306,6 @@ namespace vbe
       return report;
     }
 
-    std::size_t
-    coarse_matrix_bytes() const
-    {
-      return coarse.matrix.memory_consumption();
-    }
-
   private:
     const MatrixFreeHessian<dim>                               &hessian;
     dealii::MGLevelObject<LevelOperator<dim>>                   operators;
@@ -432,14 +426,6 @@ namespace vbe
           rebuild_requested = true;
       }
     return report;
-  }
-
-  template <int dim>
-  std::size_t
-  MatrixFreeMultigrid<dim>::memory_bytes() const
-  {
-    return operator_levels->cache_bytes() +
-           operator_levels->matrix_free_bytes() + levels->coarse_matrix_bytes();
   }
 
   template class MatrixFreeMultigrid<2>;

@@ -9,6 +9,20 @@
 
 namespace vbe
 {
+  namespace
+  {
+    /** A finite descent direction, with a margin against round-off: an
+     * indefinite H (or CG on one) shows up here. */
+    bool
+    is_descent_direction(const VectorType &gradient, const VectorType &direction)
+    {
+      if (!std::isfinite(direction.l2_norm()))
+        return false;
+      const double slope = gradient * direction;
+      return slope < -1e-12 * gradient.l2_norm() * direction.l2_norm();
+    }
+  } // namespace
+
   template <int dim>
   NewtonMinimizer<dim>::NewtonMinimizer(
     const NonlinearSolverParameters &parameters_,
@@ -72,12 +86,7 @@ namespace vbe
         solve     = linear_solver.solve(direction, rhs, tolerance);
         record.linear_iterations += solve.iterations;
       }
-    if (!solve.success || !std::isfinite(direction.l2_norm()))
-      return false;
-    // Descent, with a margin against round-off: an indefinite H (or CG
-    // on one) shows up here.
-    const double slope = gradient * direction;
-    return slope < -1e-12 * gradient.l2_norm() * direction.l2_norm();
+    return solve.success && is_descent_direction(gradient, direction);
   }
 
   template <int dim>
@@ -102,10 +111,7 @@ namespace vbe
         solve     = matrix_free->solve(direction, rhs, tolerance);
         record.linear_iterations += solve.iterations;
       }
-    if (!solve.success || !std::isfinite(direction.l2_norm()))
-      return false;
-    const double slope = gradient * direction;
-    return slope < -1e-12 * gradient.l2_norm() * direction.l2_norm();
+    return solve.success && is_descent_direction(gradient, direction);
   }
 
   /**

@@ -89,16 +89,6 @@ namespace vbe
       return largest_diagonal;
     }
 
-    const MatrixFreeHessian<dim> &
-    hessian() const
-    {
-      return *operator_levels;
-    }
-
-    /** Bytes held: cached tangent, MatrixFree data, coarse matrix. */
-    std::size_t
-    memory_bytes() const;
-
     class Levels;
 
   private:
