@@ -60,6 +60,7 @@ namespace vbe
                              const SymmetricMatrixKind     kind)
     : parameters(parameters_)
     , multigrid(std::move(multigrid_))
+    , reuse(parameters_)
     , matrix_kind(kind)
   {}
 
@@ -76,10 +77,7 @@ namespace vbe
   {
     preconditioner.reset();
     p_multigrid.reset();
-    n_setups                        = 0;
-    preconditioner_lagged           = false;
-    rebuild_requested               = false;
-    reference_iterations_per_decade = 0;
+    reuse.reset();
   }
 
   LinearSolveReport
@@ -144,20 +142,12 @@ namespace vbe
 
     // Iterative: (re)build the preconditioner, or keep the lagged one.
     // Both multigrids keep their hierarchy (p-multigrid: also P^T H P).
-    const bool amg      = parameters.preconditioner == "amg" ||
+    const bool amg = parameters.preconditioner == "amg" ||
                      parameters.preconditioner == "pmg";
-    const bool adaptive = parameters.amg_reuse == "adaptive";
-    bool rebuild = (!preconditioner && !p_multigrid) || !same_matrix || !amg;
-    if (!rebuild && adaptive)
-      rebuild = rebuild_requested;
-    else if (!rebuild)
-      rebuild = parameters.amg_rebuild_interval <= 1 ||
-                n_setups % parameters.amg_rebuild_interval == 0;
-    ++n_setups;
-    if (!rebuild)
+    if (!reuse.rebuild_due((!preconditioner && !p_multigrid) || !same_matrix ||
+                           !amg))
       {
-        preconditioner_lagged = true;
-        report.success        = true;
+        report.success = true;
         return report;
       }
     return build_preconditioner(new_matrix);
@@ -170,9 +160,7 @@ namespace vbe
     const std::string &p = parameters.preconditioner;
     preconditioner.reset();
     p_multigrid.reset();
-    preconditioner_lagged = false;
-    rebuild_requested     = false;
-    reference_iterations_per_decade = 0;
+    reuse.rebuilt();
     try
       {
         if (p == "pmg" && multigrid.coarse_level)
@@ -255,7 +243,7 @@ namespace vbe
     const double tolerance =
       relative_tolerance > 0 ? relative_tolerance : parameters.relative_tolerance;
     report = iterative_solve(x, b, tolerance);
-    if (!report.success && preconditioner_lagged)
+    if (!report.success && reuse.is_lagged())
       {
         // A hierarchy from an older matrix may be what failed: rebuild.
         const unsigned int lagged_iterations = report.iterations;
@@ -266,26 +254,8 @@ namespace vbe
         return report;
       }
     if (report.success)
-      judge_reuse(report.iterations, tolerance);
+      reuse.judge(report.iterations, tolerance);
     return report;
-  }
-
-  void
-  LinearSolver::judge_reuse(const unsigned int iterations,
-                            const double       tolerance)
-  {
-    if (parameters.amg_reuse != "adaptive")
-      return;
-    // Krylov iterations per decade of residual reduction: comparable
-    // between solves of different tolerance (Eisenstat-Walker).
-    const double per_decade =
-      std::max(iterations, 1u) /
-      std::max(1.0, -std::log10(std::max(tolerance, 1e-16)));
-    if (reference_iterations_per_decade == 0)
-      reference_iterations_per_decade = per_decade;
-    else if (per_decade >
-             parameters.amg_rebuild_factor * reference_iterations_per_decade)
-      rebuild_requested = true;
   }
 
   LinearSolveReport

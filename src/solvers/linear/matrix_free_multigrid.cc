@@ -328,6 +328,7 @@ namespace vbe
     : parameters(parameters_)
     , operator_levels(std::make_unique<MatrixFreeHessian<dim>>(potential))
     , levels(std::make_unique<Levels>(*operator_levels))
+    , reuse(parameters_)
   {}
 
   template <int dim>
@@ -355,16 +356,9 @@ namespace vbe
     // iterations per decade grow past 'AMG rebuild factor' times those
     // after the last rebuild, or a solve with them fails.
     const bool same_shift = ready && mass_shift == prepared_shift;
-    bool       rebuild    = !same_shift;
-    if (!rebuild && linearized)
-      rebuild = parameters.amg_reuse == "adaptive" ?
-                  rebuild_requested :
-                  parameters.amg_rebuild_interval <= 1 ||
-                    n_setups % parameters.amg_rebuild_interval == 0;
-    if (linearized)
-      ++n_setups;
+    const bool rebuild =
+      linearized ? reuse.rebuild_due(!same_shift) : !same_shift;
     linearized = false;
-    lagged     = !rebuild && n_setups > 1;
     if (!rebuild)
       return report;
     return build(mass_shift);
@@ -375,10 +369,8 @@ namespace vbe
   MatrixFreeMultigrid<dim>::build(const double mass_shift)
   {
     LinearSolveReport report;
-    ready             = false;
-    lagged            = false;
-    rebuild_requested = false;
-    reference_iterations_per_decade = 0;
+    ready = false;
+    reuse.rebuilt();
     try
       {
         levels->setup(parameters, largest_diagonal, mass_shift == 0.0);
@@ -404,7 +396,7 @@ namespace vbe
     const double tolerance =
       relative_tolerance > 0 ? relative_tolerance : parameters.relative_tolerance;
     LinearSolveReport report = levels->solve(x, b, parameters, tolerance);
-    if (!report.success && lagged)
+    if (!report.success && reuse.is_lagged())
       {
         // Bounds from an older tangent may be what failed: rebuild.
         const unsigned int lagged_iterations = report.iterations;
@@ -414,17 +406,8 @@ namespace vbe
         report.iterations += lagged_iterations;
         return report;
       }
-    if (report.success && parameters.amg_reuse == "adaptive")
-      {
-        const double per_decade =
-          std::max(report.iterations, 1u) /
-          std::max(1.0, -std::log10(std::max(tolerance, 1e-16)));
-        if (reference_iterations_per_decade == 0)
-          reference_iterations_per_decade = per_decade;
-        else if (per_decade >
-                 parameters.amg_rebuild_factor * reference_iterations_per_decade)
-          rebuild_requested = true;
-      }
+    if (report.success)
+      reuse.judge(report.iterations, tolerance);
     return report;
   }
 

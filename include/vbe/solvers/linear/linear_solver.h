@@ -6,6 +6,7 @@
 #include <vbe/solvers/linear/matrix_identity.h>
 #include <vbe/solvers/linear/mumps_solver.h>
 #include <vbe/solvers/linear/p_multigrid.h>
+#include <vbe/solvers/linear/preconditioner_reuse.h>
 
 #include <deal.II/lac/trilinos_precondition.h>
 
@@ -120,7 +121,7 @@ namespace vbe
     report_outer_iterations(const unsigned int iterations,
                             const double       tolerance)
     {
-      judge_reuse(iterations, tolerance);
+      reuse.judge(iterations, tolerance);
     }
 
     bool
@@ -136,12 +137,6 @@ namespace vbe
     LinearSolveReport
     build_preconditioner(const MatrixType &matrix);
 
-    /** Asks for a rebuild before the next setup when @p iterations per
-     * decade of residual reduction have grown past the rebuild factor
-     * times those after the last rebuild (AMG reuse 'adaptive'). */
-    void
-    judge_reuse(unsigned int iterations, double tolerance);
-
     /** The AztecOO solve with the current preconditioner. */
     LinearSolveReport
     iterative_solve(VectorType &x, const VectorType &b, double tolerance);
@@ -150,14 +145,7 @@ namespace vbe
     MultigridData                         multigrid;
     const MatrixType                     *matrix = nullptr;
     MatrixIdentity                        prepared_for; // what setup() saw
-    unsigned int                          n_setups = 0;
-    // Adaptive AMG reuse: CG iterations per decade of residual reduction
-    // of the first solve after the last rebuild, whether the current
-    // hierarchy is from an older matrix, and whether the next setup must
-    // rebuild.
-    double                                reference_iterations_per_decade = 0;
-    bool                                  preconditioner_lagged = false;
-    bool                                  rebuild_requested     = false;
+    PreconditionerReuse                   reuse; // when AMG/pmg is rebuilt
     std::unique_ptr<Epetra_LinearProblem> problem;
     std::unique_ptr<Amesos_BaseSolver>    direct;
     SymmetricMatrixKind                   matrix_kind;

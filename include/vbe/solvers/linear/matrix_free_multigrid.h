@@ -3,6 +3,7 @@
 #include <vbe/energy/matrix_free_hessian.h>
 #include <vbe/solvers/linear/linear_solver.h>
 #include <vbe/solvers/linear/linear_solver_parameters.h>
+#include <vbe/solvers/linear/preconditioner_reuse.h>
 
 #include <deal.II/lac/trilinos_precondition.h>
 
@@ -101,10 +102,7 @@ namespace vbe
     std::unique_ptr<Levels>                 levels;
     bool                                    ready = false;
     bool                                    linearized = false; // since setup
-    bool                                    lagged = false; // older tangent
-    bool                                    rebuild_requested = false;
-    unsigned int                            n_setups = 0;
-    double                                  reference_iterations_per_decade = 0;
+    PreconditionerReuse                     reuse;
     double                                  prepared_shift = 0.0;
     double                                  largest_diagonal = 0.0;
   };
