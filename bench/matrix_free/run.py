@@ -9,12 +9,14 @@
    dofs per second and the bytes per dof each holds for the product.
 2. The Q2 bench cantilever (bench/performance/cantilever.prm: Neo-Hookean,
    gravity, dt = 0.01 s, |g| <= 1e-8 |g_0|, 3 steps) at 70k, 526k, 4M and
-   (10M: see MEMORY_LIMIT and doc/matrix_free.md) dofs on two ranks of one thread (vbe's recommended way on this
+   10.5M dofs on two ranks of one thread (vbe's recommended way on this
    machine): matrix-free against today's assembled Hessian with its
    p-multigrid (Solver = cg, Preconditioner = pmg), and FEniCSx (CG + GAMG,
    mpirun -np 2, the same problem: bench/performance/fenicsx_cantilever.py)
    where it fits; seconds per step over all steps (the first included),
    peak RSS summed over the ranks, CG iterations per Newton iteration.
+3. The Q1 correction's ML cycles (P-multigrid coarse cycles 1, 2, 3) at
+   526k dofs, matrix-free (--cycles runs only this part).
 
 Writes doc/matrix_free.md and doc/results/matrix_free.json.
 """
@@ -57,8 +59,8 @@ def product(degree, along, mode, threads):
     return result
 
 
-def run_vbe(k, matrix_free, out_dir, memory_limit=None):
-    sets = ([f"Discretization/Memory limit={memory_limit}"]
+def run_vbe(k, matrix_free, out_dir, memory_limit=None, extra=()):
+    sets = list(extra) + ([f"Discretization/Memory limit={memory_limit}"]
             if memory_limit else []) + [f"Mesh/Generator arguments={5 * k}, {k}, {k} : 0, 0, 0 : 1, 0.2, 0.2 : true",
             "Discretization/Finite element degree=2",
             "Discretization/Assembly threads=1",
@@ -207,39 +209,60 @@ def reading_lines(results):
             "rank." % (
                 a2["bytes_per_dof"], 34.8e9 / a2["bytes_per_dof"],
                 34.8e9 / a2["bytes_per_dof"] / a2["dofs_per_second"]))
-    mf = get(16, "matrix_free")
+    mf, big = get(16, "matrix_free"), get(32, "matrix_free")
     if mf:
         lines.append(
-            "- Memory (target <= 1.5 kB/dof at 526k: not met, %.1f kB/dof): "
-            "the cached tangent is %.2f kB/dof; what holds the rest is the "
-            "two ranks' libraries and MPI (0.19 GB each on a 12-cell "
-            "scene, 0.7 kB/dof at this size), the mass matrix on the Q2 pattern (about 2.2 kB/dof: the "
-            "kinetic energy, the integrators' start and the H + w M fallback "
-            "use it) and the Discretization's sparsity pattern (about 1 "
-            "kB/dof), both kept by the matrix-free path. A matrix-free mass "
-            "and a pattern built only where a matrix is are the next step." % (
-                mf["rss_per_dof"] / 1e3, (prod(2, "matrix_free") or {}).get(
-                    "bytes_per_dof", 0) / 1e3))
-    big = get(32, "matrix_free")
-    if big:
+            "- Memory (target <= 1.5 kB/dof at 526k: %s, %.2f kB/dof%s): "
+            "the matrix-free path holds no matrix of the Q_p pattern (the "
+            "mass is applied matrix-free too, and the cells' sparsity pattern "
+            "is made only where a matrix is assembled; stop 38 held both, "
+            "5.1 kB/dof). Of what is left at 526k, the two ranks' libraries "
+            "and MPI are 0.19 GB each on a 12-cell scene (0.7 kB/dof at this "
+            "size) and the cached tangent %.2f kB/dof; the rest is the mesh, "
+            "dof maps and constraints of two ranks, the vectors of Newton, CG "
+            "and the levels, and the Q1 matrix with its ML hierarchy. 1.5 "
+            "kB/dof at this size needs a smaller cache than the full tangent: "
+            "the Kirchhoff stress and a few scalars per point, as Davydov et "
+            "al. keep for one model (167 bytes/dof), at the price of "
+            "model-specific kernels." % (
+                "met" if mf["rss_per_dof"] <= 1500 else "not met",
+                mf["rss_per_dof"] / 1e3,
+                "; %.2f at %s dofs" % (big["rss_per_dof"] / 1e3,
+                                        f"{big['dofs']:,}") if big else "",
+                (prod(2, "matrix_free") or {}).get("bytes_per_dof", 0) / 1e3))
+    huge = get(44, "matrix_free")
+    if huge:
         lines.append(
-            "- 10M Q2 dofs (target: 3 steps) were not run: at the %.1f "
-            "kB/dof measured at %s dofs (%.1f GB, %.1f s per step) they need "
-            "about %.0f GB of this machine's 24." % (
-                big["rss_per_dof"] / 1e3, f"{big['dofs']:,}",
-                big["peak_rss_bytes"] / 1e9, big["seconds_per_step"],
-                big["rss_per_dof"] * dofs_of(44) / 1e9))
+            "- %s dofs on this 24 GB machine: 3 steps in %.3g s each, %.1f "
+            "GB peak RSS (%.2f kB/dof), with `Matrix free = on` (the memory "
+            "guard estimates `auto` as assembled, 44 GB per rank here)." % (
+                f"{huge['dofs']:,}", huge["seconds_per_step"],
+                huge["peak_rss_bytes"] / 1e9, huge["rss_per_dof"] / 1e3))
     its = [(r["dofs"], r["matrix_free"]["cg_per_newton"]) for r in results["steps"]
            if r.get("matrix_free") and not r["matrix_free"].get("rc")]
+    cycles = {c["cycles"]: c for c in results.get("cycles", []) if not c.get("rc")}
     if len(its) >= 2:
-        lines.append(
-            "- CG iterations per Newton iteration grow from %.1f to %.1f "
-            "between %s and %s dofs (30%% target: not met). The coarse "
-            "solve is one ML V-cycle on the Q1 level, whose quality falls as "
-            "that level grows (the unit test's fixed-tolerance solves at 2 "
-            "and 4 cells across stay within it); the counts also carry the "
-            "Eisenstat-Walker tolerances, which differ between the sizes." % (
-                its[0][1], its[-1][1], f"{its[0][0]:,}", f"{its[-1][0]:,}"))
+        spread = max(i for _, i in its) / min(i for _, i in its)
+        text = ("- CG iterations per Newton iteration: %s (largest / "
+                "smallest %.2f, 30%% target: %s). " % (
+                    ", ".join("%.1f at %s" % (i, f"{n:,}") for n, i in its),
+                    spread, "met" if spread <= 1.3 else "not met"))
+        if 1 in cycles and 2 in cycles:
+            text += ("The Q1 correction is `P-multigrid coarse cycles` ML "
+                     "V-cycles (default 2): at 526k one cycle took %.1f CG "
+                     "iterations and %.3g s per step, two %.1f and %.3g s%s "
+                     "(table above); with one cycle the counts grew 1.6x "
+                     "from 70k to 4M (stop 38). " % (
+                         cycles[1]["cg_per_newton"], cycles[1]["seconds_per_step"],
+                         cycles[2]["cg_per_newton"], cycles[2]["seconds_per_step"],
+                         ", three %.1f and %.3g s" % (
+                             cycles[3]["cg_per_newton"],
+                             cycles[3]["seconds_per_step"]) if 3 in cycles else ""))
+        text += ("What growth is left is ML's on the growing Q1 level and the "
+                 "Eisenstat-Walker tolerances, which differ between the sizes; "
+                 "flat counts need geometric levels below Q1 (a coarse mesh "
+                 "to refine from) or a coarse solve to a fixed tolerance.")
+        lines.append(text)
     lines.append("- Q3 and Q4 per step (error against Q2 at equal cost) are "
                  "not measured yet.")
     return lines
@@ -296,6 +319,19 @@ def write_doc(results):
                 row["dofs"], label.replace("_", "-"), r["seconds_per_step"],
                 r["newton"], fmt(r.get("cg_per_newton"), ".1f"),
                 r["peak_rss_bytes"] / 1e9, r["rss_per_dof"]))
+    if results.get("cycles"):
+        lines += ["", "## The Q1 correction: ML cycles", "",
+                  "Matrix-free, 525,987 dofs, as above, with `P-multigrid "
+                  "coarse cycles` set.", "",
+                  "| ML cycles | s/step | Newton its | CG its / Newton it |",
+                  "|---|---|---|---|"]
+        for r in results["cycles"]:
+            if r.get("rc"):
+                lines.append("| %d | failed | | |" % r["cycles"])
+                continue
+            lines.append("| %d | %.3g | %d | %.1f |" % (
+                r["cycles"], r["seconds_per_step"], r["newton"],
+                r["cg_per_newton"]))
     lines += [""] + reading_lines(results)
     os.makedirs(os.path.dirname(RESULTS), exist_ok=True)
     with open(RESULTS, "w") as f:
@@ -304,11 +340,11 @@ def write_doc(results):
         f.write("\n".join(lines) + "\n")
 
 
-# The memory guard (src/fem/memory_estimate.cc) estimates the assembled
-# path: 16.6 GB per rank at 4M Q2 dofs on two ranks, more than half of this
-# machine. The matrix-free run needs what it measures at 526k (RSS per
-# dof), so it is given the limit that lets it start.
-MEMORY_LIMIT = {32: 17}
+# Memory limits (GiB per rank) where the guard's default, MemAvailable over
+# the ranks, is too close to its estimate (src/fem/memory_estimate.cc: 2.1
+# kB per matrix-free dof): 10.5M dofs are estimated at 11.2 GB per rank,
+# about what each of two ranks gets of this machine.
+MEMORY_LIMIT = {44: 12}
 # Sizes the assembled Hessian runs at: 4M Q2 dofs would need about 35 GB
 # by its measured 8.5 kB per dof.
 ASSEMBLED = (8, 16)
@@ -318,12 +354,15 @@ def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("--quick", action="store_true", help="70k and 526k only")
     p.add_argument("--no-peer", action="store_true")
+    p.add_argument("--cycles", action="store_true",
+                   help="the Q1 correction's ML cycles at 526k (with "
+                        "--sizes: and those sizes), keeping the other results")
     p.add_argument("--sizes", type=int, nargs="*",
                    help="rerun only these k (5k x k x k Q2 cells), keeping "
                         "the other results of doc/results/matrix_free.json")
     args = p.parse_args()
     results = {"products": [], "steps": []}
-    if args.sizes:
+    if args.sizes or args.cycles:
         with open(RESULTS) as f:
             results = json.load(f)
     else:
@@ -334,16 +373,29 @@ def main():
                 results["products"].append(
                     product(degree, along_matrix, "matrix", threads))
                 print(results["products"][-2:], flush=True)
-    sizes = args.sizes or ((8, 16) if args.quick else (8, 16, 32))
+    sizes = args.sizes or ((8, 16) if args.quick else (8, 16, 32, 44))
     with tempfile.TemporaryDirectory() as work:
+        if args.cycles or not args.sizes:
+            results["cycles"] = []
+            for c in (1, 2, 3):
+                row = run_vbe(16, True, os.path.join(work, "c%d" % c), extra=[
+                    "Linear solver/P-multigrid coarse cycles=%d" % c])
+                row["cycles"] = c
+                results["cycles"].append(row)
+                print(json.dumps(row), flush=True)
+            if args.cycles and not args.sizes:
+                sizes = ()
         for k in sizes:
             row = {"k": k, "dofs": dofs_of(k)}
             row["matrix_free"] = run_vbe(k, True, os.path.join(work, "mf%d" % k),
                                          MEMORY_LIMIT.get(k))
             if k in ASSEMBLED:
                 row["assembled"] = run_vbe(k, False, os.path.join(work, "a%d" % k))
+            old = [r for r in results["steps"] if r["k"] == k]
             if k <= 16 and not args.no_peer:
                 row["fenicsx"] = run_peer(k)
+            elif old and "fenicsx" in old[0]:
+                row["fenicsx"] = old[0]["fenicsx"]  # kept from its last run
             results["steps"] = [r for r in results["steps"] if r["k"] != k]
             results["steps"].append(row)
             results["steps"].sort(key=lambda r: r["k"])

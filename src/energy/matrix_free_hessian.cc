@@ -2,6 +2,7 @@
 #include <vbe/energy/elastic_term.h>
 #include <vbe/energy/gravity_term.h>
 #include <vbe/energy/inertia_term.h>
+#include <vbe/energy/matrix_free_loops.h>
 #include <vbe/energy/matrix_free_hessian.h>
 #include <vbe/fem/rigid_body_modes.h>
 #include <vbe/material/tangent_projection.h>
@@ -121,36 +122,6 @@ namespace vbe
               }
           ++coarse_cell;
         }
-    }
-
-    /** Calls kernel(integral_constant<degree>, integral_constant<n_q>)
-     * with compile-time sizes where they are instantiated, (-1, 0): the
-     * runtime-degree FEEvaluation otherwise. */
-    template <typename Kernel>
-    void
-    dispatch_degree(const unsigned int degree,
-                    const unsigned int n_q,
-                    const Kernel      &kernel)
-    {
-      using std::integral_constant;
-      if (n_q == 2 && degree == 1)
-        kernel(integral_constant<int, 1>(), integral_constant<int, 2>());
-      else if (n_q == 3 && degree == 1)
-        kernel(integral_constant<int, 1>(), integral_constant<int, 3>());
-      else if (n_q == 3 && degree == 2)
-        kernel(integral_constant<int, 2>(), integral_constant<int, 3>());
-      else if (n_q == 4 && degree == 1)
-        kernel(integral_constant<int, 1>(), integral_constant<int, 4>());
-      else if (n_q == 4 && degree == 3)
-        kernel(integral_constant<int, 3>(), integral_constant<int, 4>());
-      else if (n_q == 5 && degree == 1)
-        kernel(integral_constant<int, 1>(), integral_constant<int, 5>());
-      else if (n_q == 5 && degree == 2)
-        kernel(integral_constant<int, 2>(), integral_constant<int, 5>());
-      else if (n_q == 5 && degree == 4)
-        kernel(integral_constant<int, 4>(), integral_constant<int, 5>());
-      else
-        kernel(integral_constant<int, -1>(), integral_constant<int, 0>());
     }
   } // namespace
 
@@ -449,27 +420,11 @@ namespace vbe
   {
     AssertThrow(!tangent.empty(),
                 dealii::ExcMessage("MatrixFreeHessian: linearize() first"));
-    const auto apply = [&](const auto degree, const auto n_q_1d) {
-      using Evaluator = dealii::FEEvaluation<dim, decltype(degree)::value,
-                                             decltype(n_q_1d)::value, dim,
-                                             double>;
-      const auto cells = [&](const dealii::MatrixFree<dim, double> &data,
-                             LevelVector                           &out,
-                             const LevelVector                     &in,
-                             const std::pair<unsigned int, unsigned int> &range) {
-        Evaluator phi(data, level);
-        for (unsigned int batch = range.first; batch < range.second; ++batch)
-          {
-            phi.reinit(batch);
-            phi.read_dof_values(in);
-            integrate_hessian_action<dim>(phi, point_data(batch));
-            phi.distribute_local_to_global(out);
-          }
-      };
-      matrix_free.template cell_loop<LevelVector, LevelVector>(cells, dst, src,
-                                                               true);
-    };
-    with_evaluator(level, apply);
+    matrix_free_product<dim>(matrix_free, level, level_degrees[level],
+                             n_q_points_1d, dst, src, [&](auto &phi) {
+                               integrate_hessian_action<dim>(
+                                 phi, point_data(phi.get_current_cell_index()));
+                             });
     for (const unsigned int i : matrix_free.get_constrained_dofs(level))
       dst.local_element(i) = src.local_element(i);
   }
@@ -480,18 +435,11 @@ namespace vbe
                                            LevelVector       &diagonal) const
   {
     initialize_vector(level, diagonal);
-    const auto compute = [&](const auto degree, const auto n_q_1d) {
-      using Evaluator = dealii::FEEvaluation<dim, decltype(degree)::value,
-                                             decltype(n_q_1d)::value, dim,
-                                             double>;
-      const std::function<void(Evaluator &)> local = [&](Evaluator &phi) {
-        integrate_hessian_action<dim>(phi,
-                                      point_data(phi.get_current_cell_index()));
-      };
-      dealii::MatrixFreeTools::compute_diagonal(matrix_free, diagonal, local,
-                                                level);
-    };
-    with_evaluator(level, compute);
+    matrix_free_diagonal<dim>(matrix_free, level, level_degrees[level],
+                              n_q_points_1d, diagonal, [&](auto &phi) {
+                                integrate_hessian_action<dim>(
+                                  phi, point_data(phi.get_current_cell_index()));
+                              });
     for (const unsigned int i : matrix_free.get_constrained_dofs(level))
       diagonal.local_element(i) = 1.0;
   }
@@ -511,9 +459,7 @@ namespace vbe
     pattern.compress();
     matrix.reinit(pattern);
     const auto compute = [&](const auto degree, const auto n_q_1d) {
-      using Evaluator = dealii::FEEvaluation<dim, decltype(degree)::value,
-                                             decltype(n_q_1d)::value, dim,
-                                             double>;
+      using Evaluator = VectorEvaluator<dim, decltype(degree), decltype(n_q_1d)>;
       const std::function<void(Evaluator &)> local = [&](Evaluator &phi) {
         integrate_hessian_action<dim>(phi,
                                       point_data(phi.get_current_cell_index()));

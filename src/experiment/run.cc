@@ -81,7 +81,7 @@ namespace vbe
     minimizer  = make_minimizer();
     integrator = std::make_unique<TimeIntegrator<dim>>(
       scene.time, scene.nonlinear.initial_guess, sim.disc, sim.potential,
-      sim.inertia, &sim.mass_matrix, *minimizer,
+      sim.inertia, sim.mass.get(), *minimizer,
       !scene.boundary.prescribed_ids.empty() || scene.loads.time_dependent() ||
         scene.contact.moving());
     std::vector<std::shared_ptr<TimeDependentTerm<dim>>> timed(
@@ -205,8 +205,17 @@ namespace vbe
     if (scene.linear.matrix_free == "on" && !matrix_free.use)
       throw InputError(scene.file, "Linear solver/Matrix free",
                        "'on', but " + matrix_free.refusal);
+    const CertificateParameters certificate =
+      resolve_certificate(scene.nonlinear.certificate,
+                          scene.nonlinear.backend,
+                          linear.solver,
+                          scene.nonlinear.hessian_projection);
+    // Matrix-free, only a certificate assembles (the modes are its AMG's).
+    const bool assembled_solves =
+      !matrix_free.use || certificate.check != "never";
     MultigridData multigrid;
-    if (linear.preconditioner == "amg" || linear.preconditioner == "pmg")
+    if ((linear.preconditioner == "amg" || linear.preconditioner == "pmg") &&
+        assembled_solves)
       multigrid.rigid_body_modes = sim.disc.rigid_body_modes();
     if (linear.preconditioner == "pmg" && size.degree >= 2 && !matrix_free.use)
       multigrid.coarse_level = make_linear_coarse_level(sim.disc);
@@ -221,25 +230,23 @@ namespace vbe
       {
         auto newton = std::make_unique<NewtonMinimizer<dim>>(
           scene.nonlinear, linear, sim.convergence, multigrid,
-          &sim.mass_matrix, &timer);
+          sim.mass.get(), &timer);
         newton->count_inertia_each_iteration(every_iteration);
         matrix_free_newton = matrix_free.use;
         if (matrix_free.use)
-          newton->use_matrix_free(
-            std::make_unique<MatrixFreeMultigrid<dim>>(sim.potential, linear));
+          {
+            newton->use_matrix_free(
+              std::make_unique<MatrixFreeMultigrid<dim>>(sim.potential, linear));
+            sim.mass->use_matrix_free(); // and no mass matrix either
+          }
         backend = std::move(newton);
       }
-    const CertificateParameters certificate =
-      resolve_certificate(scene.nonlinear.certificate,
-                          scene.nonlinear.backend,
-                          linear.solver,
-                          scene.nonlinear.hessian_projection);
     if (certificate.check == "never")
       return backend;
     return std::make_unique<CertifiedMinimizer<dim>>(
       std::move(backend),
       std::make_unique<MinimumCertifier<dim>>(certificate, linear, multigrid,
-                                              sim.mass_matrix, &timer),
+                                              sim.mass->matrix(), &timer),
       certificate, sim.convergence.length_scale,
       scene.nonlinear.max_backtracking_steps);
   }

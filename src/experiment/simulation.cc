@@ -248,7 +248,7 @@ namespace vbe
       {
         VectorType Mv;
         disc.reinit_vector(Mv);
-        mass_matrix.vmult(Mv, v);
+        mass->vmult(Mv, v);
         std::vector<double> p(bodies.n_bodies * dim, 0.0);
         std::size_t         n = 0;
         for (const auto dof : bodies.owned_dofs)
@@ -280,13 +280,9 @@ namespace vbe
     kinetic_term->set_step(1.0, zero);
     kinetic.add_term(kinetic_term);
 
-    // The condensed mass matrix, for Newton's H + w M fallback: the
-    // Hessian of 1/2 v^T M v.
-    disc.reinit_matrix(mass_matrix);
-    VectorType unused_gradient;
-    disc.reinit_vector(unused_gradient);
-    kinetic.evaluate(zero, EvaluationLevel::hessian, &unused_gradient,
-                     &mass_matrix);
+    // The condensed mass matrix (for momenta, the initial acceleration and
+    // Newton's H + w M fallback): the Hessian of 1/2 v^T M v.
+    mass = std::make_unique<MassOperator<dim>>(kinetic);
     translations.resize(dim);
     std::vector<dealii::types::global_dof_index> dofs(disc.fe.n_dofs_per_cell());
     for (auto &t : translations)
@@ -342,7 +338,7 @@ namespace vbe
         // first dim rigid-body modes of each body.
         VectorType Mv;
         disc.reinit_vector(Mv);
-        mass_matrix.vmult(Mv, v);
+        mass->vmult(Mv, v);
         for (unsigned int d = 0; d < dim; ++d)
           row.momentum[d] = Mv * translations[d];
       }

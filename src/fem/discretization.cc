@@ -294,8 +294,20 @@ namespace vbe
       dealii::VectorTools::interpolate_boundary_values(
         mapping, dof_handler, id, zero, homogeneous_constraints);
     homogeneous_constraints.close();
+  }
 
-    make_pattern({}, sparsity);
+  template <int dim>
+  const dealii::TrilinosWrappers::SparsityPattern &
+  Discretization<dim>::cells_pattern() const
+  {
+    if (!sparsity)
+      {
+        auto pattern =
+          std::make_unique<dealii::TrilinosWrappers::SparsityPattern>();
+        make_pattern({}, *pattern);
+        sparsity = std::move(pattern);
+      }
+    return *sparsity;
   }
 
   // The cells' couplings and @p extra (owned rows) into @p pattern, from
@@ -341,7 +353,7 @@ namespace vbe
   void
   Discretization<dim>::reinit_matrix(MatrixType &m) const
   {
-    m.reinit(sparsity);
+    m.reinit(cells_pattern());
   }
 
   template <int dim>
@@ -366,7 +378,7 @@ namespace vbe
       }
     const auto &entries = sorted ? extra : sorted_copy;
     auto        next    = entries.begin();
-    const Epetra_CrsGraph &cells   = sparsity.trilinos_sparsity_pattern();
+    const Epetra_CrsGraph &cells   = cells_pattern().trilinos_sparsity_pattern();
     const auto            &columns = cells.ColMap();
     dealii::DynamicSparsityPattern dsp(relevant_dofs);
     std::vector<dealii::types::global_dof_index> row_columns, extra_columns,

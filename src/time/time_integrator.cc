@@ -1,9 +1,5 @@
 #include <vbe/time/time_integrator.h>
 
-#include <deal.II/lac/solver_control.h>
-#include <deal.II/lac/trilinos_precondition.h>
-#include <deal.II/lac/trilinos_solver.h>
-
 #include <cmath>
 #include <limits>
 
@@ -31,7 +27,7 @@ namespace vbe
     const Discretization<dim>        &discretization,
     const IncrementalPotential<dim>  &potential_,
     std::shared_ptr<InertiaTerm<dim>> inertia_,
-    const MatrixType                 *mass_matrix_,
+    const MassOperator<dim>          *mass_,
     Minimizer<dim>                   &minimizer_,
     const bool                        time_dependent_data_)
     : parameters(time)
@@ -39,7 +35,7 @@ namespace vbe
     , disc(discretization)
     , potential(potential_)
     , inertia(std::move(inertia_))
-    , mass_matrix(mass_matrix_)
+    , mass(mass_)
     , minimizer(minimizer_)
     , time_dependent_data(time_dependent_data_)
     // Without inertia every scheme is the same sequence of equilibria.
@@ -122,17 +118,7 @@ namespace vbe
     potential.evaluate(x, EvaluationLevel::gradient, &force);
     force *= -1.0;
     zero_constrained(disc.homogeneous_constraints, disc.owned_dofs, force);
-    a = 0.0;
-    const double norm = force.l2_norm();
-    if (!(norm > 0.0))
-      return;
-    // M is well conditioned (its condition number does not grow with
-    // the mesh): Jacobi-preconditioned CG to round-off.
-    dealii::SolverControl control(1000, 1e-13 * norm);
-    dealii::TrilinosWrappers::SolverCG            cg(control);
-    dealii::TrilinosWrappers::PreconditionJacobi jacobi;
-    jacobi.initialize(*mass_matrix);
-    cg.solve(*mass_matrix, a, force, jacobi);
+    mass->solve(a, force);
     zero_constrained(disc.homogeneous_constraints, disc.owned_dofs, a);
   }
 

@@ -17,7 +17,8 @@ velocity a step passes on. Checked on
 - the default scene (parameters/default.prm, Q2, KLU as shipped) for 20
   steps: matrix-free CG against the shipped KLU answer;
 
-and 'on' where it cannot apply (a direct solver, the kinsol backend, lumped
+the momenta (the mass applied matrix-free against the mass matrix) within
+the same bound carried through M; and 'on' where it cannot apply (a direct solver, the kinsol backend, lumped
 mass) stops in one line naming the entry and the reason, exit 1 or 2,
 before any step.
 """
@@ -48,7 +49,7 @@ def run(checker, args, scene, work, label, sets, ranks=1):
     return rows, [tip["ux"], tip["uy"], tip["uz"]], result.stdout
 
 
-def compare(checker, what, a, b, rho, cell, dt):
+def compare(checker, what, a, b, rho, cell, dt, volume):
     rows_a, tip_a, _ = a
     rows_b, tip_b, _ = b
     checker.check(len(rows_a) == len(rows_b) and len(rows_a) > 0,
@@ -63,6 +64,18 @@ def compare(checker, what, a, b, rho, cell, dt):
              sc.total(rows_b, "linear_iterations")), flush=True)
     checker.check(difference <= limit, "%s: tips differ by %.3g m <= %.3g m,"
                   " the stopping test's bound" % (what, difference, limit))
+    # The momenta t^T M v (matrix-free: MassOperator; assembled: the mass
+    # matrix): by Cauchy-Schwarz in M, |p_a - p_b| <= sqrt(t^T M t)
+    # sqrt(lambda_max(M)) |v_a - v_b|, t^T M t = rho V, lambda_max(M) <=
+    # |M|_inf <= 16 rho V_cell (8 cells at a node, sum_j |N_j| < 2 for Q2),
+    # |v_a - v_b| <= 2 limit / dt.
+    scale = math.sqrt(rho * volume * 16 * rho * cell[0] * cell[1] * cell[2])
+    p_limit = scale * 2 * limit / dt
+    p_difference = math.dist(
+        [rows_a[-1]["momentum_" + c] for c in "xyz"],
+        [rows_b[-1]["momentum_" + c] for c in "xyz"])
+    checker.check(p_difference <= p_limit, "%s: momenta differ by %.3g <= "
+                  "%.3g kg m/s" % (what, p_difference, p_limit))
 
 
 def cantilever(checker, args, work):
@@ -84,7 +97,7 @@ def cantilever(checker, args, work):
         checker.check("cg+matrix-free pmg" in mf[2],
                       "np %d: the header says cg+matrix-free pmg" % ranks)
         compare(checker, "cantilever Q2, matrix-free np %d vs assembled"
-                % ranks, mf, assembled, 1000.0, cell, 0.01)
+                % ranks, mf, assembled, 1000.0, cell, 0.01, 0.04)
 
 
 def default_scene(checker, args, work):
@@ -95,7 +108,7 @@ def default_scene(checker, args, work):
              short + ["Linear solver/Solver=cg",
                       "Linear solver/Matrix free=on"])
     compare(checker, "default scene, matrix-free CG vs shipped KLU", mf,
-            shipped, 1000.0, (1 / 16, 0.1 / 2, 0.1 / 2), 0.01)
+            shipped, 1000.0, (1 / 16, 0.1 / 2, 0.1 / 2), 0.01, 0.01)
 
 
 def refusals(checker, args, work):

@@ -8,6 +8,7 @@
 #include <vbe/energy/gravity_term.h>
 #include <vbe/energy/incremental_potential.h>
 #include <vbe/energy/inertia_term.h>
+#include <vbe/energy/mass_operator.h>
 #include <vbe/energy/surface_contact_term.h>
 #include <vbe/energy/surface_friction_term.h>
 #include <vbe/experiment/run.h>
@@ -95,7 +96,9 @@ namespace vbe
     std::vector<unsigned int>              body_of_cell;
 
     ConvergenceTest                        convergence;
-    MatrixType                             mass_matrix;
+    /** M of 1/2 v^T M v: the kinetic energy's matrix, assembled when
+     * first asked for (matrix-free Newton never asks). */
+    std::unique_ptr<MassOperator<dim>>     mass;
     /** 1 on the dofs of component d: sums M v into the momentum. */
     std::vector<VectorType>                translations;
     std::unique_ptr<ExactSolutionError<dim>> exact_error; // if given
@@ -122,7 +125,7 @@ namespace vbe
     void
     find_bodies();
 
-    /** 1/2 v^T M v and its Hessian, the mass matrix. */
+    /** 1/2 v^T M v, its mass operator and the translations. */
     void
     build_kinetic_energy(
       const std::map<dealii::types::material_id, double> &densities);

@@ -54,7 +54,9 @@ namespace vbe
     /** A ghosted vector (owned + locally relevant), read-only use. */
     void
     reinit_ghosted_vector(VectorType &v) const;
-    /** A matrix with the sparsity of the system (constraints condensed). */
+    /** A matrix with the sparsity of the system (constraints condensed);
+     * the cells' pattern is made on the first call (collective), so a run
+     * that assembles no matrix (matrix-free Newton) never holds it. */
     void
     reinit_matrix(MatrixType &m) const;
     /**
@@ -143,7 +145,12 @@ namespace vbe
     BoundaryParameters                boundary; // the Dirichlet boundaries
     double                            size_of_body = 1.0;
     unsigned int                      degree_of_mapping = 1;
-    dealii::TrilinosWrappers::SparsityPattern sparsity;
+    mutable std::unique_ptr<dealii::TrilinosWrappers::SparsityPattern>
+      sparsity; // of the cells, see cells_pattern()
+
+    /** The cells' couplings, made on the first call. */
+    const dealii::TrilinosWrappers::SparsityPattern &
+    cells_pattern() const;
 
     void
     make_pattern(

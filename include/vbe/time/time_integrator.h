@@ -2,6 +2,7 @@
 
 #include <vbe/energy/incremental_potential.h>
 #include <vbe/energy/inertia_term.h>
+#include <vbe/energy/mass_operator.h>
 #include <vbe/energy/time_dependent_term.h>
 #include <vbe/solvers/nonlinear/minimizer.h>
 #include <vbe/time/integration_scheme.h>
@@ -60,7 +61,7 @@ namespace vbe
                    const Discretization<dim>           &discretization,
                    const IncrementalPotential<dim>     &potential,
                    std::shared_ptr<InertiaTerm<dim>>    inertia,
-                   const MatrixType                    *mass_matrix,
+                   const MassOperator<dim>             *mass,
                    Minimizer<dim>                      &minimizer,
                    bool time_dependent_data = true);
 
@@ -223,7 +224,7 @@ namespace vbe
     const Discretization<dim>          &disc;
     const IncrementalPotential<dim>    &potential;
     std::shared_ptr<InertiaTerm<dim>>   inertia;
-    const MatrixType                   *mass_matrix;
+    const MassOperator<dim>            *mass;
     std::vector<std::shared_ptr<TimeDependentTerm<dim>>> timed_terms;
     Minimizer<dim>                     &minimizer;
     bool                                time_dependent_data;

@@ -38,4 +38,23 @@ namespace vbe
       }
     amg.initialize(matrix, ml);
   }
+
+  void
+  apply_amg_cycles(const dealii::TrilinosWrappers::PreconditionAMG &amg,
+                   const MatrixType                                &matrix,
+                   const unsigned int                               cycles,
+                   VectorType                                      &x,
+                   const VectorType                                &b,
+                   VectorType                                      &residual,
+                   VectorType                                      &correction)
+  {
+    amg.vmult(x, b);
+    for (unsigned int k = 1; k < cycles; ++k)
+      {
+        matrix.vmult(residual, x);
+        residual.sadd(-1.0, 1.0, b);
+        amg.vmult(correction, residual);
+        x += correction;
+      }
+  }
 } // namespace vbe

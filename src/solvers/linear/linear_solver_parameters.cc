@@ -133,6 +133,16 @@ namespace vbe
                         "apply as they are). 3 keeps the CG iterations "
                         "within 30% from 10k to 526k Q2 dofs, 2 does not "
                         "(doc/solvers.md).");
+      prm.declare_entry("P-multigrid coarse cycles",
+                        "2",
+                        Patterns::Integer(1, 20),
+                        "Preconditioner = pmg: ML V-cycles per Q1 "
+                        "correction, each on the last one's residual (a "
+                        "symmetric preconditioner for any count, nearer "
+                        "the exact Q1 solve with each). 2 took 3.7 CG "
+                        "iterations per Newton iteration where 1 took 5.2 "
+                        "(matrix-free, 526k Q2 dofs) and less time per step "
+                        "than 1 or 3 (doc/matrix_free.md).");
     }
 
     // MUMPS and where 'auto' switches from it to CG.
@@ -215,6 +225,7 @@ namespace vbe
       pmg_smoother_degree  = prm.get_integer("P-multigrid smoother degree");
       pmg_smoothing_range  = prm.get_double("P-multigrid smoothing range");
       pmg_coarse_sweeps    = prm.get_integer("P-multigrid coarse sweeps");
+      pmg_coarse_cycles    = prm.get_integer("P-multigrid coarse cycles");
       mumps_ordering       = prm.get("MUMPS ordering");
       auto_direct_limit    = prm.get_integer("Direct solver limit");
       matrix_free          = prm.get("Matrix free");

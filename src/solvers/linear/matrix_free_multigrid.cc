@@ -94,7 +94,7 @@ namespace vbe
       std::copy(from.begin(), from.end(), to.begin());
     }
 
-    /** One ML V-cycle on the assembled Q1 level. */
+    /** ML V-cycles (P-multigrid coarse cycles) on the assembled Q1 level. */
     class AmgCoarseSolve : public dealii::MGCoarseGridBase<LevelVector>
     {
     public:
@@ -104,7 +104,8 @@ namespace vbe
                  const LevelVector &src) const override
       {
         copy_owned(rhs, src);
-        amg.vmult(solution, rhs);
+        apply_amg_cycles(amg, matrix, cycles, solution, rhs, scratch[0],
+                         scratch[1]);
         copy_owned(dst, solution);
       }
 
@@ -112,7 +113,8 @@ namespace vbe
       dealii::TrilinosWrappers::PreconditionAMG amg;
       std::unique_ptr<Epetra_MultiVector>       null_space;
       std::vector<VectorType>                   rigid_body_modes;
-      mutable VectorType                        rhs, solution;
+      mutable VectorType                        rhs, solution, scratch[2];
+      unsigned int                              cycles = 1;
     };
   } // namespace
 
@@ -220,6 +222,8 @@ namespace vbe
       const MPI_Comm comm = hessian.discretization().communicator();
       coarse.rhs.reinit(owned, comm);
       coarse.solution.reinit(owned, comm);
+      for (auto &v : coarse.scratch)
+        v.reinit(owned, comm);
     }
 
     /** Diagonals, Chebyshev bounds, the Q1 matrix and its AMG. */
@@ -259,6 +263,7 @@ namespace vbe
       smoother.initialize(operators, data);
 
       hessian.assemble(0, coarse.matrix);
+      coarse.cycles = parameters.pmg_coarse_cycles;
       LinearSolverParameters coarse_parameters = parameters;
       coarse_parameters.amg_smoother_sweeps    = parameters.pmg_coarse_sweeps;
       initialize_amg(coarse.amg, coarse.matrix, coarse.rigid_body_modes,

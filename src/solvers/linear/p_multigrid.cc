@@ -44,6 +44,9 @@ namespace vbe
     correction.reinit(d);
     coarse_residual.reinit(coarse->owned_dofs, matrix->get_mpi_communicator());
     coarse_correction.reinit(coarse_residual);
+    coarse_cycles = parameters.pmg_coarse_cycles;
+    for (auto &v : coarse_scratch)
+      v.reinit(coarse_residual);
   }
 
   void
@@ -53,7 +56,9 @@ namespace vbe
     matrix->vmult(residual, x);
     residual.sadd(-1.0, 1.0, b);
     coarse->prolongation.Tvmult(coarse_residual, residual);
-    coarse_amg.vmult(coarse_correction, coarse_residual);
+    apply_amg_cycles(coarse_amg, coarse_matrix, coarse_cycles,
+                     coarse_correction, coarse_residual, coarse_scratch[0],
+                     coarse_scratch[1]);
     coarse->prolongation.vmult(correction, coarse_correction);
     x += correction;
     smoother.step(x, b);

@@ -29,7 +29,7 @@ namespace vbe
     const LinearSolverParameters    &linear_parameters_,
     const ConvergenceTest           &convergence_,
     MultigridData                    multigrid,
-    const MatrixType                *mass_matrix_,
+    const MassOperator<dim>         *mass_,
     dealii::TimerOutput             *timer_)
     : parameters(parameters_)
     , linear_parameters(linear_parameters_)
@@ -38,7 +38,7 @@ namespace vbe
                     std::move(multigrid),
                     matrix_kind_of(
                       hessian_projection_from_name(parameters_.hessian_projection)))
-    , mass_matrix(mass_matrix_)
+    , mass(mass_)
     , timer(timer_)
     , projection(hessian_projection_from_name(parameters_.hessian_projection))
   {}
@@ -394,13 +394,13 @@ namespace vbe
           newton.try_direction(newton.hessian, gradient, tolerance, direction,
                                record, true);
       const bool shifted =
-        newton.curvature_shift > 0 && newton.mass_matrix != nullptr;
+        newton.curvature_shift > 0 && newton.mass != nullptr;
       if (!found && shifted)
         found = try_regularized_hessian(tolerance, record,
                                         newton.curvature_shift);
       if (!found && newton.projection == HessianProjection::none)
         found = try_projected_hessian(tolerance, record);
-      if (!found && newton.mass_matrix != nullptr && !shifted)
+      if (!found && newton.mass != nullptr && !shifted)
         found = try_regularized_hessian(tolerance, record);
       if (!found)
         {
@@ -440,14 +440,13 @@ namespace vbe
                             const double     first_w = 0)
     {
       const MatrixType &hessian     = newton.hessian;
-      const MatrixType &mass_matrix = *newton.mass_matrix;
       MatrixType       &regularized = newton.regularized;
       // Matrix-free: the largest diagonal entry stands for |H|.
       const double stiffness = newton.matrix_free ?
                                  newton.matrix_free->max_diagonal() :
                                  hessian.linfty_norm();
       const double scale =
-        stiffness / std::max(mass_matrix.linfty_norm(), 1e-300);
+        stiffness / std::max(newton.mass->scale(), 1e-300);
       double w     = first_w > 0 ? first_w : 1e-3 * scale;
       bool   found = false;
       for (unsigned int k = 0;
@@ -460,7 +459,7 @@ namespace vbe
           else
             {
               regularized.copy_from(hessian);
-              regularized.add(w, mass_matrix);
+              regularized.add(w, newton.mass->matrix());
               found = newton.try_direction(regularized, gradient, tolerance,
                                            direction, record);
             }
@@ -647,7 +646,7 @@ namespace vbe
       {
         const auto &disc = potential.discretization();
         disc.reinit_matrix(hessian);
-        if (mass_matrix)
+        if (mass)
           disc.reinit_matrix(regularized);
         matrices_ready = true;
       }

@@ -24,4 +24,20 @@ namespace vbe
                  const std::vector<VectorType>             &rigid_body_modes,
                  const LinearSolverParameters              &parameters,
                  std::unique_ptr<Epetra_MultiVector>       &null_space);
+
+  /**
+   * @p cycles V-cycles B of @p amg on matrix x = b from x = 0, each on the
+   * last one's residual: x <- x + B (b - matrix x). ML's cycle is
+   * symmetric, so any count is a symmetric preconditioner for CG, nearer
+   * matrix^-1 with each cycle. @p residual and @p correction are scratch
+   * vectors of b's partition.
+   */
+  void
+  apply_amg_cycles(const dealii::TrilinosWrappers::PreconditionAMG &amg,
+                   const MatrixType                                &matrix,
+                   unsigned int                                     cycles,
+                   VectorType                                      &x,
+                   const VectorType                                &b,
+                   VectorType                                      &residual,
+                   VectorType                                      &correction);
 } // namespace vbe

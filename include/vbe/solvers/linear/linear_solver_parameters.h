@@ -23,6 +23,7 @@ namespace vbe
     unsigned int pmg_smoother_degree  = 3;
     double       pmg_smoothing_range  = 15;
     unsigned int pmg_coarse_sweeps    = 3;
+    unsigned int pmg_coarse_cycles    = 2;
     std::string  mumps_ordering       = "metis";
     /** 'auto' uses a direct solver below this many dofs (per dimension,
      * degree); see auto_direct_dof_limit(). 0: the measured default. */

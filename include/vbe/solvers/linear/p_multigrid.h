@@ -68,5 +68,7 @@ namespace vbe
     dealii::TrilinosWrappers::PreconditionAMG coarse_amg;
     std::unique_ptr<Epetra_MultiVector>       coarse_null_space;
     mutable VectorType residual, correction, coarse_residual, coarse_correction;
+    mutable VectorType coarse_scratch[2]; // of the coarse cycles after the first
+    unsigned int       coarse_cycles = 1;
   };
 } // namespace vbe

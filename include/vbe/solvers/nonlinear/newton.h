@@ -1,5 +1,6 @@
 #pragma once
 
+#include <vbe/energy/mass_operator.h>
 #include <vbe/solvers/linear/linear_solver.h>
 #include <vbe/solvers/nonlinear/minimizer.h>
 
@@ -27,14 +28,14 @@ namespace vbe
   {
   public:
     /**
-     * @p mass_matrix: the (condensed) mass matrix for the H + w M fallback,
-     * with the same sparsity as the Hessian; may be null (no such fallback).
+     * @p mass: the (condensed) mass matrix for the H + w M fallback;
+     * may be null (no such fallback).
      */
     NewtonMinimizer(const NonlinearSolverParameters &parameters,
                     const LinearSolverParameters    &linear_parameters,
                     const ConvergenceTest           &convergence,
                     MultigridData                    multigrid,
-                    const MatrixType                *mass_matrix,
+                    const MassOperator<dim>         *mass,
                     dealii::TimerOutput             *timer = nullptr);
     ~NewtonMinimizer() override;
 
@@ -116,7 +117,7 @@ namespace vbe
     // matrix (a use after free that crashed large MUMPS runs at exit).
     MatrixType                hessian, regularized;
     LinearSolver              linear_solver;
-    const MatrixType         *mass_matrix;
+    const MassOperator<dim>  *mass;
     dealii::TimerOutput      *timer;
     HessianProjection         projection;
     bool                      matrices_ready = false;
