@@ -316,7 +316,9 @@ def write_doc(results):
                     row["dofs"], label, " ".join(r.get("error", []))[:80]))
                 continue
             lines.append("| %d | %s | %.3g | %d | %s | %.2f | %.0f |" % (
-                row["dofs"], label.replace("_", "-"), r["seconds_per_step"],
+                row["dofs"], label.replace("_", "-") + (
+                    " (an earlier run)" if r.get("earlier_run") else ""),
+                r["seconds_per_step"],
                 r["newton"], fmt(r.get("cg_per_newton"), ".1f"),
                 r["peak_rss_bytes"] / 1e9, r["rss_per_dof"]))
     if results.get("cycles"):
@@ -395,7 +397,8 @@ def main():
             if k <= 16 and not args.no_peer:
                 row["fenicsx"] = run_peer(k)
             elif old and "fenicsx" in old[0]:
-                row["fenicsx"] = old[0]["fenicsx"]  # kept from its last run
+                # kept from its last run, and said so in the table
+                row["fenicsx"] = dict(old[0]["fenicsx"], earlier_run=True)
             results["steps"] = [r for r in results["steps"] if r["k"] != k]
             results["steps"].append(row)
             results["steps"].sort(key=lambda r: r["k"])

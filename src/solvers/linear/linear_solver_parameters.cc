@@ -139,10 +139,11 @@ namespace vbe
                         "Preconditioner = pmg: ML V-cycles per Q1 "
                         "correction, each on the last one's residual (a "
                         "symmetric preconditioner for any count, nearer "
-                        "the exact Q1 solve with each). 2 took 3.7 CG "
-                        "iterations per Newton iteration where 1 took 5.2 "
-                        "(matrix-free, 526k Q2 dofs) and less time per step "
-                        "than 1 or 3 (doc/matrix_free.md).");
+                        "the exact Q1 solve with each). At 526k Q2 dofs "
+                        "(matrix-free) 1, 2 and 3 took 5.2, 3.7 and 3.4 CG "
+                        "iterations per Newton iteration, 2 and 3 the same "
+                        "time per step, 12% less than 1 "
+                        "(doc/matrix_free.md).");
     }
 
     // MUMPS and where 'auto' switches from it to CG.
