@@ -52,15 +52,6 @@ namespace vbe
       throw std::invalid_argument("MassOperator: the kinetic potential has "
                                   "no inertia term");
     }
-
-    /** Trilinos vectors and the MatrixFree partition share their owned
-     * dofs in the same order (both from the DoFHandler's owned set). */
-    template <typename From, typename To>
-    void
-    copy_owned(const From &from, To &to)
-    {
-      std::copy(from.begin(), from.end(), to.begin());
-    }
   } // namespace
 
   template <int dim>
@@ -146,9 +137,9 @@ namespace vbe
     LevelVector in, out;
     matrix_free->data.initialize_dof_vector(in);
     matrix_free->data.initialize_dof_vector(out);
-    copy_owned(v, in);
+    copy_owned(in, v);
     apply(out, in);
-    copy_owned(out, Mv);
+    copy_owned(Mv, out);
   }
 
   template <int dim>
@@ -207,7 +198,7 @@ namespace vbe
         LevelVector rhs, solution;
         matrix_free->data.initialize_dof_vector(rhs);
         matrix_free->data.initialize_dof_vector(solution);
-        copy_owned(f, rhs);
+        copy_owned(rhs, f);
         for (const unsigned int i : matrix_free->data.get_constrained_dofs())
           rhs.local_element(i) = 0.0;
         dealii::DiagonalMatrix<LevelVector> jacobi;
@@ -216,7 +207,7 @@ namespace vbe
           d = 1.0 / d;
         dealii::SolverCG<LevelVector> cg(control);
         cg.solve(product, solution, rhs, jacobi);
-        copy_owned(solution, a);
+        copy_owned(a, solution);
       }
   }
 

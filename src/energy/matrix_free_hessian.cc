@@ -334,7 +334,7 @@ namespace vbe
     const unsigned int n_batches = matrix_free.n_cell_batches();
     const unsigned int n_q = dealii::Utilities::fixed_power<dim>(n_q_points_1d);
     initialize_vector(fine, ghosted_u);
-    std::copy(u.begin(), u.end(), ghosted_u.begin());
+    copy_owned(ghosted_u, u);
     ghosted_u.update_ghost_values();
     tangent.resize(std::size_t(n_batches) * n_q * n_tangent_entries);
     density.resize(std::size_t(n_batches) * n_q);

@@ -5,12 +5,28 @@
 #include <deal.II/matrix_free/matrix_free.h>
 #include <deal.II/matrix_free/tools.h>
 
+#include <algorithm>
 #include <functional>
 #include <type_traits>
 #include <utility>
 
 namespace vbe
 {
+  /**
+   * Copies the owned entries of @p from into @p to: a Trilinos vector and
+   * a MatrixFree vector of the same DoFHandler hold their owned dofs in
+   * the same order, so the matrix-free operators and solvers move data
+   * between the two with this.
+   */
+  template <typename To, typename From>
+  void
+  copy_owned(To &to, const From &from)
+  {
+    AssertThrow(to.locally_owned_size() == from.locally_owned_size(),
+                dealii::ExcMessage("vectors of different partitions"));
+    std::copy(from.begin(), from.end(), to.begin());
+  }
+
   /**
    * Calls kernel(integral_constant<degree>, integral_constant<n_q>) with
    * compile-time sizes where they are instantiated, (-1, 0): the

@@ -1,3 +1,4 @@
+#include <vbe/energy/matrix_free_loops.h>
 #include <vbe/solvers/linear/amg.h>
 #include <vbe/solvers/linear/matrix_free_multigrid.h>
 
@@ -83,16 +84,6 @@ namespace vbe
       const MatrixFreeHessian<dim> *hessian = nullptr;
       unsigned int                  level   = 0;
     };
-
-    /** Copies the owned entries between equally partitioned vectors. */
-    template <typename To, typename From>
-    void
-    copy_owned(To &to, const From &from)
-    {
-      AssertThrow(to.locally_owned_size() == from.locally_owned_size(),
-                  dealii::ExcMessage("vectors of different partitions"));
-      std::copy(from.begin(), from.end(), to.begin());
-    }
 
     /** ML V-cycles (P-multigrid coarse cycles) on the assembled Q1 level. */
     class AmgCoarseSolve : public dealii::MGCoarseGridBase<LevelVector>
