@@ -49,11 +49,11 @@ if(VBE_MPIEXEC)
   set_tests_properties(unit_mumps_solver_np2 PROPERTIES
     LABELS unit PROCESSORS 2 TIMEOUT 60
     ENVIRONMENT "${VBE_TEST_ENVIRONMENT}")
-  # The matrix-free Hessian, its multigrid and the matrix-free mass with
+  # The matrix-free Hessian, its multigrid, the matrix-free mass and energy with
   # the cells on two ranks.
   add_test(NAME unit_matrix_free_np2
     COMMAND ${VBE_MPIEXEC} -np 2 $<TARGET_FILE:vbe_unit_tests>
-            --gtest_filter=MatrixFreeHessian.*:MatrixFreeMultigrid.*:MassOperator.*)
+            --gtest_filter=MatrixFreeHessian.*:MatrixFreeMultigrid.*:MassOperator.*:MatrixFreeEnergy.*)
   set_tests_properties(unit_matrix_free_np2 PROPERTIES
     LABELS "unit;mpi" PROCESSORS 2 TIMEOUT 60
     ENVIRONMENT "${VBE_TEST_ENVIRONMENT}")

@@ -17,8 +17,12 @@
    peak RSS summed over the ranks, CG iterations per Newton iteration.
 3. The Q1 correction's ML cycles (P-multigrid coarse cycles 1, 2, 3) at
    526k dofs, matrix-free (--cycles runs only this part).
+4. Q2, Q3 and Q4 at equal cost (--degrees runs only this part): the
+   cantilever at rest under gravity, tip error against a Q4 reference
+   against the seconds of the step.
 
-Writes doc/matrix_free.md and doc/results/matrix_free.json.
+Writes doc/matrix_free.md, doc/matrix_free_degrees.png and
+doc/results/matrix_free.json.
 """
 import argparse
 import json
@@ -34,6 +38,7 @@ SCENE = os.path.join(ROOT, "bench", "performance", "cantilever.prm")
 PEER = os.path.join(ROOT, "bench", "performance", "fenicsx_cantilever.py")
 THROUGHPUT = os.path.join(os.path.dirname(VBE), "vbe_tangent_throughput")
 DOC = os.path.join(ROOT, "doc", "matrix_free.md")
+PLOT = os.path.join(ROOT, "doc", "matrix_free_degrees.png")
 RESULTS = os.path.join(ROOT, "doc", "results", "matrix_free.json")
 # (degree, cells along for the matrix-free product, for the matrix): about
 # 1M dofs; the Q3 and Q4 matrices at about 230k (their storage at 1M dofs
@@ -59,10 +64,10 @@ def product(degree, along, mode, threads):
     return result
 
 
-def run_vbe(k, matrix_free, out_dir, memory_limit=None, extra=()):
+def run_vbe(k, matrix_free, out_dir, memory_limit=None, extra=(), degree=2):
     sets = list(extra) + ([f"Discretization/Memory limit={memory_limit}"]
             if memory_limit else []) + [f"Mesh/Generator arguments={5 * k}, {k}, {k} : 0, 0, 0 : 1, 0.2, 0.2 : true",
-            "Discretization/Finite element degree=2",
+            f"Discretization/Finite element degree={degree}",
             "Discretization/Assembly threads=1",
             "Linear solver/Solver=cg", "Linear solver/Preconditioner=pmg",
             "Linear solver/Matrix free=" + ("on" if matrix_free else "off"),
@@ -80,12 +85,14 @@ def run_vbe(k, matrix_free, out_dir, memory_limit=None, extra=()):
     steps = rows[1:]
     newton = sum(int(r["newton_iterations"]) for r in steps)
     linear = sum(int(r["linear_iterations"]) for r in steps)
-    return {"rc": 0, "dofs": dofs_of(k),
+    probes = vt.read_rows(os.path.join(out_dir, "probes.csv"))
+    return {"rc": 0, "dofs": dofs_of(k, degree),
+            "tip_uz": float(probes[-1]["uz"]),
             "seconds_per_step": (wall[-1] - wall[0]) / len(steps),
             "newton": newton, "linear": linear,
             "cg_per_newton": linear / max(newton, 1),
             "peak_rss_bytes": rss * 1024,
-            "rss_per_dof": rss * 1024 / dofs_of(k)}
+            "rss_per_dof": rss * 1024 / dofs_of(k, degree)}
 
 
 def run_peer(k):
@@ -263,9 +270,94 @@ def reading_lines(results):
                  "flat counts need geometric levels below Q1 (a coarse mesh "
                  "to refine from) or a coarse solve to a fixed tolerance.")
         lines.append(text)
-    lines.append("- Q3 and Q4 per step (error against Q2 at equal cost) are "
-                 "not measured yet.")
     return lines
+
+
+# Q2, Q3 and Q4 at equal cost: the bench cantilever brought to rest under
+# gravity in one step of dt = 1 s (the mass weight rho h^2 / (E dt^2) is
+# below 1e-3 of the stiffness: nearly the static sag, about a third of the
+# length, so Newton takes its large-deflection iterations), matrix-free.
+# Error: the tip deflection against Q4 on the finest mesh (REFERENCE).
+DEGREE_MESHES = {2: (2, 4, 8, 16), 3: (2, 4, 8), 4: (1, 2, 4, 8)}
+REFERENCE = (4, 12)
+STATIC = ["Time/Time step=1", "Time/End time=1"]
+
+
+def run_degrees(work):
+    rows = []
+    runs = [(p, k) for p, ks in DEGREE_MESHES.items() for k in ks] + [REFERENCE]
+    for p, k in runs:
+        row = run_vbe(k, True, os.path.join(work, "p%dk%d" % (p, k)),
+                      extra=STATIC, degree=p)
+        row.update(degree=p, k=k)
+        rows.append(row)
+        print(json.dumps(row), flush=True)
+    return rows
+
+
+def degree_lines(rows):
+    ok = [r for r in rows if not r.get("rc")]
+    ref = [r for r in ok if (r["degree"], r["k"]) == REFERENCE]
+    if not ref:
+        return ["The reference run failed: %s" % [r for r in rows if r.get("rc")]]
+    ref_uz = ref[0]["tip_uz"]
+    lines = ["| degree | cells | dofs | s/step | Newton its | CG its / Newton it "
+             "| tip u_z m | relative error |", "|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        cells = "%d x %d x %d" % (5 * r["k"], r["k"], r["k"])
+        if r.get("rc"):
+            lines.append("| Q%d | %s | | failed | | | | |" % (r["degree"], cells))
+            continue
+        reference = (r["degree"], r["k"]) == REFERENCE
+        lines.append("| Q%d | %s | %d | %.3g | %d | %.1f | %.8f | %s |" % (
+            r["degree"], cells, r["dofs"], r["seconds_per_step"], r["newton"],
+            r["cg_per_newton"], r["tip_uz"], "(reference)" if reference else
+            "%.2e" % (abs(r["tip_uz"] - ref_uz) / abs(ref_uz))))
+    return lines
+
+
+def degree_reading(rows):
+    """At each error level, the cheapest degree that reaches it."""
+    ok = [r for r in rows if not r.get("rc") and (r["degree"], r["k"]) != REFERENCE]
+    ref = [r for r in rows if not r.get("rc") and (r["degree"], r["k"]) == REFERENCE]
+    if not ok or not ref:
+        return []
+    ref_uz = ref[0]["tip_uz"]
+    err = lambda r: abs(r["tip_uz"] - ref_uz) / abs(ref_uz)
+    lines = []
+    for target in (1e-3, 1e-4, 1e-5):
+        best = {}
+        for r in ok:
+            if err(r) <= target:
+                d = r["degree"]
+                if d not in best or r["seconds_per_step"] < best[d]["seconds_per_step"]:
+                    best[d] = r
+        if best:
+            lines.append("- Tip error <= %.0e: %s." % (target, ", ".join(
+                "Q%d in %.3g s (%s dofs)" % (d, b["seconds_per_step"], f"{b['dofs']:,}")
+                for d, b in sorted(best.items()))))
+    return lines
+
+
+def plot_degrees(rows):
+    ok = [r for r in rows if not r.get("rc") and (r["degree"], r["k"]) != REFERENCE]
+    ref = [r for r in rows if not r.get("rc") and (r["degree"], r["k"]) == REFERENCE]
+    if not ok or not ref:
+        return
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    for d in sorted({r["degree"] for r in ok}):
+        pts = sorted((r["seconds_per_step"], abs(r["tip_uz"] - ref[0]["tip_uz"]) /
+                      abs(ref[0]["tip_uz"])) for r in ok if r["degree"] == d)
+        ax.loglog([p[0] for p in pts], [p[1] for p in pts], "o-", label="Q%d" % d)
+    ax.set_xlabel("seconds for the step (2 ranks, matrix-free)")
+    ax.set_ylabel("relative tip deflection error")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(PLOT, dpi=120)
 
 
 def write_doc(results):
@@ -334,6 +426,17 @@ def write_doc(results):
             lines.append("| %d | %.3g | %d | %.1f |" % (
                 r["cycles"], r["seconds_per_step"], r["newton"],
                 r["cg_per_newton"]))
+    if results.get("degrees"):
+        lines += ["", "## Q2, Q3 and Q4 at equal cost", "",
+                  "The cantilever at rest under gravity: one step of dt = 1 s "
+                  "(the sag is about a third of the length), matrix-free, two "
+                  "ranks; the error is the tip deflection's against Q4 on "
+                  "%d x %d x %d cells. " % (5 * REFERENCE[1], REFERENCE[1],
+                                            REFERENCE[1]) +
+                  "Plot: [matrix_free_degrees.png](matrix_free_degrees.png).",
+                  ""] + degree_lines(results["degrees"])
+        lines += [""] + degree_reading(results["degrees"])
+        plot_degrees(results["degrees"])
     lines += [""] + reading_lines(results)
     os.makedirs(os.path.dirname(RESULTS), exist_ok=True)
     with open(RESULTS, "w") as f:
@@ -359,12 +462,15 @@ def main():
     p.add_argument("--cycles", action="store_true",
                    help="the Q1 correction's ML cycles at 526k (with "
                         "--sizes: and those sizes), keeping the other results")
+    p.add_argument("--degrees", action="store_true",
+                   help="Q2, Q3 and Q4 at equal cost only, keeping the "
+                        "other results")
     p.add_argument("--sizes", type=int, nargs="*",
                    help="rerun only these k (5k x k x k Q2 cells), keeping "
                         "the other results of doc/results/matrix_free.json")
     args = p.parse_args()
     results = {"products": [], "steps": []}
-    if args.sizes or args.cycles:
+    if args.sizes or args.cycles or args.degrees:
         with open(RESULTS) as f:
             results = json.load(f)
     else:
@@ -377,6 +483,11 @@ def main():
                 print(results["products"][-2:], flush=True)
     sizes = args.sizes or ((8, 16) if args.quick else (8, 16, 32, 44))
     with tempfile.TemporaryDirectory() as work:
+        if args.degrees or not (args.sizes or args.cycles):
+            results["degrees"] = run_degrees(work)
+            write_doc(results)
+            if args.degrees and not (args.sizes or args.cycles):
+                return
         if args.cycles or not args.sizes:
             results["cycles"] = []
             for c in (1, 2, 3):

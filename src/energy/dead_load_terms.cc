@@ -36,6 +36,7 @@ namespace vbe
   void
   DeadLoadTerm<dim>::assemble(const double time)
   {
+    ++revision;
     cell_loads.assign(disc.triangulation.n_active_cells(),
                       dealii::Vector<double>());
     dealii::Vector<double> local(disc.fe.n_dofs_per_cell());

@@ -1,4 +1,5 @@
 #include <vbe/energy/incremental_potential.h>
+#include <vbe/energy/matrix_free_energy.h>
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/tensor.h>
@@ -12,6 +13,7 @@
 #include <atomic>
 #include <limits>
 #include <optional>
+#include <stdexcept>
 
 namespace vbe
 {
@@ -25,10 +27,27 @@ namespace vbe
   }
 
   template <int dim>
+  IncrementalPotential<dim>::~IncrementalPotential() = default;
+
+  template <int dim>
+  void
+  IncrementalPotential<dim>::use_matrix_free()
+  {
+    if (!global_terms.empty())
+      throw std::invalid_argument(
+        "no matrix-free evaluation: contact between surfaces couples dofs of "
+        "different cells");
+    matrix_free_energy =
+      std::make_unique<const MatrixFreeEnergy<dim>>(disc, energy_terms);
+  }
+
+  template <int dim>
   void
   IncrementalPotential<dim>::add_term(
     std::shared_ptr<const EnergyTerm<dim>> term)
   {
+    AssertThrow(!matrix_free_energy,
+                dealii::ExcMessage("a term added after use_matrix_free()"));
     energy_terms.push_back(std::move(term));
   }
 
@@ -37,6 +56,8 @@ namespace vbe
   IncrementalPotential<dim>::add_global_term(
     std::shared_ptr<const GlobalEnergyTerm<dim>> term)
   {
+    AssertThrow(!matrix_free_energy,
+                dealii::ExcMessage("a term added after use_matrix_free()"));
     global_terms.push_back(std::move(term));
   }
 
@@ -363,6 +384,14 @@ namespace vbe
 
     const auto global = evaluate_global_terms(
       u, level, need_hessian ? hessian : nullptr, projection);
+    if (matrix_free_energy && !need_hessian)
+      {
+        const PotentialValue local =
+          matrix_free_energy->evaluate(u, level, gradient);
+        return add_global_terms(
+          global, reduce_over_ranks(local, local.min_J, disc.communicator()),
+          gradient, nullptr);
+      }
     ghosted_u = u;
     local_indices.update_ghosted(disc, ghosted_u);
     if (need_gradient)
@@ -464,6 +493,11 @@ namespace vbe
     if (std::none_of(energy_terms.begin(), energy_terms.end(),
                      [](const auto &term) { return term->restricts_steps(); }))
       return global_step;
+    if (matrix_free_energy)
+      return std::min(global_step,
+                      dealii::Utilities::MPI::min(
+                        matrix_free_energy->max_feasible_step(u, dx, limit),
+                        disc.communicator()));
     ghosted_u  = u;
     ghosted_dx = dx;
     local_indices.update_ghosted(disc, ghosted_u);

@@ -27,6 +27,7 @@ namespace vbe
   {
     inverse_dt_squared = 1.0 / (time_step * time_step);
     chi                = predictor; // imports the ghost entries
+    ++n_steps_set;
   }
 
   template <int dim>

@@ -238,6 +238,7 @@ namespace vbe
             newton->use_matrix_free(
               std::make_unique<MatrixFreeMultigrid<dim>>(sim.potential, linear));
             sim.mass->use_matrix_free(); // and no mass matrix either
+            sim.potential.use_matrix_free(); // E and g by sum factorization
           }
         backend = std::move(newton);
       }

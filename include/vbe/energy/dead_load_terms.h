@@ -38,6 +38,13 @@ namespace vbe
                           EvaluationLevel      level,
                           CellContribution    &out) const override;
 
+    /** Linear; changes with each set_time() of a time-dependent load. */
+    std::optional<unsigned long>
+    linear_revision() const override
+    {
+      return revision;
+    }
+
   protected:
     DeadLoadTerm(const Discretization<dim> &discretization,
                  std::string                name,
@@ -62,6 +69,7 @@ namespace vbe
     bool        time_dependent;
     /** f on each cell, by active cell index; empty where there is none. */
     std::vector<dealii::Vector<double>> cell_loads;
+    unsigned long                       revision = 0;
   };
 
   /** @brief -int b(X, t) . u dV: a body force density in N/m^3. */

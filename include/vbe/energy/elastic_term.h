@@ -47,6 +47,14 @@ namespace vbe
     const Material<dim> &
     material(dealii::types::material_id id) const;
 
+    /** |dP/dF at F = I| of material @p id: the stiffness scale of the
+     * round-off of psi (PotentialValue::magnitude). */
+    double
+    stiffness(const dealii::types::material_id id) const
+    {
+      return modulus.at(id);
+    }
+
     /** The model of each material id. */
     const std::map<dealii::types::material_id,
                    std::shared_ptr<const Material<dim>>> &

@@ -7,6 +7,7 @@
 #include <deal.II/lac/vector.h>
 
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -97,6 +98,17 @@ namespace vbe
     restricts_steps() const
     {
       return false;
+    }
+
+    /**
+     * For a term linear in u, -f . u with f independent of u (gravity,
+     * dead loads): how often f has changed, so that a copy of f knows when
+     * to be remade; nothing for a term that is not linear.
+     */
+    virtual std::optional<unsigned long>
+    linear_revision() const
+    {
+      return std::nullopt;
     }
 
     /**

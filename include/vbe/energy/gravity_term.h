@@ -28,6 +28,13 @@ namespace vbe
                           EvaluationLevel      level,
                           CellContribution    &out) const override;
 
+    /** Linear, with f constant. */
+    std::optional<unsigned long>
+    linear_revision() const override
+    {
+      return 0;
+    }
+
   private:
     dealii::Tensor<1, dim>                       gravity;
     std::map<dealii::types::material_id, double> densities;

@@ -23,6 +23,9 @@ namespace vbe
     double              magnitude = 0.0; // round-off scale of value
   };
 
+  template <int dim>
+  class MatrixFreeEnergy;
+
   /**
    * @brief E(u) = sum of the terms a scene declares: the cell terms in one
    * pass over the locally owned cells, then the global terms (contact
@@ -41,6 +44,7 @@ namespace vbe
   {
   public:
     explicit IncrementalPotential(const Discretization<dim> &discretization);
+    ~IncrementalPotential();
 
     void
     add_term(std::shared_ptr<const EnergyTerm<dim>> term);
@@ -52,6 +56,22 @@ namespace vbe
     terms() const
     {
       return energy_terms;
+    }
+
+    /**
+     * From now on, values, gradients and feasible steps of the cell terms
+     * by sum factorization (MatrixFreeEnergy); Hessians are still
+     * assembled with FEValues. Throws std::invalid_argument where the terms
+     * or cells do not allow it or a term couples cells. Terms are not to
+     * be added after this.
+     */
+    void
+    use_matrix_free();
+
+    bool
+    uses_matrix_free() const
+    {
+      return matrix_free_energy != nullptr;
     }
 
     /** Whether any term couples dofs across cells (contact pairs). */
@@ -139,5 +159,6 @@ namespace vbe
     mutable VectorType                                   ghosted_u;
     mutable VectorType                                   ghosted_dx;
     mutable LocalAssemblyIndices<dim>                    local_indices;
+    std::unique_ptr<const MatrixFreeEnergy<dim>>         matrix_free_energy;
   };
 } // namespace vbe

@@ -57,11 +57,27 @@ namespace vbe
       return lumped;
     }
 
+    /** chi_n of the current step (a ghosted vector). */
+    const VectorType &
+    predictor() const
+    {
+      return chi;
+    }
+
+    /** How often set_step() was called (a copy of chi knows when it is
+     * stale). */
+    unsigned long
+    step_revision() const
+    {
+      return n_steps_set;
+    }
+
   private:
     std::map<dealii::types::material_id, double> densities;
     bool                                         lumped;
     double                                       inverse_dt_squared = 1.0;
     VectorType                                   chi; // ghosted
+    unsigned long                                n_steps_set = 0;
     // dofs_of_component[c][a]: the cell dof of component c whose shape
     // function is the scalar one a (FESystem of dim equal scalar elements).
     std::vector<std::vector<unsigned int>>       dofs_of_component;

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <vbe/energy/incremental_potential.h>
+#include <vbe/energy/matrix_free_loops.h>
 #include <vbe/material/material.h>
 
 #include <deal.II/base/vectorization.h>
@@ -21,10 +22,6 @@ namespace vbe
   class ElasticTerm;
   template <int dim>
   class InertiaTerm;
-
-  /** The vectors of the matrix-free levels (MatrixFree needs deal.II's own
-   * distributed vectors; Trilinos vectors do not work with it in parallel). */
-  using LevelVector = dealii::LinearAlgebra::distributed::Vector<double>;
 
   /**
    * @brief H(u) v without a matrix, for Q_p (p >= 1) on hexahedra: the

@@ -12,6 +12,11 @@
 
 namespace vbe
 {
+  /** The vectors of the matrix-free operators (MatrixFree needs deal.II's
+   * own distributed vectors; Trilinos vectors do not work with it in
+   * parallel). */
+  using LevelVector = dealii::LinearAlgebra::distributed::Vector<double>;
+
   /**
    * Copies the owned entries of @p from into @p to: a Trilinos vector and
    * a MatrixFree vector of the same DoFHandler hold their owned dofs in

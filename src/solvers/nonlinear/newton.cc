@@ -194,7 +194,7 @@ namespace vbe
     bool
     start()
     {
-      current = assemble(newton.projection);
+      current = assemble(newton.projection, false);
       ++report.energy_evaluations;
       ++report.hessian_evaluations;
       if (!current.feasible)
@@ -282,23 +282,26 @@ namespace vbe
     void
     reassemble_hessian()
     {
-      current = assemble(newton.projection);
+      current = assemble(newton.projection, true);
       ++report.hessian_evaluations;
     }
 
     /**
      * E, g and the Newton matrix at u with @p projection: assembled, or
-     * the matrix-free tangent linearized at u.
+     * the matrix-free tangent linearized at u. Matrix-free, E and g at u
+     * are not evaluated again where the line search already has them
+     * (@p value_known: current and gradient are at u).
      */
     PotentialValue
-    assemble(const HessianProjection projection)
+    assemble(const HessianProjection projection, const bool value_known)
     {
       auto scope = time_section(newton.timer, "assembly");
       if (!newton.matrix_free)
         return potential.evaluate(u, EvaluationLevel::hessian, &gradient,
                                   &newton.hessian, projection);
       PotentialValue value =
-        potential.evaluate(u, EvaluationLevel::gradient, &gradient);
+        value_known ? current :
+                      potential.evaluate(u, EvaluationLevel::gradient, &gradient);
       if (value.feasible)
         newton.matrix_free->linearize(u, projection);
       return value;
@@ -416,7 +419,7 @@ namespace vbe
     bool
     try_projected_hessian(const double tolerance, IterationRecord &record)
     {
-      assemble(HessianProjection::quadrature_point);
+      assemble(HessianProjection::quadrature_point, true);
       ++report.hessian_evaluations;
       const bool found =
         newton.matrix_free ?
