@@ -153,7 +153,94 @@ def target_lines(results):
                      "(largest / smallest %.2f) | %s |" % (
                          ", ".join("%.1f at %s" % (i, f"{n:,}") for n, i in its),
                          spread, "yes" if spread <= 1.3 else "no"))
+    practical = degree_practical(results.get("degrees") or [])
+    if practical:
+        lines.append(practical)
     return lines
+
+
+def richardson(rows):
+    """The tip deflection extrapolated from Q4 on the three finest meshes
+    (u_k = u* + C h^r, h = 1/k: three equations for u*, C and r), the
+    rate r, and the reference run's own error estimate |u_ref - u*| / |u*|;
+    None where the three do not converge monotonically."""
+    q4 = sorted((r["k"], r["tip_uz"]) for r in rows
+                if not r.get("rc") and r["degree"] == REFERENCE[0])
+    if len(q4) < 3 or q4[-1][0] != REFERENCE[1]:
+        return None
+    (k1, u1), (k2, u2), (k3, u3) = q4[-3:]
+    h1, h2, h3 = 1.0 / k1, 1.0 / k2, 1.0 / k3
+    if (u1 - u2) * (u2 - u3) <= 0:
+        return None
+    ratio = (u1 - u2) / (u2 - u3)
+    f = lambda r: (h1 ** r - h2 ** r) / (h2 ** r - h3 ** r) - ratio
+    lo, hi = 0.1, 20.0
+    if f(lo) * f(hi) > 0:
+        return None
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if f(lo) * f(mid) > 0 else (lo, mid)
+    r = 0.5 * (lo + hi)
+    limit = u3 - (u2 - u3) * h3 ** r / (h2 ** r - h3 ** r)
+    return limit, r, abs(u3 - limit) / abs(limit)
+
+
+def degree_errors(rows):
+    """(degree, seconds, relative tip error, dofs) of each run but the
+    reference, against the extrapolated deflection, or [] without one."""
+    extrapolated = richardson(rows)
+    if not extrapolated:
+        return []
+    limit = extrapolated[0]
+    return [(r["degree"], r["seconds_per_step"],
+             abs(r["tip_uz"] - limit) / abs(limit), r["dofs"])
+            for r in rows if not r.get("rc") and (r["degree"], r["k"]) != REFERENCE]
+
+
+def time_to_reach(runs, p, error):
+    """The seconds degree @p p needs for @p error: interpolated in log-log
+    between the two of its runs that bracket it, extrapolated along its
+    last two runs by at most a quarter of their error ratio below the
+    finest; None beyond; (seconds, 'at most') where its coarsest run is
+    already better."""
+    import math
+    pts = sorted((t, e) for d, t, e, _ in runs if d == p)
+    if len(pts) < 2:
+        return None
+    if pts[0][1] <= error:
+        return pts[0][0], "at most"
+    for (t0, e0), (t1, e1) in zip(pts, pts[1:]):
+        if e0 >= error >= e1:
+            x = math.log(error / e0) / math.log(e1 / e0)
+            return math.exp(math.log(t0) + x * math.log(t1 / t0)), ""
+    (t0, e0), (t1, e1) = pts[-2:]
+    if e1 >= e0 or error < e1 * (e1 / e0) ** 0.25:
+        return None
+    x = math.log(error / e0) / math.log(e1 / e0)
+    return math.exp(math.log(t0) + x * math.log(t1 / t0)), "extrapolated"
+
+
+def degree_practical(rows):
+    """The target line: the seconds Q3 and Q4 need for the error of Q2's
+    finest run."""
+    runs = degree_errors(rows)
+    q2 = [r for r in runs if r[0] == 2]
+    if not q2:
+        return None
+    finest = min(q2, key=lambda r: r[2])
+    cells, cheaper = [], False
+    for p in (3, 4):
+        reached = time_to_reach(runs, p, finest[2])
+        if reached:
+            cheaper = cheaper or reached[0] < finest[1]
+            cells.append("Q%d %.3g s%s" % (p, reached[0], " (%s)" % reached[1]
+                                           if reached[1] else ""))
+        else:
+            cells.append("Q%d beyond its meshes" % p)
+    return ("| Q3 and Q4 practical (tip error against Q2 at equal cost) | "
+            "for Q2's smallest error, %.1e in %.3g s: %s | %s |" % (
+                finest[2], finest[1], ", ".join(cells),
+                "yes" if cheaper else "no"))
 
 
 def reading_lines(results):
@@ -178,10 +265,12 @@ def reading_lines(results):
         if mf and asm and fx:
             lines.append(
                 "- %s dofs: matrix-free takes %.2f of the assembled Hessian's "
-                "time per step and %.2f of FEniCSx's on the same two cores; "
+                "time per step and %.2f of FEniCSx's%s on the same two cores; "
                 "its peak RSS is %.2f of the assembled path's." % (
                     f"{mf['dofs']:,}", mf["seconds_per_step"] / asm["seconds_per_step"],
                     mf["seconds_per_step"] / fx["seconds_per_step"],
+                    " (its earlier run: wall times here vary by 20-30% between "
+                    "rounds)" if fx.get("earlier_run") else "",
                     mf["peak_rss_bytes"] / asm["peak_rss_bytes"]))
     q = {d: (prod(d, "matrix_free"), prod(d, "matrix")) for d in (2, 3, 4)}
     if all(a and b for a, b in q.values()):
@@ -277,10 +366,14 @@ def reading_lines(results):
 # gravity in one step of dt = 1 s (the mass weight rho h^2 / (E dt^2) is
 # below 1e-3 of the stiffness: nearly the static sag, about a third of the
 # length, so Newton takes its large-deflection iterations), matrix-free.
-# Error: the tip deflection against Q4 on the finest mesh (REFERENCE).
+# Error: the tip deflection against Q4 on the finest mesh (REFERENCE),
+# with |g| <= 1e-11 |g_0| so that the solver's error is far below the
+# smallest discretization error (one Newton iteration more than 1e-8,
+# which already moved the tip by 1e-12 only).
 DEGREE_MESHES = {2: (2, 4, 8, 16), 3: (2, 4, 8), 4: (1, 2, 4, 8)}
 REFERENCE = (4, 12)
-STATIC = ["Time/Time step=1", "Time/End time=1"]
+STATIC = ["Time/Time step=1", "Time/End time=1",
+          "Nonlinear solver/Tolerance=1e-11"]
 
 
 def run_degrees(work):
@@ -296,61 +389,58 @@ def run_degrees(work):
 
 
 def degree_lines(rows):
-    ok = [r for r in rows if not r.get("rc")]
-    ref = [r for r in ok if (r["degree"], r["k"]) == REFERENCE]
-    if not ref:
-        return ["The reference run failed: %s" % [r for r in rows if r.get("rc")]]
-    ref_uz = ref[0]["tip_uz"]
-    lines = ["| degree | cells | dofs | s/step | Newton its | CG its / Newton it "
+    extrapolated = richardson(rows)
+    if not extrapolated:
+        return ["No extrapolated reference (failed or non-monotone Q4 runs): "
+                "%s" % [r for r in rows if r.get("rc")]]
+    limit, rate, own = extrapolated
+    lines = ["Reference: the Richardson extrapolation of the three finest Q4 "
+             "runs, u_z = %.8f m (observed rate h^%.2f; the finest run's own "
+             "error is %.1e of it). The rate is that of the clamped edges' "
+             "singularity, not of the degree, so every degree converges "
+             "alike and the higher ones win by their constant." % (
+                 limit, rate, own), "",
+             "| degree | cells | dofs | s/step | Newton its | CG its / Newton it "
              "| tip u_z m | relative error |", "|---|---|---|---|---|---|---|---|"]
     for r in rows:
         cells = "%d x %d x %d" % (5 * r["k"], r["k"], r["k"])
         if r.get("rc"):
             lines.append("| Q%d | %s | | failed | | | | |" % (r["degree"], cells))
             continue
-        reference = (r["degree"], r["k"]) == REFERENCE
-        lines.append("| Q%d | %s | %d | %.3g | %d | %.1f | %.8f | %s |" % (
+        lines.append("| Q%d | %s | %d | %.3g | %d | %.1f | %.8f | %.2e |" % (
             r["degree"], cells, r["dofs"], r["seconds_per_step"], r["newton"],
-            r["cg_per_newton"], r["tip_uz"], "(reference)" if reference else
-            "%.2e" % (abs(r["tip_uz"] - ref_uz) / abs(ref_uz))))
+            r["cg_per_newton"], r["tip_uz"], abs(r["tip_uz"] - limit) / abs(limit)))
     return lines
 
 
 def degree_reading(rows):
-    """At each error level, the cheapest degree that reaches it."""
-    ok = [r for r in rows if not r.get("rc") and (r["degree"], r["k"]) != REFERENCE]
-    ref = [r for r in rows if not r.get("rc") and (r["degree"], r["k"]) == REFERENCE]
-    if not ok or not ref:
-        return []
-    ref_uz = ref[0]["tip_uz"]
-    err = lambda r: abs(r["tip_uz"] - ref_uz) / abs(ref_uz)
+    """The seconds each degree needs for a few error levels (time_to_reach)."""
+    runs = degree_errors(rows)
     lines = []
-    for target in (1e-3, 1e-4, 1e-5):
-        best = {}
-        for r in ok:
-            if err(r) <= target:
-                d = r["degree"]
-                if d not in best or r["seconds_per_step"] < best[d]["seconds_per_step"]:
-                    best[d] = r
-        if best:
-            lines.append("- Tip error <= %.0e: %s." % (target, ", ".join(
-                "Q%d in %.3g s (%s dofs)" % (d, b["seconds_per_step"], f"{b['dofs']:,}")
-                for d, b in sorted(best.items()))))
+    for target in (3e-3, 1e-3, 3e-4):
+        cells = []
+        for p in sorted({r[0] for r in runs}):
+            reached = time_to_reach(runs, p, target)
+            if reached:
+                cells.append("Q%d %.3g s%s" % (p, reached[0], " (%s)" % reached[1]
+                                               if reached[1] else ""))
+        if cells:
+            lines.append("- Seconds for a tip error of %.0e (log-log "
+                         "interpolation between runs): %s." % (target,
+                                                              ", ".join(cells)))
     return lines
 
 
 def plot_degrees(rows):
-    ok = [r for r in rows if not r.get("rc") and (r["degree"], r["k"]) != REFERENCE]
-    ref = [r for r in rows if not r.get("rc") and (r["degree"], r["k"]) == REFERENCE]
-    if not ok or not ref:
+    runs = degree_errors(rows)
+    if not runs:
         return
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(5.5, 4))
-    for d in sorted({r["degree"] for r in ok}):
-        pts = sorted((r["seconds_per_step"], abs(r["tip_uz"] - ref[0]["tip_uz"]) /
-                      abs(ref[0]["tip_uz"])) for r in ok if r["degree"] == d)
+    for d in sorted({r[0] for r in runs}):
+        pts = sorted((r[1], r[2]) for r in runs if r[0] == d)
         ax.loglog([p[0] for p in pts], [p[1] for p in pts], "o-", label="Q%d" % d)
     ax.set_xlabel("seconds for the step (2 ranks, matrix-free)")
     ax.set_ylabel("relative tip deflection error")
@@ -430,7 +520,8 @@ def write_doc(results):
         lines += ["", "## Q2, Q3 and Q4 at equal cost", "",
                   "The cantilever at rest under gravity: one step of dt = 1 s "
                   "(the sag is about a third of the length), matrix-free, two "
-                  "ranks; the error is the tip deflection's against Q4 on "
+                  "ranks, |g| <= 1e-11 |g_0|; the error is the tip "
+                  "deflection's against Q4 extrapolated from up to "
                   "%d x %d x %d cells. " % (5 * REFERENCE[1], REFERENCE[1],
                                             REFERENCE[1]) +
                   "Plot: [matrix_free_degrees.png](matrix_free_degrees.png).",

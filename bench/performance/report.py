@@ -69,7 +69,9 @@ def matrix_free_section(doc):
              "From `/usr/bin/python3 bench/matrix_free/run.py` "
              "([matrix_free.md](matrix_free.md): the tables, the tangent's "
              "throughput Q2-Q4 and FEniCSx at Q2); vbe on two ranks of one "
-             "thread, 3 steps of the bench cantilever at |g| <= 1e-8 |g_0|.",
+             "thread, 3 steps of the bench cantilever at |g| <= 1e-8 |g_0| "
+             "(the Q3 and Q4 line: the cantilever brought to rest in one step, "
+             "its section in matrix_free.md).",
              ""] + matrix_free_run.target_lines(results) + [""])
 
 
