@@ -314,13 +314,22 @@ def reading_lines(results):
             "is made only where a matrix is assembled; stop 38 held both, "
             "5.1 kB/dof). Of what is left at 526k, the two ranks' libraries "
             "and MPI are 0.19 GB each on a 12-cell scene (0.7 kB/dof at this "
-            "size) and the cached tangent %.2f kB/dof; the rest is the mesh, "
-            "dof maps and constraints of two ranks, the vectors of Newton, CG "
-            "and the levels, and the Q1 matrix with its ML hierarchy. 1.5 "
-            "kB/dof at this size needs a smaller cache than the full tangent: "
-            "the Kirchhoff stress and a few scalars per point, as Davydov et "
-            "al. keep for one model (167 bytes/dof), at the price of "
-            "model-specific kernels." % (
+            "size) and the cached tangent %.2f kB/dof. The heap at its peak, "
+            "per rank (heaptrack, `mpirun -np 2 heaptrack build/vbe run "
+            "bench/performance/cantilever.prm` with this bench's settings at "
+            "526k; 518 MB): ML's setup of the Q1 level's hierarchy 168 MB "
+            "(the products R A P with six rigid-body modes: the peak is that "
+            "transient), the tangent cache 102 MB, Trilinos vectors 53 MB, "
+            "Epetra maps' directories 42 MB, the Q1 matrix and its graph 41 "
+            "MB, small index vectors (dofs, constraints) 36 MB, deal.II's "
+            "aligned vectors and MatrixFree data 18 MB, p4est 10 MB. 1.5 "
+            "kB/dof at this size needs the ML transient cut (a smaller coarse "
+            "level, or fewer modes at a cost in CG iterations; ML's "
+            "aggregation threshold 0.02 and 0.08 raised both the RSS and the "
+            "iterations), a smaller cache than the full tangent (the "
+            "Kirchhoff stress and a few scalars per point, as Davydov et al. "
+            "keep for one model, 167 bytes/dof, at the price of "
+            "model-specific kernels), and fewer Trilinos vectors and maps." % (
                 "met" if mf["rss_per_dof"] <= 1500 else "not met",
                 mf["rss_per_dof"] / 1e3,
                 "; %.2f at %s dofs" % (big["rss_per_dof"] / 1e3,
