@@ -429,17 +429,117 @@ namespace vbe
       dst.local_element(i) = src.local_element(i);
   }
 
+  namespace
+  {
+    /** Whether every constraint of @p constraints (on every rank) is a
+     * zero boundary value: then the condensed operator's diagonal is the
+     * cells' diagonals summed on the free rows. Collective. */
+    bool
+    only_zero_values(const dealii::AffineConstraints<double> &constraints,
+                     const MPI_Comm                           comm)
+    {
+      bool only = true;
+      for (const auto &line : constraints.get_lines())
+        only = only && line.entries.empty() && line.inhomogeneity == 0.0;
+      return dealii::Utilities::MPI::min(only ? 1 : 0, comm) == 1;
+    }
+
+    /**
+     * The diagonal of one cell batch's H in @p phi's dof values: for the
+     * shape N_a of component c, sum over the points of JxW (grad N_a . A_cc
+     * grad N_a + m rho N_a^2), A_cc the c-c block of the cached tangent,
+     * with grad N_a = J^-T times its reference gradient from the 1D
+     * tables. One pass over points and shapes instead of the operator on
+     * each unit vector of the cell.
+     */
+    template <int dim, typename Evaluator, typename Data>
+    void
+    cell_diagonal(Evaluator &phi, const Data &data)
+    {
+      constexpr unsigned int n = dim * dim;
+      const auto &shape = phi.get_shape_info().data[0];
+      const unsigned int n_dofs_1d = shape.fe_degree + 1;
+      const unsigned int n_q_1d    = shape.n_q_points_1d;
+      const unsigned int n_shapes  = dealii::Utilities::fixed_power<dim>(n_dofs_1d);
+      VA *out = phi.begin_dof_values();
+      for (unsigned int i = 0; i < dim * n_shapes; ++i)
+        out[i] = 0.0;
+      for (const unsigned int q : phi.quadrature_point_indices())
+        {
+          unsigned int q_1d[dim], rest = q;
+          for (unsigned int d = 0; d < dim; ++d, rest /= n_q_1d)
+            q_1d[d] = rest % n_q_1d;
+          const auto inverse_jacobian = phi.inverse_jacobian(q);
+          const VA   JxW = phi.JxW(q);
+          const VA  *t   = data.tangent + q * (n * (n + 1) / 2);
+          const VA   mass = data.mass_coefficient * data.density[q] * JxW;
+          for (unsigned int a = 0; a < n_shapes; ++a)
+            {
+              unsigned int a_1d[dim], r = a;
+              for (unsigned int d = 0; d < dim; ++d, r /= n_dofs_1d)
+                a_1d[d] = r % n_dofs_1d;
+              VA value = 1.0, reference[dim];
+              for (unsigned int e = 0; e < dim; ++e)
+                reference[e] = 1.0;
+              for (unsigned int d = 0; d < dim; ++d)
+                {
+                  const VA v = shape.shape_values[a_1d[d] * n_q_1d + q_1d[d]];
+                  const VA g = shape.shape_gradients[a_1d[d] * n_q_1d + q_1d[d]];
+                  value *= v;
+                  for (unsigned int e = 0; e < dim; ++e)
+                    reference[e] *= (e == d ? g : v);
+                }
+              VA grad[dim];
+              for (unsigned int d = 0; d < dim; ++d)
+                {
+                  grad[d] = 0.0;
+                  for (unsigned int e = 0; e < dim; ++e)
+                    grad[d] += inverse_jacobian[d][e] * reference[e];
+                }
+              for (unsigned int c = 0; c < dim; ++c)
+                {
+                  VA sum = 0.0;
+                  for (unsigned int J = 0; J < dim; ++J)
+                    for (unsigned int L = 0; L < dim; ++L)
+                      {
+                        const unsigned int I = c * dim + std::min(J, L),
+                                           K = c * dim + std::max(J, L);
+                        sum += t[I * n - I * (I - 1) / 2 + (K - I)] * grad[J] *
+                               grad[L];
+                      }
+                  out[c * n_shapes + a] += sum * JxW + mass * value * value;
+                }
+            }
+        }
+    }
+  } // namespace
+
   template <int dim>
   void
   MatrixFreeHessian<dim>::compute_diagonal(const unsigned int level,
                                            LevelVector       &diagonal) const
   {
     initialize_vector(level, diagonal);
-    matrix_free_diagonal<dim>(matrix_free, level, level_degrees[level],
-                              n_q_points_1d, diagonal, [&](auto &phi) {
-                                integrate_hessian_action<dim>(
-                                  phi, point_data(phi.get_current_cell_index()));
-                              });
+    if (only_zero_values(constraints(level), disc.communicator()))
+      {
+        with_evaluator(level, [&](const auto degree, const auto n_q_1d) {
+          VectorEvaluator<dim, decltype(degree), decltype(n_q_1d)> phi(
+            matrix_free, level);
+          for (unsigned int b = 0; b < matrix_free.n_cell_batches(); ++b)
+            {
+              phi.reinit(b);
+              cell_diagonal<dim>(phi, point_data(b));
+              phi.distribute_local_to_global(diagonal);
+            }
+        });
+        diagonal.compress(dealii::VectorOperation::add);
+      }
+    else
+      matrix_free_diagonal<dim>(matrix_free, level, level_degrees[level],
+                                n_q_points_1d, diagonal, [&](auto &phi) {
+                                  integrate_hessian_action<dim>(
+                                    phi, point_data(phi.get_current_cell_index()));
+                                });
     for (const unsigned int i : matrix_free.get_constrained_dofs(level))
       diagonal.local_element(i) = 1.0;
   }

@@ -29,6 +29,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 namespace
 {
@@ -227,4 +228,64 @@ TEST(MatrixFreeMultigrid, ThreeLevelsAtDegreeFour)
   const unsigned int coarse = multigrid_iterations(4, 1);
   const unsigned int fine   = multigrid_iterations(4, 2);
   EXPECT_LE(fine, 1.3 * coarse + 1) << coarse << " -> " << fine;
+}
+
+// The diagonal (the Chebyshev smoothers' D) summed per point and shape
+// from the cached tangent must be the assembled Hessian's on every free row
+// to the round-off of the sums, for the fine level with the mass and its
+// H + w M shift, projected or not, and for the Q1 level against the Q1
+// matrix assembled from the same cache; constrained rows are 1.
+TEST(MatrixFreeHessian, DiagonalIsTheAssembledDiagonal)
+{
+  for (const unsigned int degree : {2u, 3u})
+    for (const auto projection :
+         {HessianProjection::none, HessianProjection::quadrature_point})
+      {
+        DeformedBox box(degree, 2, "stable_neo_hookean");
+        box.assemble(projection);
+        MatrixFreeHessian<3> matrix_free(box.potential);
+        matrix_free.linearize(box.u, projection);
+        const unsigned int top = matrix_free.n_levels() - 1;
+        for (const unsigned int level : {0u, top})
+          {
+            MatrixType q1;
+            if (level != top)
+              matrix_free.assemble(level, q1);
+            const MatrixType &reference = level == top ? box.hessian : q1;
+            LevelVector diagonal;
+            matrix_free.compute_diagonal(level, diagonal);
+            const auto &dofs = matrix_free.dof_handler(level);
+            const auto &constraints = matrix_free.constraints(level);
+            double largest = 0, difference = 0;
+            unsigned int k = 0;
+            for (const auto i : dofs.locally_owned_dofs())
+              {
+                const double d = diagonal.local_element(k++);
+                if (constraints.is_constrained(i))
+                  {
+                    EXPECT_EQ(d, 1.0) << i;
+                    continue;
+                  }
+                largest    = std::max(largest, std::abs(reference.diag_element(i)));
+                difference = std::max(difference,
+                                      std::abs(reference.diag_element(i) - d));
+              }
+            largest    = dealii::Utilities::MPI::max(largest, MPI_COMM_WORLD);
+            difference = dealii::Utilities::MPI::max(difference, MPI_COMM_WORLD);
+            EXPECT_GT(largest, 0.0);
+            EXPECT_LE(difference, 1e-12 * largest)
+              << "Q" << degree << " level " << level;
+          }
+        // The H + w M fallback's shift is in the diagonal too.
+        LevelVector plain, shifted;
+        matrix_free.compute_diagonal(top, plain);
+        matrix_free.set_mass_shift(1e3);
+        matrix_free.compute_diagonal(top, shifted);
+        double smallest_gain = std::numeric_limits<double>::max();
+        for (unsigned int k = 0; k < plain.locally_owned_size(); ++k)
+          if (plain.local_element(k) != 1.0)
+            smallest_gain =
+              std::min(smallest_gain, shifted.local_element(k) - plain.local_element(k));
+        EXPECT_GT(smallest_gain, 0.0);
+      }
 }
