@@ -533,7 +533,11 @@ def write_doc(results):
                   "deflection's against Q4 extrapolated from up to "
                   "%d x %d x %d cells. " % (5 * REFERENCE[1], REFERENCE[1],
                                             REFERENCE[1]) +
-                  "Plot: [matrix_free_degrees.png](matrix_free_degrees.png).",
+                  "Plot: [matrix_free_degrees.png](matrix_free_degrees.png)." +
+                  (" Measured at commit %s (a comparison between the degrees "
+                   "under one code; the tables above may be newer)."
+                   % results["degrees_commit"]
+                   if results.get("degrees_commit") else ""),
                   ""] + degree_lines(results["degrees"])
         lines += [""] + degree_reading(results["degrees"])
         plot_degrees(results["degrees"])
@@ -585,6 +589,10 @@ def main():
     with tempfile.TemporaryDirectory() as work:
         if args.degrees or not (args.sizes or args.cycles):
             results["degrees"] = run_degrees(work)
+            import subprocess
+            results["degrees_commit"] = subprocess.run(
+                ["git", "-C", ROOT, "rev-parse", "--short", "HEAD"],
+                capture_output=True, text=True).stdout.strip()
             write_doc(results)
             if args.degrees and not (args.sizes or args.cycles):
                 return
