@@ -33,10 +33,9 @@ namespace vbe
   void
   IncrementalPotential<dim>::use_matrix_free()
   {
-    if (!global_terms.empty())
-      throw std::invalid_argument(
-        "no matrix-free evaluation: contact between surfaces couples dofs of "
-        "different cells");
+    const std::string reason = matrix_free_refusal(*this);
+    if (!reason.empty())
+      throw std::invalid_argument("no matrix-free evaluation: " + reason);
     matrix_free_energy =
       std::make_unique<const MatrixFreeEnergy<dim>>(disc, energy_terms);
   }

@@ -10,6 +10,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 
 namespace vbe
@@ -25,8 +26,8 @@ namespace vbe
     {
       unsigned int                           index; // among the cell terms
       std::shared_ptr<const EnergyTerm<dim>> term;
-      unsigned long                          revision = 0;
-      bool                                   made     = false;
+      // f's revision the vectors were made at; none yet.
+      std::optional<unsigned long>           revision;
       VectorType                             plain, condensed, absolute;
     };
 
@@ -58,8 +59,8 @@ namespace vbe
     std::vector<VA>                          stiffness, density;
     mutable LevelVector                      u, difference, chi, direction,
       gradient;
-    mutable unsigned long                    chi_revision = 0;
-    mutable bool                             chi_made     = false;
+    // The predictor's step revision chi was copied at; none yet.
+    mutable std::optional<unsigned long>     chi_revision;
 
     explicit Data(const Discretization<dim> &disc)
       : disc(disc)
@@ -148,7 +149,7 @@ namespace vbe
           d.inertia_index = t;
         }
       else
-        d.linear.push_back({t, terms[t], 0, false, {}, {}, {}});
+        d.linear.push_back({t, terms[t], std::nullopt, {}, {}, {}});
 
     const dealii::Quadrature<1> quadrature_1d =
       disc.quadrature.get_tensor_basis()[0];
@@ -240,22 +241,20 @@ namespace vbe
     l.plain.compress(dealii::VectorOperation::add);
     l.absolute.compress(dealii::VectorOperation::add);
     l.condensed.compress(dealii::VectorOperation::add);
-    l.revision = *l.term->linear_revision();
-    l.made     = true;
+    l.revision = l.term->linear_revision();
   }
 
   template <int dim>
   void
   MatrixFreeEnergy<dim>::Data::update_difference() const
   {
-    if (!chi_made || chi_revision != inertia->step_revision())
+    if (chi_revision != inertia->step_revision())
       {
         const VectorType &predictor = inertia->predictor();
         unsigned int      k         = 0;
         for (const auto i : disc.owned_dofs)
           chi.local_element(k++) = predictor[i];
         chi_revision = inertia->step_revision();
-        chi_made     = true;
       }
     for (unsigned int k = 0; k < difference.locally_owned_size(); ++k)
       difference.local_element(k) = u.local_element(k) - chi.local_element(k);
@@ -399,7 +398,7 @@ namespace vbe
     const double *values = u_owned.trilinos_vector()[0];
     for (auto &l : linear)
       {
-        if (!l.made || l.revision != *l.term->linear_revision())
+        if (l.revision != l.term->linear_revision())
           make_linear(l);
         const double *f     = l.plain.trilinos_vector()[0];
         const double *a     = l.absolute.trilinos_vector()[0];
@@ -509,6 +508,20 @@ namespace vbe
     return step;
   }
 
+  template <int dim>
+  std::string
+  matrix_free_refusal(const IncrementalPotential<dim> &potential)
+  {
+    if (potential.has_global_terms())
+      return "contact between surfaces couples dofs of different cells";
+    return MatrixFreeEnergy<dim>::unsupported_reason(potential.discretization(),
+                                                     potential.terms());
+  }
+
   template class MatrixFreeEnergy<2>;
   template class MatrixFreeEnergy<3>;
+  template std::string
+  matrix_free_refusal(const IncrementalPotential<2> &);
+  template std::string
+  matrix_free_refusal(const IncrementalPotential<3> &);
 } // namespace vbe

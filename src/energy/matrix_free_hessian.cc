@@ -1,7 +1,6 @@
-#include <vbe/energy/dead_load_terms.h>
 #include <vbe/energy/elastic_term.h>
-#include <vbe/energy/gravity_term.h>
 #include <vbe/energy/inertia_term.h>
+#include <vbe/energy/matrix_free_energy.h>
 #include <vbe/energy/matrix_free_loops.h>
 #include <vbe/energy/matrix_free_hessian.h>
 #include <vbe/fem/rigid_body_modes.h>
@@ -28,31 +27,11 @@ namespace vbe
     const IncrementalPotential<dim> &potential,
     const HessianProjection          projection)
   {
-    const Discretization<dim> &disc = potential.discretization();
-    if (disc.is_simplex())
-      return "the cells are simplices (sum factorization needs hexahedra)";
-    if (!disc.quadrature.is_tensor_product())
-      return "the quadrature is not a tensor product";
     if (projection == HessianProjection::element)
       return "'Hessian projection = element' needs the cell matrices";
-    if (potential.has_global_terms())
-      return "contact between surfaces couples dofs of different cells";
-    for (const auto &term : potential.terms())
-      {
-        if (dynamic_cast<const ElasticTerm<dim> *>(term.get()) ||
-            dynamic_cast<const GravityTerm<dim> *>(term.get()) ||
-            dynamic_cast<const DeadLoadTerm<dim> *>(term.get()))
-          continue;
-        if (const auto *inertia =
-              dynamic_cast<const InertiaTerm<dim> *>(term.get()))
-          {
-            if (inertia->is_lumped())
-              return "the mass is lumped";
-            continue;
-          }
-        return "the term '" + term->name() + "' has no matrix-free Hessian";
-      }
-    return "";
+    // The terms, cells and quadrature: the rule of the potential's own
+    // matrix-free evaluation, which runs beside this operator.
+    return matrix_free_refusal(potential);
   }
 
   namespace

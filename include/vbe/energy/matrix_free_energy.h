@@ -65,4 +65,12 @@ namespace vbe
     struct Data;
     std::unique_ptr<Data> data;
   };
+
+  /** Why @p potential cannot be evaluated matrix-free (a term that couples
+   * cells, or MatrixFreeEnergy::unsupported_reason), or "" if it can: the
+   * rule IncrementalPotential::use_matrix_free() and the matrix-free
+   * Hessian share. */
+  template <int dim>
+  std::string
+  matrix_free_refusal(const IncrementalPotential<dim> &potential);
 } // namespace vbe

@@ -47,9 +47,10 @@ namespace vbe
   public:
     /**
      * Why @p potential's Hessian cannot be applied matrix-free with
-     * @p projection (a term other than elasticity, inertia and dead loads,
-     * contact pairs, simplices, element projection, lumped mass), or ""
-     * if it can.
+     * @p projection (element projection, or what matrix_free_refusal()
+     * says of the terms and cells: contact pairs, simplices, lumped mass,
+     * a term other than elasticity, inertia and linear loads), or "" if
+     * it can.
      */
     static std::string
     unsupported_reason(const IncrementalPotential<dim> &potential,
