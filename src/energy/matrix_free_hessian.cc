@@ -9,6 +9,7 @@
 #include <deal.II/base/parallel.h>
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/fe/fe_q.h>
+#include <deal.II/lac/full_matrix.h>
 #include <deal.II/matrix_free/fe_evaluation.h>
 #include <deal.II/matrix_free/tools.h>
 #include <deal.II/lac/trilinos_sparsity_pattern.h>
@@ -491,6 +492,137 @@ namespace vbe
             }
         }
     }
+
+    /**
+     * The full matrix of one cell batch's H, in @p phi's lexicographic dof
+     * order (component-major), summed per point as cell_diagonal sums its
+     * diagonal: entry (c a, d b) is the sum over the points of JxW
+     * (grad N_a . A_cd grad N_b + delta_cd m rho N_a N_b). What
+     * MatrixFreeTools::compute_matrix gets with one cell product per unit
+     * vector, in one pass.
+     */
+    template <int dim, typename Evaluator, typename Data>
+    void
+    cell_matrix(Evaluator &phi, const Data &data, std::vector<VA> &matrix)
+    {
+      constexpr unsigned int n = dim * dim;
+      const auto &shape = phi.get_shape_info().data[0];
+      const unsigned int n_dofs_1d = shape.fe_degree + 1;
+      const unsigned int n_q_1d    = shape.n_q_points_1d;
+      const unsigned int n_shapes  = dealii::Utilities::fixed_power<dim>(n_dofs_1d);
+      const unsigned int n_dofs    = dim * n_shapes;
+      matrix.assign(std::size_t(n_dofs) * n_dofs, VA(0.0));
+      std::vector<VA> value(n_shapes), grad(n_shapes * dim),
+        weighted(n_shapes * n * dim); // (a, c, d, L): sum_J grad_a[J] A_cJdL
+      for (const unsigned int q : phi.quadrature_point_indices())
+        {
+          unsigned int q_1d[dim], rest = q;
+          for (unsigned int d = 0; d < dim; ++d, rest /= n_q_1d)
+            q_1d[d] = rest % n_q_1d;
+          const auto inverse_jacobian = phi.inverse_jacobian(q);
+          const VA   JxW  = phi.JxW(q);
+          const VA   mass = data.mass_coefficient * data.density[q] * JxW;
+          VA         A[n][n];
+          const VA  *t = data.tangent + q * (n * (n + 1) / 2);
+          for (unsigned int I = 0; I < n; ++I)
+            for (unsigned int K = I; K < n; ++K, ++t)
+              A[I][K] = A[K][I] = *t;
+          for (unsigned int a = 0; a < n_shapes; ++a)
+            {
+              unsigned int a_1d[dim], r = a;
+              for (unsigned int d = 0; d < dim; ++d, r /= n_dofs_1d)
+                a_1d[d] = r % n_dofs_1d;
+              VA v_a = 1.0, reference[dim];
+              for (unsigned int e = 0; e < dim; ++e)
+                reference[e] = 1.0;
+              for (unsigned int d = 0; d < dim; ++d)
+                {
+                  const VA v = shape.shape_values[a_1d[d] * n_q_1d + q_1d[d]];
+                  const VA g = shape.shape_gradients[a_1d[d] * n_q_1d + q_1d[d]];
+                  v_a *= v;
+                  for (unsigned int e = 0; e < dim; ++e)
+                    reference[e] *= (e == d ? g : v);
+                }
+              value[a] = v_a;
+              VA *g_a  = &grad[a * dim];
+              for (unsigned int d = 0; d < dim; ++d)
+                {
+                  g_a[d] = 0.0;
+                  for (unsigned int e = 0; e < dim; ++e)
+                    g_a[d] += inverse_jacobian[d][e] * reference[e];
+                }
+              VA *w = &weighted[a * n * dim];
+              for (unsigned int c = 0; c < dim; ++c)
+                for (unsigned int d = 0; d < dim; ++d)
+                  for (unsigned int L = 0; L < dim; ++L)
+                    {
+                      VA sum = 0.0;
+                      for (unsigned int J = 0; J < dim; ++J)
+                        sum += g_a[J] * A[c * dim + J][d * dim + L];
+                      w[(c * dim + d) * dim + L] = sum * JxW;
+                    }
+            }
+          for (unsigned int a = 0; a < n_shapes; ++a)
+            for (unsigned int b = a; b < n_shapes; ++b)
+              {
+                const VA  *w   = &weighted[a * n * dim];
+                const VA  *g_b = &grad[b * dim];
+                const VA   m   = mass * value[a] * value[b];
+                for (unsigned int c = 0; c < dim; ++c)
+                  for (unsigned int d = 0; d < dim; ++d)
+                    {
+                      VA sum = c == d ? m : VA(0.0);
+                      for (unsigned int L = 0; L < dim; ++L)
+                        sum += w[(c * dim + d) * dim + L] * g_b[L];
+                      const unsigned int i = c * n_shapes + a,
+                                         j = d * n_shapes + b;
+                      matrix[std::size_t(i) * n_dofs + j] += sum;
+                      if (a != b)
+                        matrix[std::size_t(j) * n_dofs + i] += sum;
+                    }
+              }
+        }
+    }
+
+    /** Adds every cell's matrix (cell_matrix with the batch's data from
+     * @p point_data) into @p matrix through @p constraints, which are zero
+     * boundary values only; @p phi is on the MatrixFree's dof handler
+     * @p level. */
+    template <int dim, typename Evaluator, typename PointDataOf>
+    void
+    add_cell_matrices(const dealii::MatrixFree<dim, double>   &matrix_free,
+                      const unsigned int                       level,
+                      const dealii::AffineConstraints<double> &constraints,
+                      const PointDataOf                       &point_data,
+                      Evaluator                               &phi,
+                      MatrixType                              &matrix)
+    {
+      const auto &lexicographic = phi.get_shape_info().lexicographic_numbering;
+      const unsigned int n_dofs = lexicographic.size();
+      std::vector<VA>                              batch_matrix;
+      dealii::FullMatrix<double>                   local(n_dofs, n_dofs);
+      std::vector<dealii::types::global_dof_index> indices(n_dofs),
+        lexicographic_indices(n_dofs);
+      for (unsigned int b = 0; b < matrix_free.n_cell_batches(); ++b)
+        {
+          phi.reinit(b);
+          cell_matrix<dim>(phi, point_data(b), batch_matrix);
+          for (unsigned int lane = 0;
+               lane < matrix_free.n_active_entries_per_cell_batch(b); ++lane)
+            {
+              for (unsigned int i = 0; i < n_dofs; ++i)
+                for (unsigned int j = 0; j < n_dofs; ++j)
+                  local(i, j) = batch_matrix[std::size_t(i) * n_dofs + j][lane];
+              matrix_free.get_cell_iterator(b, lane, level)
+                ->get_dof_indices(indices);
+              for (unsigned int i = 0; i < n_dofs; ++i)
+                lexicographic_indices[i] = indices[lexicographic[i]];
+              constraints.distribute_local_to_global(local,
+                                                     lexicographic_indices,
+                                                     matrix);
+            }
+        }
+    }
   } // namespace
 
   template <int dim>
@@ -537,6 +669,19 @@ namespace vbe
                                             false);
     pattern.compress();
     matrix.reinit(pattern);
+    if (only_zero_values(constraints(level), disc.communicator()))
+      {
+        with_evaluator(level, [&](const auto degree, const auto n_q_1d) {
+          VectorEvaluator<dim, decltype(degree), decltype(n_q_1d)> phi(
+            matrix_free, level);
+          add_cell_matrices<dim>(
+            matrix_free, level, constraints(level),
+            [this](const unsigned int b) { return point_data(b); }, phi, matrix);
+        });
+        matrix.compress(dealii::VectorOperation::add);
+        return;
+      }
+    // Hanging nodes: the cell operator on each unit vector of a cell.
     const auto compute = [&](const auto degree, const auto n_q_1d) {
       using Evaluator = VectorEvaluator<dim, decltype(degree), decltype(n_q_1d)>;
       const std::function<void(Evaluator &)> local = [&](Evaluator &phi) {

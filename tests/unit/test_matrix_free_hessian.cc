@@ -289,3 +289,58 @@ TEST(MatrixFreeHessian, DiagonalIsTheAssembledDiagonal)
         EXPECT_GT(smallest_gain, 0.0);
       }
 }
+
+// The Q1 level's matrix (ML's input), summed per point and shape pair from
+// the cached tangent, must be the Q1 level operator itself: its product
+// with a vector that is zero on the constraints equals the matrix-free
+// product on every free row to the round-off of the sums, projected or
+// not, with the mass and with the H + w M shift, under Q2 and Q3 (a Q1
+// level two halvings below). A transposed block, a wrong lexicographic
+// index or a shape pair counted once where it is twice is O(1).
+TEST(MatrixFreeHessian, CoarseMatrixIsTheCoarseOperator)
+{
+  for (const unsigned int degree : {2u, 3u})
+    for (const auto projection :
+         {HessianProjection::none, HessianProjection::quadrature_point})
+      for (const double shift : {0.0, 1e3})
+        {
+          DeformedBox box(degree, 2, "stable_neo_hookean");
+          MatrixFreeHessian<3> matrix_free(box.potential);
+          matrix_free.linearize(box.u, projection);
+          matrix_free.set_mass_shift(shift);
+          MatrixType q1;
+          matrix_free.assemble(0, q1);
+
+          const auto &dofs        = matrix_free.dof_handler(0);
+          const auto &constraints = matrix_free.constraints(0);
+          VectorType  v(dofs.locally_owned_dofs(), MPI_COMM_WORLD), product(v);
+          for (const auto i : dofs.locally_owned_dofs())
+            v[i] = constraints.is_constrained(i) ? 0.0 : std::sin(1.0 + i);
+          v.compress(dealii::VectorOperation::insert);
+          q1.vmult(product, v);
+          LevelVector src, dst;
+          matrix_free.initialize_vector(0, src);
+          matrix_free.initialize_vector(0, dst);
+          copy_owned(src, v);
+          matrix_free.vmult(0, dst, src);
+
+          double       largest = 0, difference = 0;
+          unsigned int k = 0;
+          for (const auto i : dofs.locally_owned_dofs())
+            {
+              const double a = product[i], b = dst.local_element(k++);
+              if (constraints.is_constrained(i))
+                {
+                  EXPECT_GT(q1.diag_element(i), 0.0) << i;
+                  continue;
+                }
+              largest    = std::max(largest, std::abs(a));
+              difference = std::max(difference, std::abs(a - b));
+            }
+          largest    = dealii::Utilities::MPI::max(largest, MPI_COMM_WORLD);
+          difference = dealii::Utilities::MPI::max(difference, MPI_COMM_WORLD);
+          EXPECT_GT(largest, 0.0);
+          EXPECT_LE(difference, 1e-12 * largest)
+            << "Q" << degree << " shift " << shift;
+        }
+}
