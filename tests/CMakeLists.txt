@@ -57,6 +57,13 @@ if(VBE_MPIEXEC)
   set_tests_properties(unit_matrix_free_np2 PROPERTIES
     LABELS "unit;mpi" PROCESSORS 2 TIMEOUT 60
     ENVIRONMENT "${VBE_TEST_ENVIRONMENT}")
+  # The vectors' shared maps with ghosts from the other rank.
+  add_test(NAME unit_vector_layout_np2
+    COMMAND ${VBE_MPIEXEC} -np 2 $<TARGET_FILE:vbe_unit_tests>
+            --gtest_filter=Discretization.VectorsShareOneMapEach)
+  set_tests_properties(unit_vector_layout_np2 PROPERTIES
+    LABELS "unit;mpi" PROCESSORS 2 TIMEOUT 60
+    ENVIRONMENT "${VBE_TEST_ENVIRONMENT}")
   # The contact surface gathered from cells on two ranks, and the contact
   # and friction terms between its primitives evaluated on them.
   add_test(NAME unit_contact_surface_np2

@@ -278,6 +278,8 @@ namespace vbe
     dof_handler.distribute_dofs(fe);
     owned_dofs = dof_handler.locally_owned_dofs();
     dealii::DoFTools::extract_locally_relevant_dofs(dof_handler, relevant_dofs);
+    owned_layout.reinit(owned_dofs, mpi_communicator);
+    ghosted_layout.reinit(owned_dofs, relevant_dofs, mpi_communicator);
 
     dof_component.resize(fe.n_dofs_per_cell());
     for (unsigned int i = 0; i < fe.n_dofs_per_cell(); ++i)
@@ -339,14 +341,14 @@ namespace vbe
   void
   Discretization<dim>::reinit_vector(VectorType &v) const
   {
-    v.reinit(owned_dofs, mpi_communicator);
+    v.reinit(owned_layout);
   }
 
   template <int dim>
   void
   Discretization<dim>::reinit_ghosted_vector(VectorType &v) const
   {
-    v.reinit(owned_dofs, relevant_dofs, mpi_communicator);
+    v.reinit(ghosted_layout);
   }
 
   template <int dim>

@@ -51,7 +51,9 @@ namespace vbe
     /** An owned (non-ghosted) vector of the dof partition, zeroed. */
     void
     reinit_vector(VectorType &v) const;
-    /** A ghosted vector (owned + locally relevant), read-only use. */
+    /** A ghosted vector (owned + locally relevant), read-only use. All of
+     * them share one Epetra map (its index list, hash table and
+     * directory: about three times the vector's values otherwise). */
     void
     reinit_ghosted_vector(VectorType &v) const;
     /** A matrix with the sparsity of the system (constraints condensed);
@@ -147,6 +149,9 @@ namespace vbe
     unsigned int                      degree_of_mapping = 1;
     mutable std::unique_ptr<dealii::TrilinosWrappers::SparsityPattern>
       sparsity; // of the cells, see cells_pattern()
+    // Whose maps every vector of reinit_vector and reinit_ghosted_vector
+    // shares (Epetra maps are reference counted).
+    VectorType owned_layout, ghosted_layout;
 
     /** The cells' couplings, made on the first call. */
     const dealii::TrilinosWrappers::SparsityPattern &
