@@ -317,19 +317,23 @@ def reading_lines(results):
             "size) and the cached tangent %.2f kB/dof. The heap at its peak, "
             "per rank (heaptrack, `mpirun -np 2 heaptrack build/vbe run "
             "bench/performance/cantilever.prm` with this bench's settings at "
-            "526k; 518 MB): ML's setup of the Q1 level's hierarchy 168 MB "
+            "526k; 452 MB): ML's setup of the Q1 level's hierarchy 146 MB "
             "(the products R A P with six rigid-body modes: the peak is that "
-            "transient), the tangent cache 102 MB, Trilinos vectors 53 MB, "
-            "Epetra maps' directories 42 MB, the Q1 matrix and its graph 41 "
-            "MB, small index vectors (dofs, constraints) 36 MB, deal.II's "
-            "aligned vectors and MatrixFree data 18 MB, p4est 10 MB. 1.5 "
-            "kB/dof at this size needs the ML transient cut (a smaller coarse "
-            "level, or fewer modes at a cost in CG iterations; ML's "
-            "aggregation threshold 0.02 and 0.08 raised both the RSS and the "
-            "iterations), a smaller cache than the full tangent (the "
-            "Kirchhoff stress and a few scalars per point, as Davydov et al. "
-            "keep for one model, 167 bytes/dof, at the price of "
-            "model-specific kernels), and fewer Trilinos vectors and maps." % (
+            "transient), the tangent cache 102 MB, Trilinos vectors 57 MB, "
+            "small index vectors (dofs, constraints) 49 MB, the Q1 matrix, "
+            "its graph and the maps 33 MB, deal.II's aligned vectors and "
+            "MatrixFree data 18 MB, p4est 10 MB. Every ghosted vector had "
+            "its own Epetra map, with the index list, hash table and "
+            "directory that come with one (42 MB of directories alone); "
+            "since stop 41 they share one, which took the peak from 496 to "
+            "452 MB. 1.5 kB/dof at this size needs the ML transient cut (a "
+            "smaller coarse level, or fewer modes at a cost in CG "
+            "iterations; ML's aggregation threshold 0.02 and 0.08 raised "
+            "both the RSS and the iterations), a smaller cache than the full "
+            "tangent (the Kirchhoff stress and a few scalars per point, as "
+            "Davydov et al. keep for one model, 167 bytes/dof, at the price "
+            "of "
+            "model-specific kernels), and fewer Trilinos vectors (about 25 of the Q2 size)." % (
                 "met" if mf["rss_per_dof"] <= 1500 else "not met",
                 mf["rss_per_dof"] / 1e3,
                 "; %.2f at %s dofs" % (big["rss_per_dof"] / 1e3,
@@ -363,10 +367,17 @@ def reading_lines(results):
                          ", three %.1f and %.3g s" % (
                              cycles[3]["cg_per_newton"],
                              cycles[3]["seconds_per_step"]) if 3 in cycles else ""))
-        text += ("What growth is left is ML's on the growing Q1 level and the "
-                 "Eisenstat-Walker tolerances, which differ between the sizes; "
-                 "flat counts need geometric levels below Q1 (a coarse mesh "
-                 "to refine from) or a coarse solve to a fixed tolerance.")
+        text += ("The counts are ML's on the growing Q1 level and the "
+                 "Eisenstat-Walker tolerances, which differ between the sizes, "
+                 "and they are sensitive at the 15% level: the Q1 matrix summed "
+                 "from the cache instead of made column by column (the same "
+                 "operator to round-off) took the 4M run's 3 steps from 41 CG "
+                 "iterations to 35 and the 10M run's from 42 to 36 (stop 40's "
+                 "spread was 1.35), presumably through ML's aggregation, whose "
+                 "drop test and ties on this structured mesh are decided at "
+                 "that level. Counts flat by construction need geometric "
+                 "levels below Q1 (a coarse mesh to refine from) or a coarse "
+                 "solve to a fixed tolerance.")
         lines.append(text)
     return lines
 
