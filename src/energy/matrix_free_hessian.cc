@@ -425,6 +425,44 @@ namespace vbe
     }
 
     /**
+     * N_a and grad N_a at the point with 1D indices @p q_1d, for the shape
+     * @p a of the tensor-product tables @p shape: the 1D values and
+     * derivatives multiplied, the reference gradient mapped by J^-T.
+     */
+    template <int dim, typename ShapeData, typename InverseJacobian>
+    VA
+    shape_value_and_gradient(const ShapeData       &shape,
+                             const unsigned int     a,
+                             const unsigned int    *q_1d,
+                             const InverseJacobian &inverse_jacobian,
+                             VA                    *grad)
+    {
+      const unsigned int n_dofs_1d = shape.fe_degree + 1;
+      const unsigned int n_q_1d    = shape.n_q_points_1d;
+      unsigned int       a_1d[dim], r = a;
+      for (unsigned int d = 0; d < dim; ++d, r /= n_dofs_1d)
+        a_1d[d] = r % n_dofs_1d;
+      VA value = 1.0, reference[dim];
+      for (unsigned int e = 0; e < dim; ++e)
+        reference[e] = 1.0;
+      for (unsigned int d = 0; d < dim; ++d)
+        {
+          const VA v = shape.shape_values[a_1d[d] * n_q_1d + q_1d[d]];
+          const VA g = shape.shape_gradients[a_1d[d] * n_q_1d + q_1d[d]];
+          value *= v;
+          for (unsigned int e = 0; e < dim; ++e)
+            reference[e] *= (e == d ? g : v);
+        }
+      for (unsigned int d = 0; d < dim; ++d)
+        {
+          grad[d] = 0.0;
+          for (unsigned int e = 0; e < dim; ++e)
+            grad[d] += inverse_jacobian[d][e] * reference[e];
+        }
+      return value;
+    }
+
+    /**
      * The diagonal of one cell batch's H in @p phi's dof values: for the
      * shape N_a of component c, sum over the points of JxW (grad N_a . A_cc
      * grad N_a + m rho N_a^2), A_cc the c-c block of the cached tangent,
@@ -455,27 +493,9 @@ namespace vbe
           const VA   mass = data.mass_coefficient * data.density[q] * JxW;
           for (unsigned int a = 0; a < n_shapes; ++a)
             {
-              unsigned int a_1d[dim], r = a;
-              for (unsigned int d = 0; d < dim; ++d, r /= n_dofs_1d)
-                a_1d[d] = r % n_dofs_1d;
-              VA value = 1.0, reference[dim];
-              for (unsigned int e = 0; e < dim; ++e)
-                reference[e] = 1.0;
-              for (unsigned int d = 0; d < dim; ++d)
-                {
-                  const VA v = shape.shape_values[a_1d[d] * n_q_1d + q_1d[d]];
-                  const VA g = shape.shape_gradients[a_1d[d] * n_q_1d + q_1d[d]];
-                  value *= v;
-                  for (unsigned int e = 0; e < dim; ++e)
-                    reference[e] *= (e == d ? g : v);
-                }
-              VA grad[dim];
-              for (unsigned int d = 0; d < dim; ++d)
-                {
-                  grad[d] = 0.0;
-                  for (unsigned int e = 0; e < dim; ++e)
-                    grad[d] += inverse_jacobian[d][e] * reference[e];
-                }
+              VA       grad[dim];
+              const VA value = shape_value_and_gradient<dim>(
+                shape, a, q_1d, inverse_jacobian, grad);
               for (unsigned int c = 0; c < dim; ++c)
                 {
                   VA sum = 0.0;
@@ -529,28 +549,9 @@ namespace vbe
               A[I][K] = A[K][I] = *t;
           for (unsigned int a = 0; a < n_shapes; ++a)
             {
-              unsigned int a_1d[dim], r = a;
-              for (unsigned int d = 0; d < dim; ++d, r /= n_dofs_1d)
-                a_1d[d] = r % n_dofs_1d;
-              VA v_a = 1.0, reference[dim];
-              for (unsigned int e = 0; e < dim; ++e)
-                reference[e] = 1.0;
-              for (unsigned int d = 0; d < dim; ++d)
-                {
-                  const VA v = shape.shape_values[a_1d[d] * n_q_1d + q_1d[d]];
-                  const VA g = shape.shape_gradients[a_1d[d] * n_q_1d + q_1d[d]];
-                  v_a *= v;
-                  for (unsigned int e = 0; e < dim; ++e)
-                    reference[e] *= (e == d ? g : v);
-                }
-              value[a] = v_a;
               VA *g_a  = &grad[a * dim];
-              for (unsigned int d = 0; d < dim; ++d)
-                {
-                  g_a[d] = 0.0;
-                  for (unsigned int e = 0; e < dim; ++e)
-                    g_a[d] += inverse_jacobian[d][e] * reference[e];
-                }
+              value[a] = shape_value_and_gradient<dim>(shape, a, q_1d,
+                                                       inverse_jacobian, g_a);
               VA *w = &weighted[a * n * dim];
               for (unsigned int c = 0; c < dim; ++c)
                 for (unsigned int d = 0; d < dim; ++d)
