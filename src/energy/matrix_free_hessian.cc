@@ -424,6 +424,16 @@ namespace vbe
       return dealii::Utilities::MPI::min(only ? 1 : 0, comm) == 1;
     }
 
+    /** The 1D indices of the lexicographic tensor-product index @p i with
+     * @p n_1d entries per direction. */
+    template <int dim>
+    void
+    split_index(unsigned int i, const unsigned int n_1d, unsigned int *i_1d)
+    {
+      for (unsigned int d = 0; d < dim; ++d, i /= n_1d)
+        i_1d[d] = i % n_1d;
+    }
+
     /**
      * N_a and grad N_a at the point with 1D indices @p q_1d, for the shape
      * @p a of the tensor-product tables @p shape: the 1D values and
@@ -439,9 +449,8 @@ namespace vbe
     {
       const unsigned int n_dofs_1d = shape.fe_degree + 1;
       const unsigned int n_q_1d    = shape.n_q_points_1d;
-      unsigned int       a_1d[dim], r = a;
-      for (unsigned int d = 0; d < dim; ++d, r /= n_dofs_1d)
-        a_1d[d] = r % n_dofs_1d;
+      unsigned int       a_1d[dim];
+      split_index<dim>(a, n_dofs_1d, a_1d);
       VA value = 1.0, reference[dim];
       for (unsigned int e = 0; e < dim; ++e)
         reference[e] = 1.0;
@@ -484,9 +493,8 @@ namespace vbe
         out[i] = 0.0;
       for (const unsigned int q : phi.quadrature_point_indices())
         {
-          unsigned int q_1d[dim], rest = q;
-          for (unsigned int d = 0; d < dim; ++d, rest /= n_q_1d)
-            q_1d[d] = rest % n_q_1d;
+          unsigned int q_1d[dim];
+          split_index<dim>(q, n_q_1d, q_1d);
           const auto inverse_jacobian = phi.inverse_jacobian(q);
           const VA   JxW = phi.JxW(q);
           const VA  *t   = data.tangent + q * (n * (n + 1) / 2);
@@ -536,9 +544,8 @@ namespace vbe
         weighted(n_shapes * n * dim); // (a, c, d, L): sum_J grad_a[J] A_cJdL
       for (const unsigned int q : phi.quadrature_point_indices())
         {
-          unsigned int q_1d[dim], rest = q;
-          for (unsigned int d = 0; d < dim; ++d, rest /= n_q_1d)
-            q_1d[d] = rest % n_q_1d;
+          unsigned int q_1d[dim];
+          split_index<dim>(q, n_q_1d, q_1d);
           const auto inverse_jacobian = phi.inverse_jacobian(q);
           const VA   JxW  = phi.JxW(q);
           const VA   mass = data.mass_coefficient * data.density[q] * JxW;

@@ -93,6 +93,38 @@ namespace
     MatrixType              hessian;
   };
 
+  /**
+   * max over the free owned rows |reference - candidate| / max |reference|
+   * (over all ranks); @p on_constrained(i, candidate) checks the others.
+   * @p candidate is a MatrixFree vector of the same owned dofs.
+   */
+  template <typename OnConstrained>
+  double
+  free_row_difference(const dealii::IndexSet                  &owned,
+                      const dealii::AffineConstraints<double> &constraints,
+                      const VectorType                        &reference,
+                      const LevelVector                       &candidate,
+                      const OnConstrained                     &on_constrained)
+  {
+    double       largest = 0, difference = 0;
+    unsigned int k = 0;
+    for (const auto i : owned)
+      {
+        const double a = reference[i], b = candidate.local_element(k++);
+        if (constraints.is_constrained(i))
+          {
+            on_constrained(i, b);
+            continue;
+          }
+        largest    = std::max(largest, std::abs(a));
+        difference = std::max(difference, std::abs(a - b));
+      }
+    largest    = dealii::Utilities::MPI::max(largest, MPI_COMM_WORLD);
+    difference = dealii::Utilities::MPI::max(difference, MPI_COMM_WORLD);
+    EXPECT_GT(largest, 0.0);
+    return difference / largest;
+  }
+
   /** max over free owned rows |H v - H_mf v| / max |H v|. */
   double
   product_difference(DeformedBox &box, const HessianProjection projection)
@@ -112,23 +144,11 @@ namespace
     std::copy(v.begin(), v.end(), src.begin());
     matrix_free.vmult(top, dst, src);
 
-    double       largest = 0, difference = 0;
-    unsigned int k = 0;
-    for (const auto i : box.disc.owned_dofs)
-      {
-        const double a = assembled[i], b = dst.local_element(k++);
-        if (box.disc.homogeneous_constraints.is_constrained(i))
-          {
-            EXPECT_EQ(b, v[i]) << i; // identity row
-            continue;
-          }
-        largest    = std::max(largest, std::abs(a));
-        difference = std::max(difference, std::abs(a - b));
-      }
-    largest    = dealii::Utilities::MPI::max(largest, MPI_COMM_WORLD);
-    difference = dealii::Utilities::MPI::max(difference, MPI_COMM_WORLD);
-    EXPECT_GT(largest, 0.0);
-    return difference / largest;
+    return free_row_difference(
+      box.disc.owned_dofs, box.disc.homogeneous_constraints, assembled, dst,
+      [&](const auto i, const double b) {
+        EXPECT_EQ(b, v[i]) << i; // identity row
+      });
   }
 } // namespace
 
@@ -324,23 +344,11 @@ TEST(MatrixFreeHessian, CoarseMatrixIsTheCoarseOperator)
           copy_owned(src, v);
           matrix_free.vmult(0, dst, src);
 
-          double       largest = 0, difference = 0;
-          unsigned int k = 0;
-          for (const auto i : dofs.locally_owned_dofs())
-            {
-              const double a = product[i], b = dst.local_element(k++);
-              if (constraints.is_constrained(i))
-                {
-                  EXPECT_GT(q1.diag_element(i), 0.0) << i;
-                  continue;
-                }
-              largest    = std::max(largest, std::abs(a));
-              difference = std::max(difference, std::abs(a - b));
-            }
-          largest    = dealii::Utilities::MPI::max(largest, MPI_COMM_WORLD);
-          difference = dealii::Utilities::MPI::max(difference, MPI_COMM_WORLD);
-          EXPECT_GT(largest, 0.0);
-          EXPECT_LE(difference, 1e-12 * largest)
-            << "Q" << degree << " shift " << shift;
+          const double difference = free_row_difference(
+            dofs.locally_owned_dofs(), constraints, product, dst,
+            [&](const auto i, double) {
+              EXPECT_GT(q1.diag_element(i), 0.0) << i;
+            });
+          EXPECT_LE(difference, 1e-12) << "Q" << degree << " shift " << shift;
         }
 }
