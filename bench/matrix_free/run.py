@@ -64,9 +64,25 @@ def product(degree, along, mode, threads):
     return result
 
 
-def run_vbe(k, matrix_free, out_dir, memory_limit=None, extra=(), degree=2):
+def mesh_sets(k):
+    """5k x k x k cells as the uniform refinement of the coarsest box that
+    refines to them (5 x 1 x 1 refined log2(k) times for k a power of two;
+    55 x 11 x 11 refined twice for k = 44): the same mesh, with the
+    hierarchy the matrix-free multigrid's mesh levels go down."""
+    r = 0
+    while k % (2 ** (r + 1)) == 0:
+        r += 1
+    c = k // 2 ** r
+    return [f"Mesh/Generator arguments={5 * c}, {c}, {c} : 0, 0, 0 : 1, 0.2, 0.2 : true",
+            f"Mesh/Global refinements={r}"]
+
+
+def run_vbe(k, matrix_free, out_dir, memory_limit=None, extra=(), degree=2,
+            mesh_levels=True):
     sets = list(extra) + ([f"Discretization/Memory limit={memory_limit}"]
-            if memory_limit else []) + [f"Mesh/Generator arguments={5 * k}, {k}, {k} : 0, 0, 0 : 1, 0.2, 0.2 : true",
+            if memory_limit else []) + mesh_sets(k) + [
+            "Linear solver/Matrix free mesh levels=" + (
+                "true" if mesh_levels else "false"),
             f"Discretization/Finite element degree={degree}",
             "Discretization/Assembly threads=1",
             "Linear solver/Solver=cg", "Linear solver/Preconditioner=pmg",
@@ -272,6 +288,20 @@ def reading_lines(results):
                     " (its earlier run: wall times here vary by 20-30% between "
                     "rounds)" if fx.get("earlier_run") else "",
                     mf["peak_rss_bytes"] / asm["peak_rss_bytes"]))
+    pairs = [(get(k, "matrix_free"), get(k, "one_mesh")) for k in (8, 16, 32, 44)]
+    pairs = [(a, b) for a, b in pairs if a and b]
+    if pairs:
+        lines.append(
+            "- The mesh levels against the levels on the mesh only "
+            "(`Matrix free mesh levels = false`): time per step %s; peak "
+            "RSS %s. What they save is ML's setup on the Q1 matrix of the "
+            "whole mesh and that matrix; what they add is the smoothing on "
+            "the coarser meshes at Q2 (an eighth of the cells each)." % (
+                ", ".join("%.2fx at %s" % (a["seconds_per_step"] /
+                                           b["seconds_per_step"],
+                                           f"{a['dofs']:,}") for a, b in pairs),
+                ", ".join("%.2fx" % (a["peak_rss_bytes"] / b["peak_rss_bytes"])
+                          for a, b in pairs)))
     q = {d: (prod(d, "matrix_free"), prod(d, "matrix")) for d in (2, 3, 4)}
     if all(a and b for a, b in q.values()):
         a2, b2 = q[2]
@@ -313,27 +343,30 @@ def reading_lines(results):
             "mass is applied matrix-free too, and the cells' sparsity pattern "
             "is made only where a matrix is assembled; stop 38 held both, "
             "5.1 kB/dof). Of what is left at 526k, the two ranks' libraries "
-            "and MPI are 0.19 GB each on a 12-cell scene (0.7 kB/dof at this "
-            "size) and the cached tangent %.2f kB/dof. The heap at its peak, "
-            "per rank (heaptrack, `mpirun -np 2 heaptrack build/vbe run "
-            "bench/performance/cantilever.prm` with this bench's settings at "
-            "526k; 452 MB): ML's setup of the Q1 level's hierarchy 146 MB "
-            "(the products R A P with six rigid-body modes: the peak is that "
+            "and MPI are 0.18 GB each on a 12-cell scene (0.7 kB/dof at this "
+            "size; 0.16 GB of it the shared pages of the libraries, counted "
+            "once per rank in RSS) and the cached tangent %.2f kB/dof. The "
+            "heap at its peak, per rank (heaptrack, `mpirun -np 2 heaptrack "
+            "build/vbe run bench/performance/cantilever.prm` with this "
+            "bench's settings at 526k), was 452 MB with the levels on the "
+            "mesh only: ML's setup of the Q1 level's hierarchy 146 MB (the "
+            "products R A P with six rigid-body modes: the peak is that "
             "transient), the tangent cache 102 MB, Trilinos vectors 57 MB, "
             "small index vectors (dofs, constraints) 49 MB, the Q1 matrix, "
             "its graph and the maps 33 MB, deal.II's aligned vectors and "
-            "MatrixFree data 18 MB, p4est 10 MB. Every ghosted vector had "
-            "its own Epetra map, with the index list, hash table and "
-            "directory that come with one (42 MB of directories alone); "
-            "since stop 41 they share one, which took the peak from 496 to "
-            "452 MB. 1.5 kB/dof at this size needs the ML transient cut (a "
-            "smaller coarse level, or fewer modes at a cost in CG "
-            "iterations; ML's aggregation threshold 0.02 and 0.08 raised "
-            "both the RSS and the iterations), a smaller cache than the full "
-            "tangent (the Kirchhoff stress and a few scalars per point, as "
-            "Davydov et al. keep for one model, 167 bytes/dof, at the price "
-            "of "
-            "model-specific kernels), and fewer Trilinos vectors (about 25 of the Q2 size)." % (
+            "MatrixFree data 18 MB, p4est 10 MB. The mesh levels (stop 42) "
+            "leave ML a matrix of the coarse mesh's size and took the peak "
+            "to 352 MB: the tangent caches 117 MB (the coarser meshes' 15), "
+            "deal.II's aligned vectors (the multigrid's level vectors, the "
+            "solvers' and MatrixFree's) 73 MB, Trilinos vectors 44 MB, small "
+            "index vectors 41 MB. 1.5 kB/dof at this size needs about 200 "
+            "MB per rank: a smaller cache than the full tangent (the "
+            "Kirchhoff stress and a few scalars per point, as Davydov et al. "
+            "keep for one model, 167 bytes/dof, at the price of "
+            "model-specific kernels; or the tangent in single precision, "
+            "half, at the price of H v to 1e-7) and fewer vectors (about 20 "
+            "of the Q2 size between the Newton solver's Trilinos vectors and "
+            "the multigrid's)." % (
                 "met" if mf["rss_per_dof"] <= 1500 else "not met",
                 mf["rss_per_dof"] / 1e3,
                 "; %.2f at %s dofs" % (big["rss_per_dof"] / 1e3,
@@ -356,8 +389,20 @@ def reading_lines(results):
                 "smallest %.2f, 30%% target: %s). " % (
                     ", ".join("%.1f at %s" % (i, f"{n:,}") for n, i in its),
                     spread, "met" if spread <= 1.3 else "not met"))
+        one = [(r["dofs"], r["one_mesh"]["cg_per_newton"])
+               for r in results["steps"]
+               if r.get("one_mesh") and not r["one_mesh"].get("rc")]
+        text += ("These are with the mesh levels (the default): the "
+                 "coarsest problem is the coarse mesh's at every size (5 x "
+                 "1 x 1 cells; 55 x 11 x 11 for 10.5M), so what is left to "
+                 "vary is the Eisenstat-Walker tolerances. ")
+        if one:
+            text += ("With the levels on the mesh only they were %s "
+                     "(largest / smallest %.2f). " % (
+                         ", ".join("%.1f at %s" % (i, f"{n:,}") for n, i in one),
+                         max(i for _, i in one) / min(i for _, i in one)))
         if 1 in cycles and 2 in cycles:
-            text += ("The Q1 correction is `P-multigrid coarse cycles` ML "
+            text += ("There the Q1 correction is `P-multigrid coarse cycles` ML "
                      "V-cycles (default 2): at 526k one cycle took %.1f CG "
                      "iterations and %.3g s per step, two %.1f and %.3g s%s "
                      "(table above); with one cycle the counts grew 1.6x "
@@ -367,17 +412,14 @@ def reading_lines(results):
                          ", three %.1f and %.3g s" % (
                              cycles[3]["cg_per_newton"],
                              cycles[3]["seconds_per_step"]) if 3 in cycles else ""))
-        text += ("The counts are ML's on the growing Q1 level and the "
-                 "Eisenstat-Walker tolerances, which differ between the sizes, "
-                 "and they are sensitive at the 15% level: the Q1 matrix summed "
-                 "from the cache instead of made column by column (the same "
-                 "operator to round-off) took the 4M run's 3 steps from 41 CG "
-                 "iterations to 35 and the 10M run's from 42 to 36 (stop 40's "
-                 "spread was 1.35), presumably through ML's aggregation, whose "
-                 "drop test and ties on this structured mesh are decided at "
-                 "that level. Counts flat by construction need geometric "
-                 "levels below Q1 (a coarse mesh to refine from) or a coarse "
-                 "solve to a fixed tolerance.")
+        text += ("Those counts are ML's on the growing Q1 level, and "
+                 "sensitive at the 15% level: the Q1 matrix summed from the "
+                 "cache instead of made column by column (the same operator "
+                 "to round-off) took the 4M run's 3 steps from 41 CG "
+                 "iterations to 35 and the 10M run's from 42 to 36 (stop "
+                 "40), presumably through ML's aggregation, whose drop test "
+                 "and ties on this structured mesh are decided at that "
+                 "level.")
         lines.append(text)
     return lines
 
@@ -504,29 +546,38 @@ def write_doc(results):
               "",
               "vbe on two ranks of one thread, FEniCSx with mpirun -np 2 "
               "(CG + GAMG); 3 steps, |g| <= 1e-8 |g_0|, the first step "
-              "included; peak RSS summed over the ranks.",
+              "included; peak RSS summed over the ranks. vbe's mesh is the "
+              "5k x k x k box refined from its coarsest box (5 x 1 x 1 "
+              "refined log2 k times; 55 x 11 x 11 twice for 10.5M): "
+              "matrix-free by default goes down those refinements at Q2 and "
+              "solves with ML on the coarse mesh's Q1 level; 'levels on the "
+              "mesh only' is `Matrix free mesh levels = false`, Q2 and Q1 on "
+              "the mesh itself and ML on that Q1 level (the default before "
+              "stop 42).",
               "",
               "| dofs | code | s/step | Newton its | CG its / Newton it | peak RSS GB | RSS bytes/dof |",
               "|---|---|---|---|---|---|---|"]
     for row in results["steps"]:
-        for label in ("matrix_free", "assembled", "fenicsx"):
+        for label in ("matrix_free", "one_mesh", "assembled", "fenicsx"):
             r = row.get(label)
             if not r:
                 continue
+            name = STEP_LABELS[label]
             if r.get("rc"):
                 lines.append("| %d | %s | failed: %s | | | | |" % (
-                    row["dofs"], label, " ".join(r.get("error", []))[:80]))
+                    row["dofs"], name, " ".join(r.get("error", []))[:80]))
                 continue
             lines.append("| %d | %s | %.3g | %d | %s | %.2f | %.0f |" % (
-                row["dofs"], label.replace("_", "-") + (
+                row["dofs"], name + (
                     " (an earlier run)" if r.get("earlier_run") else ""),
                 r["seconds_per_step"],
                 r["newton"], fmt(r.get("cg_per_newton"), ".1f"),
                 r["peak_rss_bytes"] / 1e9, r["rss_per_dof"]))
     if results.get("cycles"):
         lines += ["", "## The Q1 correction: ML cycles", "",
-                  "Matrix-free, 525,987 dofs, as above, with `P-multigrid "
-                  "coarse cycles` set.", "",
+                  "Matrix-free with the levels on the mesh only (ML on the "
+                  "Q1 level of the mesh itself), 525,987 dofs, as above, with "
+                  "`P-multigrid coarse cycles` set.", "",
                   "| ML cycles | s/step | Newton its | CG its / Newton it |",
                   "|---|---|---|---|"]
         for r in results["cycles"]:
@@ -559,6 +610,10 @@ def write_doc(results):
     with open(DOC, "w") as f:
         f.write("\n".join(lines) + "\n")
 
+
+STEP_LABELS = {"matrix_free": "matrix-free",
+               "one_mesh": "matrix-free, levels on the mesh only",
+               "assembled": "assembled", "fenicsx": "fenicsx"}
 
 # Memory limits (GiB per rank) where the guard's default, MemAvailable over
 # the ranks, is too close to its estimate (src/fem/memory_estimate.cc: 2.1
@@ -611,7 +666,8 @@ def main():
             results["cycles"] = []
             for c in (1, 2, 3):
                 row = run_vbe(16, True, os.path.join(work, "c%d" % c), extra=[
-                    "Linear solver/P-multigrid coarse cycles=%d" % c])
+                    "Linear solver/P-multigrid coarse cycles=%d" % c],
+                    mesh_levels=False)
                 row["cycles"] = c
                 results["cycles"].append(row)
                 print(json.dumps(row), flush=True)
@@ -621,6 +677,8 @@ def main():
             row = {"k": k, "dofs": dofs_of(k)}
             row["matrix_free"] = run_vbe(k, True, os.path.join(work, "mf%d" % k),
                                          MEMORY_LIMIT.get(k))
+            row["one_mesh"] = run_vbe(k, True, os.path.join(work, "om%d" % k),
+                                      MEMORY_LIMIT.get(k), mesh_levels=False)
             if k in ASSEMBLED:
                 row["assembled"] = run_vbe(k, False, os.path.join(work, "a%d" % k))
             old = [r for r in results["steps"] if r["k"] == k]

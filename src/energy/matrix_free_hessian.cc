@@ -1,5 +1,6 @@
 #include <vbe/energy/elastic_term.h>
 #include <vbe/energy/inertia_term.h>
+#include <vbe/energy/level_constraints.h>
 #include <vbe/energy/matrix_free_energy.h>
 #include <vbe/energy/matrix_free_loops.h>
 #include <vbe/energy/matrix_free_hessian.h>
@@ -8,7 +9,11 @@
 
 #include <deal.II/base/parallel.h>
 #include <deal.II/dofs/dof_tools.h>
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/quadrature_lib.h>
 #include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/mapping_q.h>
+#include <deal.II/fe/component_mask.h>
 #include <deal.II/lac/full_matrix.h>
 #include <deal.II/matrix_free/fe_evaluation.h>
 #include <deal.II/matrix_free/tools.h>
@@ -47,61 +52,25 @@ namespace vbe
       return degrees;
     }
 
-    /**
-     * The zero boundary values of a coarse level, read off the fine
-     * constraints: a boundary face whose fine dofs of a component are all
-     * constrained, not all by hanging nodes, is clamped in that component,
-     * and so are the coarse dofs of that face and component.
-     */
-    template <int dim>
+    /** FE_Q(@p degree)^dim on @p mesh, its dofs, and its constraints:
+     * hanging nodes and what @p clamp(dofs, constraints) adds. */
+    template <int dim, typename Clamp>
     void
-    add_clamped_faces(const dealii::DoFHandler<dim>           &fine,
-                      const dealii::AffineConstraints<double> &fine_constraints,
-                      const dealii::DoFHandler<dim>           &coarse,
-                      dealii::AffineConstraints<double>       &constraints)
+    make_level(const dealii::Triangulation<dim>          &mesh,
+               const unsigned int                         degree,
+               std::unique_ptr<dealii::FESystem<dim>>    &fe,
+               std::unique_ptr<dealii::DoFHandler<dim>>  &dofs,
+               dealii::AffineConstraints<double>         &constraints,
+               const Clamp                               &clamp)
     {
-      const dealii::IndexSet relevant =
-        dealii::DoFTools::extract_locally_relevant_dofs(fine);
-      dealii::AffineConstraints<double> hanging(relevant);
-      dealii::DoFTools::make_hanging_node_constraints(fine, hanging);
-      hanging.close();
-
-      const auto &fine_fe   = fine.get_fe();
-      const auto &coarse_fe = coarse.get_fe();
-      std::vector<dealii::types::global_dof_index> fine_face(
-        fine_fe.n_dofs_per_face()),
-        coarse_face(coarse_fe.n_dofs_per_face());
-      auto coarse_cell = coarse.begin_active();
-      for (const auto &cell : fine.active_cell_iterators())
-        {
-          if (!cell->is_artificial() && cell->at_boundary())
-            for (const unsigned int f : cell->face_indices())
-              {
-                if (!cell->face(f)->at_boundary())
-                  continue;
-                cell->face(f)->get_dof_indices(fine_face);
-                coarse_cell->face(f)->get_dof_indices(coarse_face);
-                for (unsigned int c = 0; c < dim; ++c)
-                  {
-                    bool all = true, one_not_hanging = false;
-                    for (unsigned int i = 0; i < fine_face.size(); ++i)
-                      if (fine_fe.face_system_to_component_index(i).first == c)
-                        {
-                          all = all && fine_constraints.is_constrained(fine_face[i]);
-                          one_not_hanging = one_not_hanging ||
-                                            !hanging.is_constrained(fine_face[i]);
-                        }
-                    if (!all || !one_not_hanging)
-                      continue;
-                    for (unsigned int i = 0; i < coarse_face.size(); ++i)
-                      if (coarse_fe.face_system_to_component_index(i).first == c &&
-                          constraints.can_store_line(coarse_face[i]) &&
-                          !constraints.is_constrained(coarse_face[i]))
-                        constraints.add_line(coarse_face[i]);
-                  }
-              }
-          ++coarse_cell;
-        }
+      fe = std::make_unique<dealii::FESystem<dim>>(dealii::FE_Q<dim>(degree),
+                                                   dim);
+      dofs = std::make_unique<dealii::DoFHandler<dim>>(mesh);
+      dofs->distribute_dofs(*fe);
+      constraints.reinit(dealii::DoFTools::extract_locally_relevant_dofs(*dofs));
+      dealii::DoFTools::make_hanging_node_constraints(*dofs, constraints);
+      clamp(*dofs, constraints);
+      constraints.close();
     }
   } // namespace
 
@@ -195,6 +164,7 @@ namespace vbe
   MatrixFreeHessian<dim>::MatrixFreeHessian(
     const IncrementalPotential<dim> &potential)
     : disc(potential.discretization())
+    , mapping(&disc.mapping)
   {
     const std::string reason =
       unsupported_reason(potential, HessianProjection::none);
@@ -219,34 +189,66 @@ namespace vbe
     level_dofs.resize(n);
     level_constraints.resize(n);
     for (unsigned int l = 0; l + 1 < n; ++l)
-      {
-        level_fe[l] = std::make_unique<dealii::FESystem<dim>>(
-          dealii::FE_Q<dim>(level_degrees[l]), dim);
-        level_dofs[l] =
-          std::make_unique<dealii::DoFHandler<dim>>(disc.triangulation);
-        level_dofs[l]->distribute_dofs(*level_fe[l]);
-        auto &constraints = level_constraints[l];
-        constraints.reinit(
-          dealii::DoFTools::extract_locally_relevant_dofs(*level_dofs[l]));
-        dealii::DoFTools::make_hanging_node_constraints(*level_dofs[l],
-                                                        constraints);
-        add_clamped_faces(disc.dof_handler, disc.homogeneous_constraints,
-                          *level_dofs[l], constraints);
-        constraints.close();
-      }
+      make_level(disc.triangulation, level_degrees[l], level_fe[l],
+                 level_dofs[l], level_constraints[l],
+                 [&](const auto &dofs, auto &constraints) {
+                   add_clamped_faces(disc.dof_handler,
+                                     disc.homogeneous_constraints, dofs,
+                                     constraints);
+                 });
+    reinit_matrix_free(quadrature_1d);
+  }
 
+  template <int dim>
+  MatrixFreeHessian<dim>::MatrixFreeHessian(
+    const MatrixFreeHessian<dim>                     &fine,
+    std::shared_ptr<const dealii::Triangulation<dim>> mesh,
+    const bool                                        coarsest)
+    : disc(fine.disc)
+    , coarse_mesh(std::move(mesh))
+    , coarse_mapping(std::make_unique<dealii::MappingQ<dim>>(1))
+    , mapping(coarse_mapping.get())
+    , materials(fine.materials)
+    , inertia(fine.inertia)
+    , level_degrees(coarsest ? halved_degrees(fine.level_degrees.back()) :
+                               std::vector<unsigned int>{
+                                 fine.level_degrees.back()})
+    , n_q_points_1d(fine.n_q_points_1d)
+  {
+    const auto clamped = clamped_boundary_components(
+      fine.dof_handler(fine.n_levels() - 1),
+      fine.constraints(fine.n_levels() - 1), disc.communicator());
+    level_fe.resize(n_levels());
+    level_dofs.resize(n_levels());
+    level_constraints.resize(n_levels());
+    for (unsigned int l = 0; l < n_levels(); ++l)
+      make_level(*coarse_mesh, level_degrees[l], level_fe[l], level_dofs[l],
+                 level_constraints[l],
+                 [&](const auto &dofs, auto &constraints) {
+                   for (const auto &[id, components] : clamped)
+                     dealii::DoFTools::make_zero_boundary_constraints(
+                       dofs, id, constraints, dealii::ComponentMask(components));
+                 });
+    reinit_matrix_free(dealii::QGauss<1>(n_q_points_1d));
+  }
+
+  template <int dim>
+  void
+  MatrixFreeHessian<dim>::reinit_matrix_free(
+    const dealii::Quadrature<1> &quadrature_1d)
+  {
     std::vector<const dealii::DoFHandler<dim> *>           dofs;
-    std::vector<const dealii::AffineConstraints<double> *> constraints;
-    for (unsigned int l = 0; l < n; ++l)
+    std::vector<const dealii::AffineConstraints<double> *> level_constraint;
+    for (unsigned int l = 0; l < n_levels(); ++l)
       {
         dofs.push_back(&dof_handler(l));
-        constraints.push_back(&this->constraints(l));
+        level_constraint.push_back(&constraints(l));
       }
     typename dealii::MatrixFree<dim, double>::AdditionalData data;
     data.mapping_update_flags = dealii::update_values |
                                 dealii::update_gradients |
                                 dealii::update_JxW_values;
-    matrix_free.reinit(disc.mapping, dofs, constraints, quadrature_1d, data);
+    matrix_free.reinit(*mapping, dofs, level_constraint, quadrature_1d, data);
   }
 
   template <int dim>
@@ -256,15 +258,17 @@ namespace vbe
   const dealii::DoFHandler<dim> &
   MatrixFreeHessian<dim>::dof_handler(const unsigned int level) const
   {
-    return level + 1 == n_levels() ? disc.dof_handler : *level_dofs[level];
+    return level + 1 == n_levels() && !coarse_mesh ? disc.dof_handler :
+                                                     *level_dofs[level];
   }
 
   template <int dim>
   const dealii::AffineConstraints<double> &
   MatrixFreeHessian<dim>::constraints(const unsigned int level) const
   {
-    return level + 1 == n_levels() ? disc.homogeneous_constraints :
-                                     level_constraints[level];
+    return level + 1 == n_levels() && !coarse_mesh ?
+             disc.homogeneous_constraints :
+             level_constraints[level];
   }
 
   template <int dim>
@@ -279,7 +283,7 @@ namespace vbe
   std::vector<VectorType>
   MatrixFreeHessian<dim>::rigid_body_modes(const unsigned int level) const
   {
-    return make_rigid_body_modes(disc.mapping, dof_handler(level));
+    return make_rigid_body_modes(*mapping, dof_handler(level));
   }
 
   template <int dim>
@@ -310,11 +314,28 @@ namespace vbe
   MatrixFreeHessian<dim>::linearize(const VectorType       &u,
                                     const HessianProjection projection)
   {
+    initialize_vector(n_levels() - 1, ghosted_u);
+    copy_owned(ghosted_u, u);
+    linearize_ghosted(projection);
+  }
+
+  template <int dim>
+  void
+  MatrixFreeHessian<dim>::linearize_level(const LevelVector      &u,
+                                          const HessianProjection projection)
+  {
+    initialize_vector(n_levels() - 1, ghosted_u);
+    ghosted_u.copy_locally_owned_data_from(u);
+    linearize_ghosted(projection);
+  }
+
+  template <int dim>
+  void
+  MatrixFreeHessian<dim>::linearize_ghosted(const HessianProjection projection)
+  {
     const unsigned int fine      = n_levels() - 1;
     const unsigned int n_batches = matrix_free.n_cell_batches();
     const unsigned int n_q = dealii::Utilities::fixed_power<dim>(n_q_points_1d);
-    initialize_vector(fine, ghosted_u);
-    copy_owned(ghosted_u, u);
     ghosted_u.update_ghost_values();
     tangent.resize(std::size_t(n_batches) * n_q * n_tangent_entries);
     density.resize(std::size_t(n_batches) * n_q);

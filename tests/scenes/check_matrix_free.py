@@ -13,7 +13,9 @@ velocity a step passes on. Checked on
 
 - the bench cantilever (bench/performance/cantilever.prm) at Q2, 9,963
   dofs, 3 steps: matrix-free on 1, 2 and 3 ranks against the assembled
-  Hessian with its p-multigrid on one rank;
+  Hessian with its p-multigrid on one rank, and the same mesh made as two
+  refinements of 5 x 1 x 1 (the multigrid's geometric levels) on 1 and 2
+  ranks against the same;
 - the default scene (parameters/default.prm, Q2, KLU as shipped) for 20
   steps: matrix-free CG against the shipped KLU answer;
 
@@ -98,6 +100,17 @@ def cantilever(checker, args, work):
                       "np %d: the header says cg+matrix-free pmg" % ranks)
         compare(checker, "cantilever Q2, matrix-free np %d vs assembled"
                 % ranks, mf, assembled, 1000.0, cell, 0.01, 0.04)
+    # The same mesh as two refinements of 5 x 1 x 1: the multigrid goes
+    # down them at Q2 (Matrix free mesh levels, the default).
+    refined = [s for s in common if not s.startswith("Mesh/")] + [
+        "Mesh/Generator arguments=5, 1, 1 : 0, 0, 0 : 1, 0.2, 0.2 : true",
+        "Mesh/Global refinements=2", "Linear solver/Matrix free=on"]
+    for ranks in (1, 2):
+        mf = run(checker, args, scene, work, "mesh_levels_np%d" % ranks,
+                 refined, ranks)
+        compare(checker, "cantilever Q2 refined from 5 x 1 x 1, matrix-free "
+                "with mesh levels np %d vs assembled" % ranks, mf, assembled,
+                1000.0, cell, 0.01, 0.04)
 
 
 def default_scene(checker, args, work):

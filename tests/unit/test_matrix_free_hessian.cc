@@ -14,6 +14,9 @@
 // Multigrid: a p-multigrid with a fixed smoother has CG iteration counts
 // independent of h: 8x the dofs may add at most 30% + 1 iterations; the
 // solution matches MUMPS to the CG tolerance times the condition number.
+// With geometric levels (a refined mesh) the same holds, and a coarser
+// mesh's operator, its tangent at the iterate interpolated to it, is the
+// Hessian discretized on that mesh.
 
 #include <vbe/energy/elastic_term.h>
 #include <vbe/energy/incremental_potential.h>
@@ -25,6 +28,11 @@
 #include <vbe/solvers/linear/matrix_free_multigrid.h>
 
 #include "box_scene.h"
+
+#include <deal.II/base/function_parser.h>
+#include <deal.II/fe/mapping_q.h>
+#include <deal.II/multigrid/mg_transfer_global_coarsening.h>
+#include <deal.II/numerics/vector_tools_interpolate.h>
 
 #include <gtest/gtest.h>
 
@@ -40,12 +48,15 @@ namespace
   {
     DeformedBox(const unsigned int degree,
                 const unsigned int cells,
-                const std::string &model = "neo_hookean",
-                const bool         deformed = true)
-      : scene(vbe_test::neo_hookean_box(
-          3, degree,
-          std::to_string(2 * cells) + ", " + std::to_string(cells) + ", " +
-            std::to_string(cells) + " : 0, 0, 0 : 1, 0.5, 0.4 : true"))
+                const std::string &model       = "neo_hookean",
+                const bool         deformed    = true,
+                const unsigned int refinements = 0)
+      : scene(refined(vbe_test::neo_hookean_box(
+                        3, degree,
+                        std::to_string(2 * cells) + ", " +
+                          std::to_string(cells) + ", " + std::to_string(cells) +
+                          " : 0, 0, 0 : 1, 0.5, 0.4 : true"),
+                      refinements))
       , disc(vbe::discretization_settings(scene), MPI_COMM_WORLD)
       , potential(disc)
     {
@@ -62,6 +73,13 @@ namespace
       inertia->set_step(0.01, u);
       potential.add_term(std::make_shared<ElasticTerm<3>>(models));
       potential.add_term(inertia);
+    }
+
+    static Scene
+    refined(Scene scene, const unsigned int refinements)
+    {
+      scene.mesh.global_refinements = refinements;
+      return scene;
     }
 
     void
@@ -199,9 +217,11 @@ namespace
   /** CG iterations of the matrix-free multigrid on the box Hessian, after
    * checking its solution against the assembled matrix and MUMPS. */
   unsigned int
-  multigrid_iterations(const unsigned int degree, const unsigned int cells)
+  multigrid_iterations(const unsigned int degree,
+                       const unsigned int cells,
+                       const unsigned int refinements = 0)
   {
-    DeformedBox box(degree, cells, "neo_hookean", false);
+    DeformedBox box(degree, cells, "neo_hookean", false, refinements);
     box.assemble(HessianProjection::none);
     const VectorType b = box.free_vector();
     VectorType       x, x_direct, r;
@@ -213,6 +233,7 @@ namespace
     parameters.solver             = "cg";
     parameters.relative_tolerance = 1e-10;
     MatrixFreeMultigrid<3> multigrid(box.potential, parameters);
+    EXPECT_EQ(multigrid.n_mesh_levels(), refinements);
     multigrid.linearize(box.u, HessianProjection::none);
     EXPECT_TRUE(multigrid.setup(0.0).success);
     const LinearSolveReport solved = multigrid.solve(x, b, 1e-10);
@@ -238,6 +259,16 @@ TEST(MatrixFreeMultigrid, IterationsIndependentOfTheMeshAtDegreeTwo)
 {
   const unsigned int coarse = multigrid_iterations(2, 2);
   const unsigned int fine   = multigrid_iterations(2, 4);
+  EXPECT_LE(fine, 1.3 * coarse + 1) << coarse << " -> " << fine;
+  EXPECT_LE(coarse, 30u);
+}
+
+TEST(MatrixFreeMultigrid, MeshLevelsIterationsIndependentOfTheMesh)
+{
+  // 4 x 2 x 2 and 8 x 4 x 4 cells refined from 2 x 1 x 1: Q2 down one and
+  // two refinements, then Q1 and ML on the coarse mesh.
+  const unsigned int coarse = multigrid_iterations(2, 1, 1);
+  const unsigned int fine   = multigrid_iterations(2, 1, 2);
   EXPECT_LE(fine, 1.3 * coarse + 1) << coarse << " -> " << fine;
   EXPECT_LE(coarse, 30u);
 }
@@ -351,4 +382,77 @@ TEST(MatrixFreeHessian, CoarseMatrixIsTheCoarseOperator)
             });
           EXPECT_LE(difference, 1e-12) << "Q" << degree << " shift " << shift;
         }
+}
+
+namespace
+{
+  /** The 3-component function of @p expression (components by ';'). */
+  std::unique_ptr<dealii::FunctionParser<3>>
+  field(const std::string &expression)
+  {
+    auto f = std::make_unique<dealii::FunctionParser<3>>(3);
+    f->initialize("x,y,z", expression, {});
+    return f;
+  }
+} // namespace
+
+// A coarser mesh's operator (a geometric multigrid level) is the Hessian
+// discretized there: its tangent cached at the fine iterate interpolated
+// to the coarser mesh must give w^T H v of the same box assembled on that
+// mesh, to the round-off of the sums, for fields v, w that vanish on the
+// clamped face. The iterate is in Q2 on both meshes (x^2, xy, xz, xyz), so
+// the interpolation is exact, and w^T H v does not depend on how the two
+// meshes are partitioned or numbered. The mass and clamping are in it; a
+// level on the wrong displacement, density or boundary is O(1).
+TEST(MatrixFreeHessian, CoarserMeshOperatorIsTheCoarserDiscretization)
+{
+  for (const auto projection :
+       {HessianProjection::none, HessianProjection::quadrature_point})
+    {
+      DeformedBox fine(2, 1, "stable_neo_hookean", true, 2);
+      DeformedBox coarse(2, 1, "stable_neo_hookean", true, 1);
+      MatrixFreeHessian<3> fine_operator(fine.potential);
+      fine_operator.linearize(fine.u, projection);
+      const auto meshes = dealii::MGTransferGlobalCoarseningTools::
+        create_geometric_coarsening_sequence(fine.disc.triangulation);
+      ASSERT_EQ(meshes.size(), 3u);
+      MatrixFreeHessian<3> level(fine_operator, meshes[1], false);
+      ASSERT_EQ(level.n_levels(), 1u);
+
+      const unsigned int top = fine_operator.n_levels() - 1;
+      dealii::MGTwoLevelTransfer<3, LevelVector> transfer;
+      transfer.reinit(fine_operator.dof_handler(top), level.dof_handler(0),
+                      fine_operator.constraints(top), level.constraints(0));
+      LevelVector fine_u, u;
+      fine_operator.initialize_vector(top, fine_u);
+      level.initialize_vector(0, u);
+      copy_owned(fine_u, fine.u);
+      transfer.interpolate(u, fine_u);
+      level.linearize_level(u, projection);
+
+      const std::string v_field = "x*sin(1+y+2*z); x*x*cos(y); x*(y-z*z)",
+                        w_field = "x*(1+y*z); x*cos(2*z+y); x*x*(1-y)";
+      LevelVector v, w, product;
+      for (auto *vector : {&v, &w, &product})
+        level.initialize_vector(0, *vector);
+      const dealii::MappingQ<3> mapping(1);
+      dealii::VectorTools::interpolate(mapping, level.dof_handler(0),
+                                       *field(v_field), v);
+      dealii::VectorTools::interpolate(mapping, level.dof_handler(0),
+                                       *field(w_field), w);
+      level.vmult(0, product, v);
+      const double on_level = w * product;
+
+      coarse.assemble(projection);
+      VectorType cv, cw, cproduct;
+      for (auto *vector : {&cv, &cw, &cproduct})
+        coarse.disc.reinit_vector(*vector);
+      coarse.disc.interpolate(v_field, cv);
+      coarse.disc.interpolate(w_field, cw);
+      coarse.hessian.vmult(cproduct, cv);
+      const double assembled = cw * cproduct;
+      EXPECT_GT(std::abs(assembled), 0.0);
+      EXPECT_LE(std::abs(on_level - assembled), 1e-12 * std::abs(assembled))
+        << on_level << " against " << assembled;
+    }
 }

@@ -59,12 +59,31 @@ namespace vbe
     /** The levels of @p potential's discretization; throws if
      * unsupported_reason() is not empty for HessianProjection::none. */
     explicit MatrixFreeHessian(const IncrementalPotential<dim> &potential);
+
+    /**
+     * The tangent on @p coarse_mesh, a coarser mesh of the hierarchy
+     * @p fine's mesh was refined from (a geometric multigrid level): at
+     * @p fine's finest degree, and if @p coarsest at each halved degree
+     * down to Q1 too; @p fine's materials and density, straight-sided
+     * cells, as many Gauss points as @p fine, and zero values on the faces
+     * of every boundary id and component that @p fine's constraints clamp
+     * on all faces of that id. linearize_level() gives it the tangent at a
+     * displacement interpolated to it. Collective.
+     */
+    MatrixFreeHessian(const MatrixFreeHessian<dim>                     &fine,
+                      std::shared_ptr<const dealii::Triangulation<dim>> coarse_mesh,
+                      bool                                              coarsest);
     ~MatrixFreeHessian();
 
     /** Caches the tangent at the owned vector @p u, projected at each
      * quadrature point if @p projection says so. */
     void
     linearize(const VectorType &u, HessianProjection projection);
+
+    /** The same with @p u a vector of the last level here
+     * (initialize_vector). */
+    void
+    linearize_level(const LevelVector &u, HessianProjection projection);
 
     /** H + @p w M from the next product on (the regularized fallback). */
     void
@@ -137,12 +156,25 @@ namespace vbe
     PointData
     point_data(unsigned int batch) const;
 
+    /** The MatrixFree object of the levels' dof handlers and constraints. */
+    void
+    reinit_matrix_free(const dealii::Quadrature<1> &quadrature_1d);
+
+    /** Caches the tangent at ghosted_u (ghosts updated). */
+    void
+    linearize_ghosted(HessianProjection projection);
+
     /** Calls @p kernel with the FEEvaluation of @p level's degree. */
     template <typename Kernel>
     void
     with_evaluator(unsigned int level, const Kernel &kernel) const;
 
     const Discretization<dim>                      &disc;
+    // A coarser mesh of the hierarchy (null: the discretization's own),
+    // and its straight-sided mapping.
+    std::shared_ptr<const dealii::Triangulation<dim>> coarse_mesh;
+    std::unique_ptr<const dealii::Mapping<dim>>     coarse_mapping;
+    const dealii::Mapping<dim>                     *mapping = nullptr;
     std::map<dealii::types::material_id, std::shared_ptr<const Material<dim>>>
                                                     materials;
     std::shared_ptr<const InertiaTerm<dim>>         inertia;

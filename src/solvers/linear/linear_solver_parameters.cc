@@ -190,6 +190,20 @@ namespace vbe
                         Patterns::Integer(0),
                         "Matrix free = auto: from this many dofs on. 0: the "
                         "measured default (doc/matrix_free.md).");
+      prm.declare_entry(
+        "Matrix free mesh levels",
+        "true",
+        Patterns::Bool(),
+        "Matrix free: where the mesh is a uniform refinement of its coarse "
+        "mesh (Mesh/Global refinements > 0, hexahedra, straight-sided), the "
+        "multigrid goes down the refinements at the element's degree, then "
+        "p, p/2, ..., 1 on the coarse mesh, where ML solves (geometric "
+        "levels, each with the tangent at the displacement interpolated to "
+        "it). false, or without such a mesh: the degrees on the mesh itself "
+        "and ML on its Q1 level. On the Q2 bench cantilever true took 0.92x "
+        "and 0.84x the time per step at 526k and 10.5M dofs, 0.89x and "
+        "0.82x the peak memory, with CG counts flat from 70k to 10.5M "
+        "(doc/matrix_free.md).");
     }
   } // namespace
 
@@ -231,6 +245,7 @@ namespace vbe
       auto_direct_limit    = prm.get_integer("Direct solver limit");
       matrix_free          = prm.get("Matrix free");
       matrix_free_limit    = prm.get_integer("Matrix free limit");
+      matrix_free_mesh_levels = prm.get_bool("Matrix free mesh levels");
     });
   }
 } // namespace vbe

@@ -2,6 +2,7 @@
 #include <vbe/solvers/linear/amg.h>
 #include <vbe/solvers/linear/matrix_free_multigrid.h>
 
+#include <deal.II/distributed/tria.h>
 #include <deal.II/lac/diagonal_matrix.h>
 #include <deal.II/lac/precondition.h>
 #include <deal.II/lac/solver_cg.h>
@@ -189,48 +190,79 @@ namespace vbe
                                     LevelVector,
                                     dealii::DiagonalMatrix<LevelVector>>;
     using Transfer = dealii::MGTransferGlobalCoarsening<dim, LevelVector>;
+    using Hessians = std::vector<std::unique_ptr<MatrixFreeHessian<dim>>>;
 
-    Levels(const MatrixFreeHessian<dim> &hessian)
-      : hessian(hessian)
-      , operators(0, hessian.n_levels() - 1)
-      , two_level_transfers(0, hessian.n_levels() - 1)
+    /** The levels of @p meshes (coarsest first: Q1 to Q_p on the
+     * coarsest, Q_p on the others), then Q_p on the discretization's mesh;
+     * without @p meshes, Q1 to Q_p there. */
+    Levels(const MatrixFreeHessian<dim> &fine, const Hessians &meshes)
+      : meshes(meshes)
     {
-      const unsigned int top = hessian.n_levels() - 1;
+      for (const auto &mesh : meshes)
+        for (unsigned int l = 0; l < mesh->n_levels(); ++l)
+          level_of.emplace_back(mesh.get(), l);
+      for (unsigned int l = meshes.empty() ? 0 : fine.n_levels() - 1;
+           l < fine.n_levels(); ++l)
+        level_of.emplace_back(&fine, l);
+      const unsigned int top = level_of.size() - 1;
+      operators.resize(0, top);
+      two_level_transfers.resize(0, top);
       for (unsigned int l = 0; l <= top; ++l)
-        operators[l] = LevelOperator<dim>(hessian, l);
+        operators[l] = LevelOperator<dim>(hessian(l), local(l));
       for (unsigned int l = 1; l <= top; ++l)
-        two_level_transfers[l].reinit(hessian.dof_handler(l),
-                                      hessian.dof_handler(l - 1),
-                                      hessian.constraints(l),
-                                      hessian.constraints(l - 1));
+        two_level_transfers[l].reinit(hessian(l).dof_handler(local(l)),
+                                      hessian(l - 1).dof_handler(local(l - 1)),
+                                      hessian(l).constraints(local(l)),
+                                      hessian(l - 1).constraints(local(l - 1)));
       transfer = std::make_unique<Transfer>(
-        two_level_transfers,
-        [&hessian](const unsigned int level, LevelVector &v) {
-          hessian.initialize_vector(level, v);
+        two_level_transfers, [this](const unsigned int level, LevelVector &v) {
+          initialize_vector(level, v);
         });
-      coarse.rigid_body_modes = hessian.rigid_body_modes(0);
-      const auto &owned = hessian.dof_handler(0).locally_owned_dofs();
-      const MPI_Comm comm = hessian.discretization().communicator();
+      coarse.rigid_body_modes = hessian(0).rigid_body_modes(0);
+      const auto &owned = hessian(0).dof_handler(0).locally_owned_dofs();
+      const MPI_Comm comm = fine.discretization().communicator();
       coarse.rhs.reinit(owned, comm);
       coarse.solution.reinit(owned, comm);
       for (auto &v : coarse.scratch)
         v.reinit(owned, comm);
     }
 
-    /** Diagonals, Chebyshev bounds, the Q1 matrix and its AMG. */
+    /** The coarser meshes' tangents at @p u (the finest level's vector)
+     * interpolated down the hierarchy. */
+    void
+    linearize_meshes(const VectorType &u, const HessianProjection projection)
+    {
+      if (meshes.empty())
+        return;
+      LevelVector fine_u, coarse_u;
+      initialize_vector(top(), fine_u);
+      copy_owned(fine_u, u);
+      for (unsigned int l = top(); l > 0; --l)
+        {
+          initialize_vector(l - 1, coarse_u);
+          two_level_transfers[l].interpolate(coarse_u, fine_u);
+          // A mesh's tangent, at its finest degree.
+          for (const auto &mesh : meshes)
+            if (mesh.get() == &hessian(l - 1) &&
+                local(l - 1) + 1 == mesh->n_levels())
+              mesh->linearize_level(coarse_u, projection);
+          fine_u.swap(coarse_u);
+        }
+    }
+
+    /** Diagonals, Chebyshev bounds, the coarsest matrix and its AMG. */
     void
     setup(const LinearSolverParameters &parameters, double &largest_diagonal,
           const bool record_diagonal)
     {
-      const unsigned int top = hessian.n_levels() - 1;
-      dealii::MGLevelObject<typename Smoother::AdditionalData> data(0, top);
-      for (unsigned int l = 0; l <= top; ++l)
+      dealii::MGLevelObject<typename Smoother::AdditionalData> data(0, top());
+      for (unsigned int l = 0; l <= top(); ++l)
         {
           auto diagonal = std::make_shared<dealii::DiagonalMatrix<LevelVector>>();
           if (l > 0)
             {
-              hessian.compute_diagonal(l, diagonal->get_vector());
-              if (l == top && record_diagonal)
+              hessian(l).compute_diagonal(local(l), diagonal->get_vector());
+              if (l == top() && record_diagonal)
                 largest_diagonal = diagonal->get_vector().linfty_norm();
               for (auto &d : diagonal->get_vector())
                 d = 1.0 / d;
@@ -238,7 +270,7 @@ namespace vbe
           else
             {
               // Not smoothed: the coarse solve replaces it.
-              hessian.initialize_vector(0, diagonal->get_vector());
+              initialize_vector(0, diagonal->get_vector());
               diagonal->get_vector() = 1.0;
             }
           data[l].preconditioner      = diagonal;
@@ -253,7 +285,7 @@ namespace vbe
         }
       smoother.initialize(operators, data);
 
-      hessian.assemble(0, coarse.matrix);
+      hessian(0).assemble(0, coarse.matrix);
       coarse.cycles = parameters.pmg_coarse_cycles;
       LinearSolverParameters coarse_parameters = parameters;
       coarse_parameters.amg_smoother_sweeps    = parameters.pmg_coarse_sweeps;
@@ -262,27 +294,26 @@ namespace vbe
 
       level_matrices = std::make_unique<dealii::mg::Matrix<LevelVector>>(operators);
       multigrid      = std::make_unique<dealii::Multigrid<LevelVector>>(
-        *level_matrices, coarse, *transfer, smoother, smoother, 0, top);
+        *level_matrices, coarse, *transfer, smoother, smoother, 0, top());
       preconditioner = std::make_unique<
         dealii::PreconditionMG<dim, LevelVector, Transfer>>(
-        hessian.dof_handler(top), *multigrid, *transfer);
+        hessian(top()).dof_handler(local(top())), *multigrid, *transfer);
     }
 
     LinearSolveReport
     solve(VectorType &x, const VectorType &b, const LinearSolverParameters &parameters,
           const double tolerance)
     {
-      const unsigned int top = hessian.n_levels() - 1;
-      LevelVector        rhs, solution;
-      hessian.initialize_vector(top, rhs);
-      hessian.initialize_vector(top, solution);
+      LevelVector rhs, solution;
+      initialize_vector(top(), rhs);
+      initialize_vector(top(), solution);
       copy_owned(rhs, b);
       LinearSolveReport     report;
       dealii::SolverControl control(parameters.max_iterations,
                                     tolerance * rhs.l2_norm(), false, false);
       try
         {
-          dealii::SolverCG<LevelVector>(control).solve(operators[top], solution,
+          dealii::SolverCG<LevelVector>(control).solve(operators[top()], solution,
                                                        rhs, *preconditioner);
         }
       catch (const std::exception &)
@@ -303,7 +334,31 @@ namespace vbe
     }
 
   private:
-    const MatrixFreeHessian<dim>                               &hessian;
+    unsigned int
+    top() const
+    {
+      return level_of.size() - 1;
+    }
+    /** The operator of multigrid level @p l, and its level there. */
+    const MatrixFreeHessian<dim> &
+    hessian(const unsigned int l) const
+    {
+      return *level_of[l].first;
+    }
+    unsigned int
+    local(const unsigned int l) const
+    {
+      return level_of[l].second;
+    }
+    void
+    initialize_vector(const unsigned int l, LevelVector &v) const
+    {
+      hessian(l).initialize_vector(local(l), v);
+    }
+
+    const Hessians                                             &meshes;
+    std::vector<std::pair<const MatrixFreeHessian<dim> *, unsigned int>>
+                                                                level_of;
     dealii::MGLevelObject<LevelOperator<dim>>                   operators;
     dealii::MGLevelObject<dealii::MGTwoLevelTransfer<dim, LevelVector>>
                                                                 two_level_transfers;
@@ -317,13 +372,48 @@ namespace vbe
                                                                 preconditioner;
   };
 
+  namespace
+  {
+    /**
+     * Q1 levels on the meshes @p fine's mesh was refined from, coarsest
+     * first: where the mesh is a p4est forest refined uniformly from its
+     * coarse mesh, with straight-sided cells. None otherwise (then the
+     * Q1 level on the mesh itself is the coarsest, as without a
+     * hierarchy). Collective.
+     */
+    template <int dim>
+    std::vector<std::unique_ptr<MatrixFreeHessian<dim>>>
+    coarser_mesh_levels(const MatrixFreeHessian<dim> &fine, const bool wanted)
+    {
+      std::vector<std::unique_ptr<MatrixFreeHessian<dim>>> levels;
+      if (!wanted)
+        return levels;
+      const auto &disc = fine.discretization();
+      const auto *forest =
+        dynamic_cast<const dealii::parallel::distributed::Triangulation<dim> *>(
+          &disc.triangulation);
+      if (forest == nullptr || forest->n_global_levels() < 2 ||
+          forest->has_hanging_nodes() || disc.mapping_degree() != 1)
+        return levels;
+      auto meshes = dealii::MGTransferGlobalCoarseningTools::
+        create_geometric_coarsening_sequence(disc.triangulation);
+      meshes.pop_back(); // the mesh itself
+      for (auto &mesh : meshes)
+        levels.push_back(std::make_unique<MatrixFreeHessian<dim>>(
+          fine, mesh, levels.empty()));
+      return levels;
+    }
+  } // namespace
+
   template <int dim>
   MatrixFreeMultigrid<dim>::MatrixFreeMultigrid(
     const IncrementalPotential<dim> &potential,
     const LinearSolverParameters    &parameters_)
     : parameters(parameters_)
     , operator_levels(std::make_unique<MatrixFreeHessian<dim>>(potential))
-    , levels(std::make_unique<Levels>(*operator_levels))
+    , mesh_levels(coarser_mesh_levels(*operator_levels,
+                                      parameters_.matrix_free_mesh_levels))
+    , levels(std::make_unique<Levels>(*operator_levels, mesh_levels))
     , reuse(parameters_)
   {}
 
@@ -336,6 +426,7 @@ namespace vbe
                                       const HessianProjection projection)
   {
     operator_levels->linearize(u, projection);
+    levels->linearize_meshes(u, projection);
     linearized = true;
   }
 
@@ -346,6 +437,8 @@ namespace vbe
     LinearSolveReport report;
     report.success = true;
     operator_levels->set_mass_shift(mass_shift);
+    for (auto &mesh : mesh_levels)
+      mesh->set_mass_shift(mass_shift);
     // Like the AMG of the assembled path, the smoothers' diagonals and
     // bounds and the coarse AMG are kept across linearizations (the
     // operator they precondition is always the current one) until the CG

@@ -32,6 +32,8 @@ namespace vbe
     std::string  matrix_free          = "auto";
     /** 'auto' goes matrix-free from this many dofs (0: measured default). */
     unsigned int matrix_free_limit    = 0;
+    /** Matrix free: geometric levels down the mesh's refinements. */
+    bool         matrix_free_mesh_levels = true;
 
     static void
     declare_parameters(dealii::ParameterHandler &prm);

@@ -8,6 +8,7 @@
 #include <deal.II/lac/trilinos_precondition.h>
 
 #include <memory>
+#include <vector>
 
 class Epetra_MultiVector;
 
@@ -47,12 +48,18 @@ namespace vbe
 
   /**
    * @brief CG on the matrix-free Hessian (MatrixFreeHessian), preconditioned
-   * by a p-multigrid V-cycle on matrix-free levels: Chebyshev smoothing in
-   * D^-1 H on every level of degree >= 2 (D the diagonal, computed without
-   * a matrix), polynomial transfer between the degrees
-   * (MGTransferGlobalCoarsening), and one ML V-cycle (rigid-body modes as
-   * near-null space) on the Q1 level, whose matrix is the only one
-   * assembled, from the same cached quadrature-point tangent.
+   * by a multigrid V-cycle on matrix-free levels: Chebyshev smoothing in
+   * D^-1 H on every level above the coarsest (D the diagonal, computed
+   * without a matrix), polynomial and geometric transfer
+   * (MGTransferGlobalCoarsening), and ML V-cycles (rigid-body modes as
+   * near-null space) on the coarsest level, a Q1 level whose matrix is
+   * the only one assembled, from its cached quadrature-point tangent.
+   *
+   * The levels: where the mesh is a uniform refinement of its coarse mesh
+   * ('Matrix free mesh levels'), Q_p on each coarser mesh, then Q_p, ...,
+   * Q1 on the coarse mesh; each coarser mesh caches its own tangent at the
+   * iterate interpolated to it. Otherwise Q_p, Q_p/2, ..., Q1 on the mesh
+   * itself, sharing the fine level's cached tangent.
    *
    * The Newton minimizer calls linearize() where it would assemble H,
    * setup() where it would factorize or build a preconditioner, and
@@ -90,6 +97,14 @@ namespace vbe
       return largest_diagonal;
     }
 
+    /** The coarser meshes whose geometric levels the multigrid has
+     * ('Matrix free mesh levels'; 0 without a hierarchy). */
+    unsigned int
+    n_mesh_levels() const
+    {
+      return mesh_levels.size();
+    }
+
     class Levels;
 
   private:
@@ -99,6 +114,8 @@ namespace vbe
 
     LinearSolverParameters                  parameters;
     std::unique_ptr<MatrixFreeHessian<dim>> operator_levels;
+    // Q1 on the coarser meshes of the hierarchy, coarsest first.
+    std::vector<std::unique_ptr<MatrixFreeHessian<dim>>> mesh_levels;
     std::unique_ptr<Levels>                 levels;
     bool                                    ready = false;
     bool                                    linearized = false; // since setup
