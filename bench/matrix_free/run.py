@@ -356,17 +356,24 @@ def reading_lines(results):
             "its graph and the maps 33 MB, deal.II's aligned vectors and "
             "MatrixFree data 18 MB, p4est 10 MB. The mesh levels (stop 42) "
             "leave ML a matrix of the coarse mesh's size and took the peak "
-            "to 352 MB: the tangent caches 117 MB (the coarser meshes' 15), "
-            "deal.II's aligned vectors (the multigrid's level vectors, the "
-            "solvers' and MatrixFree's) 73 MB, Trilinos vectors 44 MB, small "
-            "index vectors 41 MB. 1.5 kB/dof at this size needs about 200 "
-            "MB per rank: a smaller cache than the full tangent (the "
+            "to 352 MB, now reached while the last step's output is "
+            "written; by owner: the tangent caches 116 MB (the coarser "
+            "meshes' 15), the output (DataOut's patches and write_vtu's "
+            "buffers) 51 MB, the Discretization's vectors and maps 31 MB, "
+            "the matrix-free energy 22 MB, the multigrid's level vectors 29 "
+            "MB, the scene's other vectors 14 MB, the mass operator 9 MB, "
+            "the operators' dof data 7 MB, and 74 MB in the many smaller "
+            "allocations heaptrack's 60 largest leave out. 1.5 kB/dof at this "
+            "size needs about 200 MB per rank: a smaller cache than the full "
+            "tangent (the "
             "Kirchhoff stress and a few scalars per point, as Davydov et al. "
             "keep for one model, 167 bytes/dof, at the price of "
             "model-specific kernels; or the tangent in single precision, "
-            "half, at the price of H v to 1e-7) and fewer vectors (about 20 "
+            "half, at the price of H v to 1e-7), fewer vectors (about 20 "
             "of the Q2 size between the Newton solver's Trilinos vectors and "
-            "the multigrid's)." % (
+            "the multigrid's), and output that holds less at once (DataOut "
+            "builds the patches of all cells before write_vtu compresses "
+            "them)." % (
                 "met" if mf["rss_per_dof"] <= 1500 else "not met",
                 mf["rss_per_dof"] / 1e3,
                 "; %.2f at %s dofs" % (big["rss_per_dof"] / 1e3,
