@@ -177,8 +177,10 @@ namespace vbe
         Patterns::Selection("auto|on|off"),
         "Newton's systems without the Hessian matrix: CG on H v computed "
         "cell by cell from the tangent cached at the quadrature points, "
-        "preconditioned by a p-multigrid on matrix-free levels (degrees p, "
-        "p/2, ..., 1; Chebyshev smoothing; ML on the assembled Q1 level). "
+        "preconditioned by a multigrid on matrix-free levels (degrees p, "
+        "p/2, ..., 1, and the coarser meshes of a refined mesh: 'Matrix "
+        "free mesh levels'; Chebyshev smoothing; ML on the coarsest, "
+        "assembled Q1 level). "
         "Hexahedra only, with the elastic, inertia (consistent mass), "
         "gravity and load terms, Hessian projection none or "
         "quadrature_point, the newton backend. 'on': always (an error "
