@@ -235,8 +235,10 @@ namespace vbe
         matrix_free_newton = matrix_free.use;
         if (matrix_free.use)
           {
-            newton->use_matrix_free(
-              std::make_unique<MatrixFreeMultigrid<dim>>(sim.potential, linear));
+            auto multigrid_levels =
+              std::make_unique<MatrixFreeMultigrid<dim>>(sim.potential, linear);
+            matrix_free_mesh_levels = multigrid_levels->n_mesh_levels();
+            newton->use_matrix_free(std::move(multigrid_levels));
             sim.mass->use_matrix_free(); // and no mass matrix either
             sim.potential.use_matrix_free(); // E and g by sum factorization
           }

@@ -24,7 +24,12 @@ namespace vbe
         << sim.disc.dof_handler.n_dofs() << " dofs, "
         << dealii::Utilities::MPI::n_mpi_processes(comm) << " rank(s) x "
         << dealii::MultithreadInfo::n_threads() << " thread(s), linear solver "
-        << (matrix_free_newton ? std::string("cg+matrix-free pmg") :
+        << (matrix_free_newton ?
+              "cg+matrix-free pmg" +
+                (matrix_free_mesh_levels > 0 ?
+                   " (" + std::to_string(matrix_free_mesh_levels) +
+                     " coarser mesh levels)" :
+                   std::string()) :
             linear.solver == "cg" || linear.solver == "gmres" ?
                                  linear.solver + "+" + linear.preconditioner :
                                  linear.solver)

@@ -108,6 +108,9 @@ def cantilever(checker, args, work):
     for ranks in (1, 2):
         mf = run(checker, args, scene, work, "mesh_levels_np%d" % ranks,
                  refined, ranks)
+        checker.check("cg+matrix-free pmg (2 coarser mesh levels)" in mf[2],
+                      "np %d: the header names the 2 coarser mesh levels"
+                      % ranks)
         compare(checker, "cantilever Q2 refined from 5 x 1 x 1, matrix-free "
                 "with mesh levels np %d vs assembled" % ranks, mf, assembled,
                 1000.0, cell, 0.01, 0.04)

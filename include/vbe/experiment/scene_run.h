@@ -75,6 +75,7 @@ namespace vbe
     dealii::TimerOutput                   timer;
     LinearSolverParameters                linear; // 'auto' resolved
     bool matrix_free_newton = false; // Newton's systems matrix-free
+    unsigned int matrix_free_mesh_levels = 0; // its coarser meshes
     std::unique_ptr<Minimizer<dim>>       minimizer;
     std::unique_ptr<TimeIntegrator<dim>>  integrator;
     std::unique_ptr<SolutionWriter<dim>>  writer;
