@@ -237,15 +237,15 @@ namespace vbe
       LevelVector fine_u, coarse_u;
       initialize_vector(top(), fine_u);
       copy_owned(fine_u, u);
-      for (unsigned int l = top(); l > 0; --l)
+      // meshes[m]'s finest degree is level m + (the coarsest's levels - 1):
+      // one level per mesh above the coarsest, whose lower degrees need no
+      // displacement.
+      const unsigned int first = meshes.front()->n_levels() - 1;
+      for (unsigned int m = meshes.size(); m-- > 0;)
         {
-          initialize_vector(l - 1, coarse_u);
-          two_level_transfers[l].interpolate(coarse_u, fine_u);
-          // A mesh's tangent, at its finest degree.
-          for (const auto &mesh : meshes)
-            if (mesh.get() == &hessian(l - 1) &&
-                local(l - 1) + 1 == mesh->n_levels())
-              mesh->linearize_level(coarse_u, projection);
+          initialize_vector(first + m, coarse_u);
+          two_level_transfers[first + m + 1].interpolate(coarse_u, fine_u);
+          meshes[m]->linearize_level(coarse_u, projection);
           fine_u.swap(coarse_u);
         }
     }
