@@ -21,9 +21,17 @@ namespace vbe
   IncrementalPotential<dim>::IncrementalPotential(
     const Discretization<dim> &discretization)
     : disc(discretization)
+  {}
+
+  template <int dim>
+  void
+  IncrementalPotential<dim>::copy_ghosted(const VectorType &from,
+                                          VectorType       &to) const
   {
-    disc.reinit_ghosted_vector(ghosted_u);
-    disc.reinit_ghosted_vector(ghosted_dx);
+    // Allocated when first needed: the matrix-free evaluation never is.
+    if (to.size() == 0)
+      disc.reinit_ghosted_vector(to);
+    to = from;
   }
 
   template <int dim>
@@ -391,7 +399,7 @@ namespace vbe
           global, reduce_over_ranks(local, local.min_J, disc.communicator()),
           gradient, nullptr);
       }
-    ghosted_u = u;
+    copy_ghosted(u, ghosted_u);
     local_indices.update_ghosted(disc, ghosted_u);
     if (need_gradient)
       *gradient = 0.0;
@@ -497,8 +505,8 @@ namespace vbe
                       dealii::Utilities::MPI::min(
                         matrix_free_energy->max_feasible_step(u, dx, limit),
                         disc.communicator()));
-    ghosted_u  = u;
-    ghosted_dx = dx;
+    copy_ghosted(u, ghosted_u);
+    copy_ghosted(dx, ghosted_dx);
     local_indices.update_ghosted(disc, ghosted_u);
     const bool dx_fits = local_indices.fits_ghosted(ghosted_dx);
     const unsigned int n_dofs = disc.fe.n_dofs_per_cell();

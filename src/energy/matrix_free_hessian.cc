@@ -5,7 +5,7 @@
 #include <vbe/energy/matrix_free_loops.h>
 #include <vbe/energy/matrix_free_hessian.h>
 #include <vbe/fem/rigid_body_modes.h>
-#include <vbe/material/tangent_projection.h>
+#include <vbe/energy/tangent_cache.h>
 
 #include <deal.II/base/parallel.h>
 #include <deal.II/dofs/dof_tools.h>
@@ -19,6 +19,7 @@
 #include <deal.II/matrix_free/tools.h>
 #include <deal.II/lac/trilinos_sparsity_pattern.h>
 
+#include <array>
 #include <stdexcept>
 #include <type_traits>
 
@@ -26,6 +27,9 @@ namespace vbe
 {
   using dealii::VectorizedArray;
   using VA = VectorizedArray<double>;
+  using tangent_cache::apply_point_tangent;
+  using tangent_cache::cache_point_tangent;
+  using tangent_cache::expand_point_tangent;
 
   template <int dim>
   std::string
@@ -74,30 +78,17 @@ namespace vbe
     }
   } // namespace
 
-  namespace
-  {
-    /** dP/dF at F, projected as the elastic term projects it. */
-    template <int dim>
-    dealii::Tensor<4, dim>
-    point_tangent(const Material<dim>          &material,
-                  const dealii::Tensor<2, dim> &F,
-                  const HessianProjection       projection)
-    {
-      if (projection != HessianProjection::quadrature_point)
-        return material.tangent(F);
-      return material.has_analytic_projected_tangent() ?
-               material.projected_tangent(F) :
-               project_tangent_to_psd(material.tangent(F));
-    }
-  } // namespace
 
   template <int dim>
   struct MatrixFreeHessian<dim>::PointData
   {
-    const VA    *tangent; // n_q_points x n_tangent_entries
-    const VA    *density; // n_q_points
-    double       mass_coefficient;
+    const VA    *tangent; // n_q_points x entries
+    unsigned int entries; // per point
+    bool         compact; // CompactTangent's G, a, b, c, or the upper triangle
+    VA        density; // per cell
+    double    mass_coefficient;
   };
+
 
   namespace
   {
@@ -117,21 +108,9 @@ namespace vbe
           VA         g[n], o[n];
           for (unsigned int c = 0; c < dim; ++c)
             for (unsigned int J = 0; J < dim; ++J)
-              {
-                g[c * dim + J] = grad[c][J];
-                o[c * dim + J] = 0.0;
-              }
-          const VA *t = data.tangent + q * (n * (n + 1) / 2);
-          for (unsigned int I = 0; I < n; ++I)
-            {
-              o[I] += (*t) * g[I];
-              ++t;
-              for (unsigned int K = I + 1; K < n; ++K, ++t)
-                {
-                  o[I] += (*t) * g[K];
-                  o[K] += (*t) * g[I];
-                }
-            }
+              g[c * dim + J] = grad[c][J];
+          apply_point_tangent<dim>(data.tangent + q * data.entries, data.compact,
+                                   g, o);
           dealii::Tensor<1, dim, dealii::Tensor<1, dim, VA>> flux;
           for (unsigned int c = 0; c < dim; ++c)
             for (unsigned int J = 0; J < dim; ++J)
@@ -139,7 +118,7 @@ namespace vbe
           phi.submit_gradient(flux, q);
           if (mass)
             phi.submit_value(phi.get_value(q) *
-                               (data.mass_coefficient * data.density[q]),
+                               (data.mass_coefficient * data.density),
                              q);
         }
     }
@@ -162,7 +141,8 @@ namespace vbe
 
   template <int dim>
   MatrixFreeHessian<dim>::MatrixFreeHessian(
-    const IncrementalPotential<dim> &potential)
+    const IncrementalPotential<dim> &potential,
+    const bool                       own_degree_only)
     : disc(potential.discretization())
     , mapping(&disc.mapping)
   {
@@ -182,7 +162,8 @@ namespace vbe
     const dealii::Quadrature<1> quadrature_1d =
       disc.quadrature.get_tensor_basis()[0];
     n_q_points_1d = quadrature_1d.size();
-    level_degrees = halved_degrees(disc.fe.degree);
+    level_degrees = own_degree_only ? std::vector<unsigned int>{disc.fe.degree} :
+                                      halved_degrees(disc.fe.degree);
 
     const unsigned int n = level_degrees.size();
     level_fe.resize(n);
@@ -329,6 +310,7 @@ namespace vbe
     linearize_ghosted(projection);
   }
 
+
   template <int dim>
   void
   MatrixFreeHessian<dim>::linearize_ghosted(const HessianProjection projection)
@@ -337,12 +319,17 @@ namespace vbe
     const unsigned int n_batches = matrix_free.n_cell_batches();
     const unsigned int n_q = dealii::Utilities::fixed_power<dim>(n_q_points_1d);
     ghosted_u.update_ghost_values();
-    tangent.resize(std::size_t(n_batches) * n_q * n_tangent_entries);
-    density.resize(std::size_t(n_batches) * n_q);
-    constexpr unsigned int n = dim * dim;
+    // The compact form where every model has it and nothing is projected.
+    compact = projection == HessianProjection::none;
+    for (const auto &[id, model] : materials)
+      compact = compact && model->has_compact_tangent();
+    const unsigned int entries = entries_per_point();
+    tangent.assign(std::size_t(n_batches) * n_q * entries, VA(0.0));
+    tangent.shrink_to_fit();
+    density.assign(n_batches, VA(0.0));
 
-    // One batch: F = I + grad u per lane, the model's (projected) tangent,
-    // its upper triangle (submit_gradient/submit_value multiply by JxW).
+    // One batch: F = I + grad u per lane and the model's tangent there
+    // (submit_gradient/submit_value multiply by JxW).
     const auto linearize_batch = [&](auto &phi, const unsigned int batch) {
       phi.reinit(batch);
       // The iterate as it is: its boundary values are not zero.
@@ -350,8 +337,7 @@ namespace vbe
       phi.evaluate(dealii::EvaluationFlags::gradients);
       const unsigned int n_lanes =
         matrix_free.n_active_entries_per_cell_batch(batch);
-      std::vector<const Material<dim> *> model(n_lanes);
-      std::vector<double>                rho(n_lanes, 1.0);
+      std::array<const Material<dim> *, VA::size()> model{};
       for (unsigned int lane = 0; lane < n_lanes; ++lane)
         {
           const auto id =
@@ -360,32 +346,20 @@ namespace vbe
           if (it == materials.end())
             throw std::invalid_argument("no material for material id " +
                                         std::to_string(id));
-          model[lane] = it->second.get();
-          if (inertia)
-            rho[lane] = inertia->density(id);
+          model[lane]          = it->second.get();
+          density[batch][lane] = inertia ? inertia->density(id) : 1.0;
         }
       for (unsigned int q = 0; q < n_q; ++q)
         {
           const auto grad = phi.get_gradient(q);
-          VA *t = &tangent[(std::size_t(batch) * n_q + q) * n_tangent_entries];
-          VA &m = density[std::size_t(batch) * n_q + q];
-          for (unsigned int k = 0; k < n_tangent_entries; ++k)
-            t[k] = 0.0;
-          m = 0.0;
+          VA *t = &tangent[(std::size_t(batch) * n_q + q) * entries];
           for (unsigned int lane = 0; lane < n_lanes; ++lane)
             {
               dealii::Tensor<2, dim> F;
               for (unsigned int c = 0; c < dim; ++c)
                 for (unsigned int J = 0; J < dim; ++J)
                   F[c][J] = (c == J ? 1.0 : 0.0) + grad[c][J][lane];
-              const dealii::Tensor<4, dim> A =
-                point_tangent(*model[lane], F, projection);
-              unsigned int k = 0;
-              for (unsigned int I = 0; I < n; ++I)
-                for (unsigned int K = I; K < n; ++K, ++k)
-                  t[k][lane] =
-                    A[I / dim][I % dim][K / dim][K % dim];
-              m[lane] = rho[lane];
+              cache_point_tangent(*model[lane], F, projection, compact, lane, t);
             }
         }
     };
@@ -403,14 +377,22 @@ namespace vbe
   }
 
   template <int dim>
+  void
+  MatrixFreeHessian<dim>::release_tangent()
+  {
+    std::vector<VA>().swap(tangent);
+    ghosted_u = LevelVector();
+  }
+
+  template <int dim>
   typename MatrixFreeHessian<dim>::PointData
   MatrixFreeHessian<dim>::point_data(const unsigned int batch) const
   {
     const unsigned int n_q = dealii::Utilities::fixed_power<dim>(n_q_points_1d);
     const double inertia_weight = inertia ? inertia->mass_weight() : 0.0;
-    return {&tangent[std::size_t(batch) * n_q * n_tangent_entries],
-            &density[std::size_t(batch) * n_q],
-            inertia_weight + mass_shift};
+    const unsigned int entries = entries_per_point();
+    return {&tangent[std::size_t(batch) * n_q * entries], entries, compact,
+            density[batch], inertia_weight + mass_shift};
   }
 
   template <int dim>
@@ -518,8 +500,10 @@ namespace vbe
           split_index<dim>(q, n_q_1d, q_1d);
           const auto inverse_jacobian = phi.inverse_jacobian(q);
           const VA   JxW = phi.JxW(q);
-          const VA  *t   = data.tangent + q * (n * (n + 1) / 2);
-          const VA   mass = data.mass_coefficient * data.density[q] * JxW;
+          const VA   mass = data.mass_coefficient * data.density * JxW;
+          VA         A[n][n];
+          expand_point_tangent<dim>(data.tangent + q * data.entries,
+                                    data.compact, A);
           for (unsigned int a = 0; a < n_shapes; ++a)
             {
               VA       grad[dim];
@@ -530,12 +514,7 @@ namespace vbe
                   VA sum = 0.0;
                   for (unsigned int J = 0; J < dim; ++J)
                     for (unsigned int L = 0; L < dim; ++L)
-                      {
-                        const unsigned int I = c * dim + std::min(J, L),
-                                           K = c * dim + std::max(J, L);
-                        sum += t[I * n - I * (I - 1) / 2 + (K - I)] * grad[J] *
-                               grad[L];
-                      }
+                      sum += A[c * dim + J][c * dim + L] * grad[J] * grad[L];
                   out[c * n_shapes + a] += sum * JxW + mass * value * value;
                 }
             }
@@ -569,12 +548,10 @@ namespace vbe
           split_index<dim>(q, n_q_1d, q_1d);
           const auto inverse_jacobian = phi.inverse_jacobian(q);
           const VA   JxW  = phi.JxW(q);
-          const VA   mass = data.mass_coefficient * data.density[q] * JxW;
+          const VA   mass = data.mass_coefficient * data.density * JxW;
           VA         A[n][n];
-          const VA  *t = data.tangent + q * (n * (n + 1) / 2);
-          for (unsigned int I = 0; I < n; ++I)
-            for (unsigned int K = I; K < n; ++K, ++t)
-              A[I][K] = A[K][I] = *t;
+          expand_point_tangent<dim>(data.tangent + q * data.entries,
+                                    data.compact, A);
           for (unsigned int a = 0; a < n_shapes; ++a)
             {
               VA *g_a  = &grad[a * dim];

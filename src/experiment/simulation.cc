@@ -4,6 +4,7 @@
 #include <vbe/material/material_registry.h>
 
 #include <algorithm>
+#include <array>
 #include <map>
 #include <string>
 
@@ -253,9 +254,8 @@ namespace vbe
         std::size_t         n = 0;
         for (const auto dof : bodies.owned_dofs)
           {
-            for (unsigned int d = 0; d < dim; ++d)
-              if (translations[d][dof] != 0.0)
-                p[bodies.body_of_owned_dof[n] * dim + d] += Mv[dof];
+            p[bodies.body_of_owned_dof[n] * dim +
+              owned_component[disc.owned_dofs.index_within_set(dof)]] += Mv[dof];
             ++n;
           }
         dealii::Utilities::MPI::sum(p, disc.communicator(), p);
@@ -283,20 +283,17 @@ namespace vbe
     // The condensed mass matrix (for momenta, the initial acceleration and
     // Newton's H + w M fallback): the Hessian of 1/2 v^T M v.
     mass = std::make_unique<MassOperator<dim>>(kinetic);
-    translations.resize(dim);
+    owned_component.assign(disc.owned_dofs.n_elements(), 0);
     std::vector<dealii::types::global_dof_index> dofs(disc.fe.n_dofs_per_cell());
-    for (auto &t : translations)
-      disc.reinit_vector(t);
     for (const auto &cell : disc.dof_handler.active_cell_iterators())
       if (cell->is_locally_owned())
         {
           cell->get_dof_indices(dofs);
           for (unsigned int i = 0; i < dofs.size(); ++i)
             if (disc.owned_dofs.is_element(dofs[i]))
-              translations[disc.dof_component[i]][dofs[i]] = 1.0;
+              owned_component[disc.owned_dofs.index_within_set(dofs[i])] =
+                disc.dof_component[i];
         }
-    for (auto &t : translations)
-      t.compress(dealii::VectorOperation::insert);
   }
 
   template <int dim>
@@ -339,8 +336,12 @@ namespace vbe
         VectorType Mv;
         disc.reinit_vector(Mv);
         mass->vmult(Mv, v);
+        std::array<double, dim> p{};
+        std::size_t             k = 0;
+        for (const auto dof : disc.owned_dofs)
+          p[owned_component[k++]] += Mv[dof];
         for (unsigned int d = 0; d < dim; ++d)
-          row.momentum[d] = Mv * translations[d];
+          row.momentum[d] = dealii::Utilities::MPI::sum(p[d], disc.communicator());
       }
     row.total_energy = row.elastic_energy + row.gravitational_energy +
                        row.load_energy + row.barrier_energy +

@@ -69,6 +69,19 @@ namespace vbe
     A = constant_tangent;
   }
 
+  template <int dim>
+  CompactTangent<dim>
+  LinearElastic<dim>::compact_tangent(const Tensor<2, dim> &) const
+  {
+    CompactTangent<dim> t;
+    t.a = mu;
+    t.b = mu;
+    t.c = lambda;
+    for (unsigned int i = 0; i < dim; ++i)
+      t.G[i][i] = 1.0;
+    return t;
+  }
+
   template class LinearElastic<2>;
   template class LinearElastic<3>;
 } // namespace vbe

@@ -64,6 +64,19 @@ namespace vbe
                              c * F_inv[J_][k] * F_inv[L][i];
   }
 
+  template <int dim>
+  CompactTangent<dim>
+  NeoHookean<dim>::compact_tangent(const Tensor<2, dim> &F) const
+  {
+    // A : H = mu H + (mu - lambda ln J) F^-T H^T F^-T + lambda (F^-T : H) F^-T
+    CompactTangent<dim> t;
+    t.a = mu;
+    t.b = mu - lambda * std::log(determinant(F));
+    t.c = lambda;
+    t.G = transpose(invert(F));
+    return t;
+  }
+
   template class NeoHookean<2>;
   template class NeoHookean<3>;
 } // namespace vbe

@@ -487,6 +487,35 @@ namespace
       }
   }
 
+  /** The compact tangent (what the matrix-free Hessian caches) expands to
+   * tangent(F): the same formula summed in a different order, so they agree
+   * to round-off (1e-12 relative), where a wrong sign or index swap is off
+   * by O(1). */
+  template <int dim>
+  void
+  check_compact_tangent(const std::string &name)
+  {
+    const auto m = make<dim>(name);
+    // The models whose tangent has the form: the test is not vacuous.
+    if (name == "neo_hookean" || name == "linear")
+      EXPECT_TRUE(m->has_compact_tangent()) << name;
+    if (!m->has_compact_tangent())
+      {
+        EXPECT_THROW(m->compact_tangent(identity<dim>()), std::logic_error);
+        return;
+      }
+    std::mt19937 rng(515 + dim);
+    for (const Regime r : regimes(*m))
+      for (unsigned int n = 0; n < 5; ++n)
+        {
+          const Tensor<2, dim> F = sample<dim>(rng, r);
+          const Tensor<4, dim> A = m->tangent(F);
+          EXPECT_LE((m->compact_tangent(F).expand() - A).norm(),
+                    1e-12 * A.norm())
+            << regime_name(r);
+        }
+  }
+
   // ---------------------------------------------------------------------
   // Parametrisation over (registered model, dim).
 
@@ -581,6 +610,11 @@ namespace
   TEST_P(MaterialModels, AnalyticProjectedTangentMatchesNumericalProjection)
   {
     VBE_FOR_DIM(check_analytic_projection);
+  }
+
+  TEST_P(MaterialModels, CompactTangentIsTheTangent)
+  {
+    VBE_FOR_DIM(check_compact_tangent);
   }
 
   INSTANTIATE_TEST_SUITE_P(Registered,

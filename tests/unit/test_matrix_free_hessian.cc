@@ -145,11 +145,15 @@ namespace
 
   /** max over free owned rows |H v - H_mf v| / max |H v|. */
   double
-  product_difference(DeformedBox &box, const HessianProjection projection)
+  product_difference(DeformedBox            &box,
+                     const HessianProjection projection,
+                     bool                   *compact = nullptr)
   {
     box.assemble(projection);
     MatrixFreeHessian<3> matrix_free(box.potential);
     matrix_free.linearize(box.u, projection);
+    if (compact)
+      *compact = matrix_free.compact_tangent();
     const VectorType v = box.free_vector();
     VectorType       assembled;
     box.disc.reinit_vector(assembled);
@@ -177,10 +181,17 @@ TEST(MatrixFreeHessian, ProductIsTheAssembledHessianForEveryMaterial)
          {HessianProjection::none, HessianProjection::quadrature_point})
       {
         DeformedBox box(2, 2, info.name);
-        EXPECT_LE(product_difference(box, projection), 1e-12)
+        bool        compact = false;
+        EXPECT_LE(product_difference(box, projection, &compact), 1e-12)
           << info.name << (projection == HessianProjection::none ?
                              " unprojected" :
                              " projected");
+        // Both caches are checked: the compact one for the models that
+        // have it, unprojected.
+        EXPECT_EQ(compact, projection == HessianProjection::none &&
+                             (info.name == "neo_hookean" ||
+                              info.name == "linear"))
+          << info.name;
       }
 }
 
@@ -288,11 +299,14 @@ TEST(MatrixFreeMultigrid, ThreeLevelsAtDegreeFour)
 // matrix assembled from the same cache; constrained rows are 1.
 TEST(MatrixFreeHessian, DiagonalIsTheAssembledDiagonal)
 {
+  // Neo-Hookean's unprojected tangent is the compact cache, the others the
+  // full one.
+  for (const std::string model : {"stable_neo_hookean", "neo_hookean"})
   for (const unsigned int degree : {2u, 3u})
     for (const auto projection :
          {HessianProjection::none, HessianProjection::quadrature_point})
       {
-        DeformedBox box(degree, 2, "stable_neo_hookean");
+        DeformedBox box(degree, 2, model);
         box.assemble(projection);
         MatrixFreeHessian<3> matrix_free(box.potential);
         matrix_free.linearize(box.u, projection);
@@ -325,7 +339,7 @@ TEST(MatrixFreeHessian, DiagonalIsTheAssembledDiagonal)
             difference = dealii::Utilities::MPI::max(difference, MPI_COMM_WORLD);
             EXPECT_GT(largest, 0.0);
             EXPECT_LE(difference, 1e-12 * largest)
-              << "Q" << degree << " level " << level;
+              << model << " Q" << degree << " level " << level;
           }
         // The H + w M fallback's shift is in the diagonal too.
         LevelVector plain, shifted;
@@ -350,12 +364,13 @@ TEST(MatrixFreeHessian, DiagonalIsTheAssembledDiagonal)
 // index or a shape pair counted once where it is twice is O(1).
 TEST(MatrixFreeHessian, CoarseMatrixIsTheCoarseOperator)
 {
+  for (const std::string model : {"stable_neo_hookean", "neo_hookean"})
   for (const unsigned int degree : {2u, 3u})
     for (const auto projection :
          {HessianProjection::none, HessianProjection::quadrature_point})
       for (const double shift : {0.0, 1e3})
         {
-          DeformedBox box(degree, 2, "stable_neo_hookean");
+          DeformedBox box(degree, 2, model);
           MatrixFreeHessian<3> matrix_free(box.potential);
           matrix_free.linearize(box.u, projection);
           matrix_free.set_mass_shift(shift);
@@ -380,7 +395,8 @@ TEST(MatrixFreeHessian, CoarseMatrixIsTheCoarseOperator)
             [&](const auto i, double) {
               EXPECT_GT(q1.diag_element(i), 0.0) << i;
             });
-          EXPECT_LE(difference, 1e-12) << "Q" << degree << " shift " << shift;
+          EXPECT_LE(difference, 1e-12)
+            << model << " Q" << degree << " shift " << shift;
         }
 }
 

@@ -156,6 +156,10 @@ namespace vbe
     std::vector<std::shared_ptr<const GlobalEnergyTerm<dim>>> global_terms;
     mutable unsigned int                                 n_pattern_rebuilds = 0;
     dealii::TimerOutput                                 *global_timer = nullptr;
+    /** @p to = @p from, @p to made a ghosted vector first if empty. */
+    void
+    copy_ghosted(const VectorType &from, VectorType &to) const;
+
     mutable VectorType                                   ghosted_u;
     mutable VectorType                                   ghosted_dx;
     mutable LocalAssemblyIndices<dim>                    local_indices;

@@ -29,9 +29,12 @@ namespace vbe
    * applied cell by cell with sum factorization (FEEvaluation).
    *
    * linearize(u) evaluates the material tangent dP/dF at every quadrature
-   * point (projected there where asked) and keeps it as the upper triangle of the symmetric dim^2 x dim^2 matrix: 45 numbers per
-   * point in 3D, whatever the model, so that every material works and the
-   * product needs no material call. The mass term keeps rho per point.
+   * point and keeps what the product needs, which then calls no material:
+   * the CompactTangent (G, a, b, c: 12 numbers in 3D) where every model
+   * has one and nothing is projected, otherwise the upper triangle of the
+   * symmetric dim^2 x dim^2 matrix (45 numbers in 3D), projected there
+   * where asked, so that every material works. The mass term keeps rho
+   * per cell (tangent_cache.h).
    *
    * The same cached points serve a hierarchy of degrees p, ..., 1 (the
    * degree halved each level) on one MatrixFree object with one DoFHandler
@@ -56,9 +59,12 @@ namespace vbe
     unsupported_reason(const IncrementalPotential<dim> &potential,
                        HessianProjection                projection);
 
-    /** The levels of @p potential's discretization; throws if
-     * unsupported_reason() is not empty for HessianProjection::none. */
-    explicit MatrixFreeHessian(const IncrementalPotential<dim> &potential);
+    /** The levels of @p potential's discretization (only its own degree
+     * if @p own_degree_only: where coarser meshes take the lower degrees);
+     * throws if unsupported_reason() is not empty for
+     * HessianProjection::none. */
+    explicit MatrixFreeHessian(const IncrementalPotential<dim> &potential,
+                               bool own_degree_only = false);
 
     /**
      * The tangent on @p coarse_mesh, a coarser mesh of the hierarchy
@@ -84,6 +90,11 @@ namespace vbe
      * (initialize_vector). */
     void
     linearize_level(const LevelVector &u, HessianProjection projection);
+
+    /** Frees the cached tangent until the next linearize(): between
+     * Newton solves it is most of what the operator holds. */
+    void
+    release_tangent();
 
     /** H + @p w M from the next product on (the regularized fallback). */
     void
@@ -145,9 +156,24 @@ namespace vbe
     std::size_t
     matrix_free_bytes() const;
 
-    /** The number of doubles kept per quadrature point for the tangent. */
+    /** The doubles kept per quadrature point for the tangent: a
+     * CompactTangent's, or the upper triangle of the full tangent. */
+    static constexpr unsigned int n_compact_entries = dim * dim + 3;
     static constexpr unsigned int n_tangent_entries =
       dim * dim * (dim * dim + 1) / 2;
+
+    /** Whether the last linearize() kept the compact tangent. */
+    bool
+    compact_tangent() const
+    {
+      return compact;
+    }
+
+    unsigned int
+    entries_per_point() const
+    {
+      return compact ? n_compact_entries : n_tangent_entries;
+    }
 
     /** What one cell batch's kernels need: the cache and the scalars. */
     struct PointData;
@@ -184,8 +210,10 @@ namespace vbe
     std::vector<dealii::AffineConstraints<double>>  level_constraints;
     unsigned int                                    n_q_points_1d = 0;
     dealii::MatrixFree<dim, double>                 matrix_free;
-    // Per cell batch and quadrature point: the tangent's upper triangle;
-    // the density (1 without inertia: the mass of the H + w M fallback).
+    // Per cell batch and quadrature point: entries_per_point() numbers of
+    // the tangent; per cell batch: the density (1 without inertia: the
+    // mass of the H + w M fallback).
+    bool                                            compact = false;
     std::vector<dealii::VectorizedArray<double>>    tangent;
     std::vector<dealii::VectorizedArray<double>>    density;
     double                                          mass_shift = 0.0;

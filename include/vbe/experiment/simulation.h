@@ -99,8 +99,9 @@ namespace vbe
     /** M of 1/2 v^T M v: the kinetic energy's matrix, assembled when
      * first asked for (matrix-free Newton never asks). */
     std::unique_ptr<MassOperator<dim>>     mass;
-    /** 1 on the dofs of component d: sums M v into the momentum. */
-    std::vector<VectorType>                translations;
+    /** The vector component of each owned dof, in the order of
+     * disc.owned_dofs: sums M v into the momentum. */
+    std::vector<unsigned char>             owned_component;
     std::unique_ptr<ExactSolutionError<dim>> exact_error; // if given
 
   private:

@@ -30,6 +30,29 @@ namespace vbe
   };
 
   /**
+   * @brief A tangent given by one 2-tensor G and three scalars,
+   *
+   *   A_{iJkL} = a d_ik d_JL + b G_iL G_kJ + c G_iJ G_kL,
+   *
+   * what the matrix-free Hessian keeps per quadrature point where the model
+   * has one (12 numbers in 3D instead of the 45 of the symmetric
+   * dim^2 x dim^2 matrix): Neo-Hookean (G = F^-T), linear elasticity
+   * (G = I). The product is A : H = a H + b G H^T G + c (G : H) G.
+   */
+  template <int dim>
+  struct CompactTangent
+  {
+    double         a = 0.0;
+    double         b = 0.0;
+    double         c = 0.0;
+    Tensor<2, dim> G;
+
+    /** The tangent as a 4th-order tensor. */
+    Tensor<4, dim>
+    expand() const;
+  };
+
+  /**
    * @brief A hyperelastic energy density psi(F) with its derivatives.
    *
    * In 2D every model is the plane-strain restriction of the 3D model
@@ -84,6 +107,18 @@ namespace vbe
      */
     virtual Tensor<4, dim>
     projected_tangent(const Tensor<2, dim> &F) const;
+
+    /** Whether tangent() has the form of CompactTangent at every F. */
+    virtual bool
+    has_compact_tangent() const
+    {
+      return false;
+    }
+
+    /** tangent(F) as a CompactTangent. Only called if
+     * has_compact_tangent(). */
+    virtual CompactTangent<dim>
+    compact_tangent(const Tensor<2, dim> &F) const;
   };
 
 } // namespace vbe

@@ -37,6 +37,13 @@ namespace vbe
     stress_and_tangent(const Tensor<2, dim> &F,
                        Tensor<2, dim>       &P,
                        Tensor<4, dim>       &A) const override;
+    bool
+    has_compact_tangent() const override
+    {
+      return true;
+    }
+    CompactTangent<dim>
+    compact_tangent(const Tensor<2, dim> &F) const override;
 
   private:
     double mu;

@@ -7,6 +7,7 @@
 #include <deal.II/lac/precondition.h>
 #include <deal.II/lac/solver_cg.h>
 #include <deal.II/lac/solver_control.h>
+#include <deal.II/lac/vector_memory.h>
 #include <deal.II/multigrid/mg_base.h>
 #include <deal.II/multigrid/mg_coarse.h>
 #include <deal.II/multigrid/mg_matrix.h>
@@ -374,26 +375,33 @@ namespace vbe
 
   namespace
   {
+    /** Whether @p disc's mesh is a p4est forest refined uniformly from its
+     * coarse mesh, with straight-sided cells: then the coarser meshes are
+     * multigrid levels ('Matrix free mesh levels'). */
+    template <int dim>
+    bool
+    has_mesh_hierarchy(const Discretization<dim> &disc)
+    {
+      const auto *forest =
+        dynamic_cast<const dealii::parallel::distributed::Triangulation<dim> *>(
+          &disc.triangulation);
+      return forest != nullptr && forest->n_global_levels() >= 2 &&
+             !forest->has_hanging_nodes() && disc.mapping_degree() == 1;
+    }
+
     /**
-     * Q1 levels on the meshes @p fine's mesh was refined from, coarsest
-     * first: where the mesh is a p4est forest refined uniformly from its
-     * coarse mesh, with straight-sided cells. None otherwise (then the
-     * Q1 level on the mesh itself is the coarsest, as without a
-     * hierarchy). Collective.
+     * The tangents on the meshes @p fine's mesh was refined from, coarsest
+     * first (Q1 to Q_p on the coarsest, Q_p on the others), or none
+     * without a hierarchy (then Q_p/2, ..., Q1 on the mesh itself are the
+     * lower levels). Collective.
      */
     template <int dim>
     std::vector<std::unique_ptr<MatrixFreeHessian<dim>>>
     coarser_mesh_levels(const MatrixFreeHessian<dim> &fine, const bool wanted)
     {
       std::vector<std::unique_ptr<MatrixFreeHessian<dim>>> levels;
-      if (!wanted)
-        return levels;
       const auto &disc = fine.discretization();
-      const auto *forest =
-        dynamic_cast<const dealii::parallel::distributed::Triangulation<dim> *>(
-          &disc.triangulation);
-      if (forest == nullptr || forest->n_global_levels() < 2 ||
-          forest->has_hanging_nodes() || disc.mapping_degree() != 1)
+      if (!wanted || !has_mesh_hierarchy(disc))
         return levels;
       auto meshes = dealii::MGTransferGlobalCoarseningTools::
         create_geometric_coarsening_sequence(disc.triangulation);
@@ -410,7 +418,10 @@ namespace vbe
     const IncrementalPotential<dim> &potential,
     const LinearSolverParameters    &parameters_)
     : parameters(parameters_)
-    , operator_levels(std::make_unique<MatrixFreeHessian<dim>>(potential))
+    , operator_levels(std::make_unique<MatrixFreeHessian<dim>>(
+        potential,
+        parameters_.matrix_free_mesh_levels &&
+          has_mesh_hierarchy(potential.discretization())))
     , mesh_levels(coarser_mesh_levels(*operator_levels,
                                       parameters_.matrix_free_mesh_levels))
     , levels(std::make_unique<Levels>(*operator_levels, mesh_levels))
@@ -428,6 +439,16 @@ namespace vbe
     operator_levels->linearize(u, projection);
     levels->linearize_meshes(u, projection);
     linearized = true;
+  }
+
+  template <int dim>
+  void
+  MatrixFreeMultigrid<dim>::release_tangent()
+  {
+    operator_levels->release_tangent();
+    for (auto &mesh : mesh_levels)
+      mesh->release_tangent();
+    dealii::GrowingVectorMemory<LevelVector>::release_unused_memory();
   }
 
   template <int dim>

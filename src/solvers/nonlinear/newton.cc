@@ -653,8 +653,11 @@ namespace vbe
           disc.reinit_matrix(regularized);
         matrices_ready = true;
       }
-    Solve solve(*this, potential, u, time_step);
-    return solve.run();
+    Solve                 solve(*this, potential, u, time_step);
+    const MinimizerReport report = solve.run();
+    if (matrix_free)
+      matrix_free->release_tangent();
+    return report;
   }
 
   template class NewtonMinimizer<2>;

@@ -79,6 +79,13 @@ namespace vbe
     void
     linearize(const VectorType &u, HessianProjection projection);
 
+    /** Frees the levels' cached tangents and CG's pooled vectors until
+     * the next linearize() (the minimizer calls it when a minimization
+     * ends, so that output between steps does not sit on them); the
+     * smoothers and the coarse AMG stay for reuse. */
+    void
+    release_tangent();
+
     /** Smoothers and coarse solve for H + @p mass_shift M: built anew for
      * a new shift, else kept across linearizations while they serve
      * ('AMG reuse', 'AMG rebuild factor', as for the assembled AMG). */
