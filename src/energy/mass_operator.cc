@@ -17,7 +17,13 @@ namespace vbe
   template <int dim>
   struct MassOperator<dim>::MatrixFreeData
   {
-    dealii::MatrixFree<dim, double> data;
+    // The discretization's, shared with the energy and the Hessian.
+    std::shared_ptr<const dealii::MatrixFree<dim, double>> shared;
+    const dealii::MatrixFree<dim, double>                 &data;
+    explicit MatrixFreeData(const Discretization<dim> &disc)
+      : shared(disc.matrix_free())
+      , data(*shared)
+    {}
     unsigned int                    degree        = 1;
     unsigned int                    n_q_points_1d = 2;
     /** rho per cell batch (per lane): the density is constant in a cell. */
@@ -76,15 +82,10 @@ namespace vbe
     if (inertia->is_lumped())
       throw std::invalid_argument(
         "MassOperator: matrix-free applies the consistent mass only");
-    auto mf           = std::make_unique<MatrixFreeData>();
+    auto mf           = std::make_unique<MatrixFreeData>(disc);
     mf->degree        = disc.fe.degree;
     const auto q_1d   = disc.quadrature.get_tensor_basis()[0];
     mf->n_q_points_1d = q_1d.size();
-    typename dealii::MatrixFree<dim, double>::AdditionalData flags;
-    flags.mapping_update_flags =
-      dealii::update_values | dealii::update_JxW_values;
-    mf->data.reinit(disc.mapping, disc.dof_handler,
-                    disc.homogeneous_constraints, q_1d, flags);
 
     const unsigned int n_batches = mf->data.n_cell_batches();
     mf->density.assign(n_batches, VA(0.0));

@@ -46,7 +46,9 @@ namespace vbe
   struct MatrixFreeEnergy<dim>::Data
   {
     const Discretization<dim>              &disc;
-    dealii::MatrixFree<dim, double>         matrix_free;
+    // The discretization's, shared with the mass and the Hessian.
+    std::shared_ptr<const dealii::MatrixFree<dim, double>> shared_matrix_free;
+    const dealii::MatrixFree<dim, double>  &matrix_free;
     unsigned int                            n_q_points_1d = 0;
     std::shared_ptr<const ElasticTerm<dim>> elastic;
     std::shared_ptr<const InertiaTerm<dim>> inertia;
@@ -64,6 +66,8 @@ namespace vbe
 
     explicit Data(const Discretization<dim> &disc)
       : disc(disc)
+      , shared_matrix_free(disc.matrix_free())
+      , matrix_free(*shared_matrix_free)
     {}
 
     /** f of @p linear from its cell contributions at u = 0 (where its
@@ -129,11 +133,11 @@ namespace vbe
   MatrixFreeEnergy<dim>::MatrixFreeEnergy(
     const Discretization<dim>                                 &disc,
     const std::vector<std::shared_ptr<const EnergyTerm<dim>>> &terms)
-    : data(std::make_unique<Data>(disc))
   {
     const std::string reason = unsupported_reason(disc, terms);
     if (!reason.empty())
       throw std::invalid_argument("no matrix-free evaluation: " + reason);
+    data       = std::make_unique<Data>(disc);
     Data &d    = *data;
     d.n_terms  = terms.size();
     for (unsigned int t = 0; t < terms.size(); ++t)
@@ -154,12 +158,6 @@ namespace vbe
     const dealii::Quadrature<1> quadrature_1d =
       disc.quadrature.get_tensor_basis()[0];
     d.n_q_points_1d = quadrature_1d.size();
-    typename dealii::MatrixFree<dim, double>::AdditionalData flags;
-    flags.mapping_update_flags = dealii::update_values |
-                                 dealii::update_gradients |
-                                 dealii::update_JxW_values;
-    d.matrix_free.reinit(disc.mapping, disc.dof_handler,
-                         disc.homogeneous_constraints, quadrature_1d, flags);
     d.make_batch_data();
     d.matrix_free.initialize_dof_vector(d.u);
     d.matrix_free.initialize_dof_vector(d.gradient);

@@ -225,11 +225,19 @@ namespace vbe
         dofs.push_back(&dof_handler(l));
         level_constraint.push_back(&constraints(l));
       }
+    // Only the discretization's own space: its shared MatrixFree object.
+    if (!coarse_mesh && n_levels() == 1)
+      {
+        matrix_free = disc.matrix_free();
+        return;
+      }
     typename dealii::MatrixFree<dim, double>::AdditionalData data;
     data.mapping_update_flags = dealii::update_values |
                                 dealii::update_gradients |
                                 dealii::update_JxW_values;
-    matrix_free.reinit(*mapping, dofs, level_constraint, quadrature_1d, data);
+    auto own = std::make_shared<dealii::MatrixFree<dim, double>>();
+    own->reinit(*mapping, dofs, level_constraint, quadrature_1d, data);
+    matrix_free = own;
   }
 
   template <int dim>
@@ -257,7 +265,7 @@ namespace vbe
   MatrixFreeHessian<dim>::initialize_vector(const unsigned int level,
                                             LevelVector       &v) const
   {
-    matrix_free.initialize_dof_vector(v, level);
+    matrix_free_data().initialize_dof_vector(v, level);
   }
 
   template <int dim>
@@ -278,7 +286,7 @@ namespace vbe
   std::size_t
   MatrixFreeHessian<dim>::matrix_free_bytes() const
   {
-    return matrix_free.memory_consumption();
+    return matrix_free_data().memory_consumption();
   }
 
   template <int dim>
@@ -316,7 +324,7 @@ namespace vbe
   MatrixFreeHessian<dim>::linearize_ghosted(const HessianProjection projection)
   {
     const unsigned int fine      = n_levels() - 1;
-    const unsigned int n_batches = matrix_free.n_cell_batches();
+    const unsigned int n_batches = matrix_free_data().n_cell_batches();
     const unsigned int n_q = dealii::Utilities::fixed_power<dim>(n_q_points_1d);
     ghosted_u.update_ghost_values();
     // The compact form where every model has it and nothing is projected.
@@ -336,12 +344,12 @@ namespace vbe
       phi.read_dof_values_plain(ghosted_u);
       phi.evaluate(dealii::EvaluationFlags::gradients);
       const unsigned int n_lanes =
-        matrix_free.n_active_entries_per_cell_batch(batch);
+        matrix_free_data().n_active_entries_per_cell_batch(batch);
       std::array<const Material<dim> *, VA::size()> model{};
       for (unsigned int lane = 0; lane < n_lanes; ++lane)
         {
           const auto id =
-            matrix_free.get_cell_iterator(batch, lane, fine)->material_id();
+            matrix_free_data().get_cell_iterator(batch, lane, fine)->material_id();
           const auto it = materials.find(id);
           if (it == materials.end())
             throw std::invalid_argument("no material for material id " +
@@ -367,7 +375,7 @@ namespace vbe
       const auto range = [&](const unsigned int begin, const unsigned int end) {
         dealii::FEEvaluation<dim, decltype(degree)::value,
                              decltype(n_q_1d)::value, dim, double>
-          phi(matrix_free, fine);
+          phi(matrix_free_data(), fine);
         for (unsigned int batch = begin; batch < end; ++batch)
           linearize_batch(phi, batch);
       };
@@ -403,12 +411,12 @@ namespace vbe
   {
     AssertThrow(!tangent.empty(),
                 dealii::ExcMessage("MatrixFreeHessian: linearize() first"));
-    matrix_free_product<dim>(matrix_free, level, level_degrees[level],
+    matrix_free_product<dim>(matrix_free_data(), level, level_degrees[level],
                              n_q_points_1d, dst, src, [&](auto &phi) {
                                integrate_hessian_action<dim>(
                                  phi, point_data(phi.get_current_cell_index()));
                              });
-    for (const unsigned int i : matrix_free.get_constrained_dofs(level))
+    for (const unsigned int i : matrix_free_data().get_constrained_dofs(level))
       dst.local_element(i) = src.local_element(i);
   }
 
@@ -641,8 +649,8 @@ namespace vbe
       {
         with_evaluator(level, [&](const auto degree, const auto n_q_1d) {
           VectorEvaluator<dim, decltype(degree), decltype(n_q_1d)> phi(
-            matrix_free, level);
-          for (unsigned int b = 0; b < matrix_free.n_cell_batches(); ++b)
+            matrix_free_data(), level);
+          for (unsigned int b = 0; b < matrix_free_data().n_cell_batches(); ++b)
             {
               phi.reinit(b);
               cell_diagonal<dim>(phi, point_data(b));
@@ -652,12 +660,12 @@ namespace vbe
         diagonal.compress(dealii::VectorOperation::add);
       }
     else
-      matrix_free_diagonal<dim>(matrix_free, level, level_degrees[level],
+      matrix_free_diagonal<dim>(matrix_free_data(), level, level_degrees[level],
                                 n_q_points_1d, diagonal, [&](auto &phi) {
                                   integrate_hessian_action<dim>(
                                     phi, point_data(phi.get_current_cell_index()));
                                 });
-    for (const unsigned int i : matrix_free.get_constrained_dofs(level))
+    for (const unsigned int i : matrix_free_data().get_constrained_dofs(level))
       diagonal.local_element(i) = 1.0;
   }
 
@@ -679,9 +687,9 @@ namespace vbe
       {
         with_evaluator(level, [&](const auto degree, const auto n_q_1d) {
           VectorEvaluator<dim, decltype(degree), decltype(n_q_1d)> phi(
-            matrix_free, level);
+            matrix_free_data(), level);
           add_cell_matrices<dim>(
-            matrix_free, level, constraints(level),
+            matrix_free_data(), level, constraints(level),
             [this](const unsigned int b) { return point_data(b); }, phi, matrix);
         });
         matrix.compress(dealii::VectorOperation::add);
@@ -694,7 +702,7 @@ namespace vbe
         integrate_hessian_action<dim>(phi,
                                       point_data(phi.get_current_cell_index()));
       };
-      dealii::MatrixFreeTools::compute_matrix(matrix_free, constraints(level),
+      dealii::MatrixFreeTools::compute_matrix(matrix_free_data(), constraints(level),
                                               matrix, local, level);
     };
     with_evaluator(level, compute);

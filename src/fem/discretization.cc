@@ -6,6 +6,7 @@
 
 #include <vbe/base/input_error.h>
 
+#include <deal.II/matrix_free/matrix_free.h>
 #include <deal.II/base/function_parser.h>
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/distributed/fully_distributed_tria.h>
@@ -310,6 +311,26 @@ namespace vbe
         sparsity = std::move(pattern);
       }
     return *sparsity;
+  }
+
+  template <int dim>
+  std::shared_ptr<const dealii::MatrixFree<dim, double>>
+  Discretization<dim>::matrix_free() const
+  {
+    if (!shared_matrix_free)
+      {
+        AssertThrow(!simplex && quadrature.is_tensor_product(),
+                    dealii::ExcMessage("MatrixFree needs hexahedra"));
+        typename dealii::MatrixFree<dim, double>::AdditionalData data;
+        data.mapping_update_flags = dealii::update_values |
+                                    dealii::update_gradients |
+                                    dealii::update_JxW_values;
+        auto made = std::make_shared<dealii::MatrixFree<dim, double>>();
+        made->reinit(mapping, dof_handler, homogeneous_constraints,
+                     quadrature.get_tensor_basis()[0], data);
+        shared_matrix_free = made;
+      }
+    return shared_matrix_free;
   }
 
   // The cells' couplings and @p extra (owned rows) into @p pattern, from

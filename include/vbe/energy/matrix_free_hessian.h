@@ -190,6 +190,12 @@ namespace vbe
     void
     linearize_ghosted(HessianProjection projection);
 
+    const dealii::MatrixFree<dim, double> &
+    matrix_free_data() const
+    {
+      return *matrix_free;
+    }
+
     /** Calls @p kernel with the FEEvaluation of @p level's degree. */
     template <typename Kernel>
     void
@@ -209,7 +215,9 @@ namespace vbe
     std::vector<std::unique_ptr<dealii::DoFHandler<dim>>> level_dofs;
     std::vector<dealii::AffineConstraints<double>>  level_constraints;
     unsigned int                                    n_q_points_1d = 0;
-    dealii::MatrixFree<dim, double>                 matrix_free;
+    // The discretization's shared MatrixFree object where the levels are
+    // its own space alone, else one of the levels' dof handlers.
+    std::shared_ptr<const dealii::MatrixFree<dim, double>> matrix_free;
     // Per cell batch and quadrature point: entries_per_point() numbers of
     // the tangent; per cell batch: the density (1 without inertia: the
     // mass of the H + w M fallback).

@@ -5,6 +5,7 @@
 
 #include <deal.II/base/index_set.h>
 #include <deal.II/base/quadrature.h>
+#include <deal.II/base/vectorization.h>
 #include <deal.II/distributed/tria_base.h>
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/fe/fe_system.h>
@@ -16,6 +17,12 @@
 
 #include <memory>
 #include <vector>
+
+namespace dealii
+{
+  template <int, typename, typename>
+  class MatrixFree;
+} // namespace dealii
 
 namespace vbe
 {
@@ -90,6 +97,16 @@ namespace vbe
     std::vector<VectorType>
     rigid_body_modes() const;
 
+    /**
+     * The MatrixFree object of dof_handler and homogeneous_constraints with
+     * the quadrature's 1D rule (values, gradients and JxW): one per
+     * discretization, shared by the matrix-free energy, mass and Hessian;
+     * made on the first call (collective). Hexahedra only.
+     */
+    std::shared_ptr<
+      const dealii::MatrixFree<dim, double, dealii::VectorizedArray<double>>>
+    matrix_free() const;
+
     /** Volume (area in 2D) of the reference body as the cells' mapping and
      * quadrature integrate it: what the mass matrix sees (collective). */
     double
@@ -149,6 +166,9 @@ namespace vbe
     unsigned int                      degree_of_mapping = 1;
     mutable std::unique_ptr<dealii::TrilinosWrappers::SparsityPattern>
       sparsity; // of the cells, see cells_pattern()
+    mutable std::shared_ptr<
+      const dealii::MatrixFree<dim, double, dealii::VectorizedArray<double>>>
+      shared_matrix_free; // see matrix_free()
     // Whose maps every vector of reinit_vector and reinit_ghosted_vector
     // shares (Epetra maps are reference counted).
     VectorType owned_layout, ghosted_layout;
