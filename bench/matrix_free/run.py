@@ -3,6 +3,7 @@
 
     /usr/bin/python3 bench/matrix_free/run.py            (after scripts/build)
     /usr/bin/python3 bench/matrix_free/run.py --quick    (70k and 526k only)
+    /usr/bin/python3 bench/matrix_free/run.py --products (part 1 only)
 
 1. The tangent's product H v (build/vbe_tangent_throughput): matrix-free
    against the sparse matrix, Q2 to Q4, on one core and on two threads;
@@ -322,12 +323,13 @@ def reading_lines(results):
             "- What limits the product: arithmetic, not memory. At the "
             "streaming bandwidth of doc/assembly.md (34.8 GB/s) its %.0f "
             "bytes per dof would allow %.2g dofs/s, %.0fx what it reaches. "
-            "Each quadrature point multiplies the 9 x 9 tangent (45 stored "
-            "entries, 90 multiply-adds) on two-wide vectors: Debian's "
-            "deal.II is built for SSE2, so VectorizedArray<double> has 2 "
-            "lanes here where Davydov et al. (IJNME 2020) had 8 (AVX-512) "
-            "and a Neo-Hookean cache of the Kirchhoff stress and scalars "
-            "with fewer operations per point; and MatrixFree's loops run on "
+            "Per quadrature point the Neo-Hookean cache (G = F^-T, a, b, c) "
+            "costs two 3 x 3 products and a trace, about 70 multiply-adds, "
+            "besides the sum factorization's interpolation of grad v and "
+            "integration back, on two-wide vectors: Debian's deal.II is "
+            "built for SSE2, so VectorizedArray<double> has 2 lanes here "
+            "where Davydov et al. (IJNME 2020) had 8 (AVX-512); and "
+            "MatrixFree's loops run on "
             "one thread: deal.II 9.4 turns its task-parallel loops off when "
             "built with oneTBB (DEAL_II_TBB_WITH_ONEAPI, Debian's build; "
             "matrix_free.templates.h), hence the same products per second "
@@ -338,47 +340,40 @@ def reading_lines(results):
     mf, big = get(16, "matrix_free"), get(32, "matrix_free")
     if mf:
         lines.append(
-            "- Memory (target <= 1.5 kB/dof at 526k: %s, %.2f kB/dof%s): "
-            "the matrix-free path holds no matrix of the Q_p pattern (the "
-            "mass is applied matrix-free too, and the cells' sparsity pattern "
-            "is made only where a matrix is assembled; stop 38 held both, "
-            "5.1 kB/dof). Of what is left at 526k, the two ranks' libraries "
-            "and MPI are 0.18 GB each on a 12-cell scene (0.7 kB/dof at this "
-            "size; 0.16 GB of it the shared pages of the libraries, counted "
-            "once per rank in RSS) and the cached tangent %.2f kB/dof. The "
-            "heap at its peak, per rank (heaptrack, `mpirun -np 2 heaptrack "
-            "build/vbe run bench/performance/cantilever.prm` with this "
-            "bench's settings at 526k), was 452 MB with the levels on the "
-            "mesh only: ML's setup of the Q1 level's hierarchy 146 MB (the "
-            "products R A P with six rigid-body modes: the peak is that "
-            "transient), the tangent cache 102 MB, Trilinos vectors 57 MB, "
-            "small index vectors (dofs, constraints) 49 MB, the Q1 matrix, "
-            "its graph and the maps 33 MB, deal.II's aligned vectors and "
-            "MatrixFree data 18 MB, p4est 10 MB. The mesh levels (stop 42) "
-            "leave ML a matrix of the coarse mesh's size and took the peak "
-            "to 352 MB, now reached while the last step's output is "
-            "written; by owner: the tangent caches 116 MB (the coarser "
-            "meshes' 15), the output (DataOut's patches and write_vtu's "
-            "buffers) 51 MB, the Discretization's vectors and maps 31 MB, "
-            "the matrix-free energy 22 MB, the multigrid's level vectors 29 "
-            "MB, the scene's other vectors 14 MB, the mass operator 9 MB, "
-            "the operators' dof data 7 MB, and 74 MB in the many smaller "
-            "allocations heaptrack's 60 largest leave out. 1.5 kB/dof at this "
-            "size needs about 200 MB per rank: a smaller cache than the full "
-            "tangent (the "
-            "Kirchhoff stress and a few scalars per point, as Davydov et al. "
-            "keep for one model, 167 bytes/dof, at the price of "
-            "model-specific kernels; or the tangent in single precision, "
-            "half, at the price of H v to 1e-7), fewer vectors (about 20 "
-            "of the Q2 size between the Newton solver's Trilinos vectors and "
-            "the multigrid's), and output that holds less at once (DataOut "
-            "builds the patches of all cells before write_vtu compresses "
-            "them)." % (
+            "- Memory (target <= 1.5 kB/dof at 526k: %s, %.2f kB/dof%s). "
+            "The matrix-free path holds no matrix of the Q_p pattern (the "
+            "mass is applied matrix-free, and the cells' sparsity pattern is "
+            "made only where a matrix is assembled). Peak RSS is summed over "
+            "the ranks, so each rank counts the shared pages of the "
+            "libraries it touched: 0.17 GB per rank at 526k (`Shared_Clean` "
+            "of /proc/PID/smaps_rollup mid-solve), %.2f kB/dof of the figure "
+            "at this size. The heap at its peak, per rank (heaptrack, "
+            "`mpirun -np 2 heaptrack build/vbe run "
+            "bench/performance/cantilever.prm` with this bench's settings at "
+            "526k), went from 452 MB (levels on the mesh only) to 352 MB "
+            "with the mesh levels and then to 229 MB: the compact tangent "
+            "cache (%.2f kB/dof at Q2; 30 MB per rank over all levels, from "
+            "116), the caches and CG's pooled vectors freed when a "
+            "minimization ends (the peak had been the output written on top "
+            "of them), no fine Q1 level where the coarser meshes replace it, "
+            "and smaller bookkeeping. One MatrixFree object per "
+            "discretization, shared by the energy, the mass and the "
+            "Hessian, took two copies of the dof indices and mapping data "
+            "away after that measurement. The peak is now in the solve: the "
+            "level vectors of deal.II's Multigrid, Chebyshev smoothers and "
+            "CG (about 12 of the Q2 size, 25 MB per rank), the tangent "
+            "caches, the Newton solver's, time integrator's and scene's "
+            "Trilinos vectors, the MatrixFree objects, p4est and the dof "
+            "handlers. The rest of the way to 1.5 kB/dof at this size is "
+            "%.0f MB per rank, about what single-precision multigrid levels "
+            "(half the level vectors) would give." % (
                 "met" if mf["rss_per_dof"] <= 1500 else "not met",
                 mf["rss_per_dof"] / 1e3,
                 "; %.2f at %s dofs" % (big["rss_per_dof"] / 1e3,
                                         f"{big['dofs']:,}") if big else "",
-                (prod(2, "matrix_free") or {}).get("bytes_per_dof", 0) / 1e3))
+                2 * 0.17e9 / dofs_of(16) / 1e3,
+                (prod(2, "matrix_free") or {}).get("bytes_per_dof", 0) / 1e3,
+                max(0.0, mf["rss_per_dof"] - 1500) * dofs_of(16) / 2 / 1e6))
     huge = get(44, "matrix_free")
     if huge:
         lines.append(
@@ -534,8 +529,9 @@ def write_doc(results):
              "",
              "The deformed bench cantilever (Neo-Hookean, inertia), one rank. "
              "Bytes per dof: what the product reads besides the vectors (the "
-             "sparse matrix; the cached tangent, 45 doubles per quadrature "
-             "point, and MatrixFree's index and mapping data). Setup: the "
+             "sparse matrix; the cached tangent, for Neo-Hookean G = F^-T "
+             "and three scalars, 12 doubles per quadrature point, and "
+             "MatrixFree's index and mapping data). Setup: the "
              "matrix's assembly, or caching the tangent (linearize).",
              "",
              "| degree | threads | kind | dofs | products/s | dofs/s | bytes/dof | setup s |",
@@ -642,15 +638,20 @@ def main():
     p.add_argument("--degrees", action="store_true",
                    help="Q2, Q3 and Q4 at equal cost only, keeping the "
                         "other results")
+    p.add_argument("--products", action="store_true",
+                   help="rerun the tangent's products (part 1) too, keeping "
+                        "the other results")
     p.add_argument("--sizes", type=int, nargs="*",
                    help="rerun only these k (5k x k x k Q2 cells), keeping "
                         "the other results of doc/results/matrix_free.json")
     args = p.parse_args()
     results = {"products": [], "steps": []}
-    if args.sizes or args.cycles or args.degrees:
+    partial = args.sizes or args.cycles or args.degrees or args.products
+    if partial:
         with open(RESULTS) as f:
             results = json.load(f)
-    else:
+    if not partial or args.products:
+        results["products"] = []
         for degree, along_mf, along_matrix in PRODUCT_SIZES:
             for threads in (1, 2):
                 results["products"].append(
@@ -659,6 +660,9 @@ def main():
                     product(degree, along_matrix, "matrix", threads))
                 print(results["products"][-2:], flush=True)
     sizes = args.sizes or ((8, 16) if args.quick else (8, 16, 32, 44))
+    if args.products and not (args.sizes or args.cycles or args.degrees):
+        write_doc(results)
+        return
     with tempfile.TemporaryDirectory() as work:
         if args.degrees or not (args.sizes or args.cycles):
             results["degrees"] = run_degrees(work)

@@ -409,15 +409,38 @@ namespace vbe
                                 LevelVector       &dst,
                                 const LevelVector &src) const
   {
+    apply(level, dst, src, false);
+  }
+
+  template <int dim>
+  void
+  MatrixFreeHessian<dim>::vmult_add(const unsigned int level,
+                                    LevelVector       &dst,
+                                    const LevelVector &src) const
+  {
+    apply(level, dst, src, true);
+  }
+
+  template <int dim>
+  void
+  MatrixFreeHessian<dim>::apply(const unsigned int level,
+                                LevelVector       &dst,
+                                const LevelVector &src,
+                                const bool         add) const
+  {
     AssertThrow(!tangent.empty(),
                 dealii::ExcMessage("MatrixFreeHessian: linearize() first"));
-    matrix_free_product<dim>(matrix_free_data(), level, level_degrees[level],
-                             n_q_points_1d, dst, src, [&](auto &phi) {
-                               integrate_hessian_action<dim>(
-                                 phi, point_data(phi.get_current_cell_index()));
-                             });
+    matrix_free_product<dim>(
+      matrix_free_data(), level, level_degrees[level], n_q_points_1d, dst, src,
+      [&](auto &phi) {
+        integrate_hessian_action<dim>(phi,
+                                      point_data(phi.get_current_cell_index()));
+      },
+      add);
+    // Identity rows on the constraints (the cells leave them alone).
     for (const unsigned int i : matrix_free_data().get_constrained_dofs(level))
-      dst.local_element(i) = src.local_element(i);
+      dst.local_element(i) =
+        (add ? dst.local_element(i) : 0.0) + src.local_element(i);
   }
 
   namespace

@@ -205,6 +205,37 @@ TEST(MatrixFreeHessian, ProductIsTheAssembledHessianAtDegreesThreeAndFour)
     }
 }
 
+// vmult_add (what deal.II's level matrices call) adds H v to what dst
+// holds, on every row: the cells' sums on the free rows, v on the
+// constrained (identity) rows. The two ways sum the same terms, so they
+// agree to round-off; a zeroed dst or an identity row set instead of
+// added is O(1).
+TEST(MatrixFreeHessian, ProductAddedIsTheProductPlusTheVector)
+{
+  DeformedBox          box(2, 2);
+  MatrixFreeHessian<3> hessian(box.potential);
+  hessian.linearize(box.u, HessianProjection::none);
+  const unsigned int top = hessian.n_levels() - 1;
+  for (const unsigned int level : {0u, top})
+    {
+      LevelVector v, w, product, added;
+      for (auto *x : {&v, &w, &product, &added})
+        hessian.initialize_vector(level, *x);
+      for (unsigned int k = 0; k < v.locally_owned_size(); ++k)
+        {
+          v.local_element(k) = std::sin(1.0 + k);
+          w.local_element(k) = std::cos(2.0 + k);
+        }
+      hessian.vmult(level, product, v);
+      added = w;
+      hessian.vmult_add(level, added, v);
+      product += w;
+      added -= product;
+      EXPECT_GT(product.linfty_norm(), 0.0);
+      EXPECT_LE(added.linfty_norm(), 1e-13 * product.linfty_norm()) << level;
+    }
+}
+
 TEST(MatrixFreeHessian, RefusesWhatItCannotApply)
 {
   DeformedBox box(2, 1);

@@ -119,6 +119,10 @@ namespace vbe
     void
     vmult(unsigned int level, LevelVector &dst, const LevelVector &src) const;
 
+    /** dst += H src on @p level. */
+    void
+    vmult_add(unsigned int level, LevelVector &dst, const LevelVector &src) const;
+
     /** The diagonal of H on @p level (1 on constrained rows). */
     void
     compute_diagonal(unsigned int level, LevelVector &diagonal) const;
@@ -181,6 +185,11 @@ namespace vbe
   private:
     PointData
     point_data(unsigned int batch) const;
+
+    /** dst = H src, or dst += H src if @p add. */
+    void
+    apply(unsigned int level, LevelVector &dst, const LevelVector &src,
+          bool add) const;
 
     /** The MatrixFree object of the levels' dof handlers and constraints. */
     void

@@ -77,7 +77,8 @@ namespace vbe
    * a batch's dof values of src (constraints applied), @p integrate
    * evaluates, submits and integrates them, and the result is added into
    * dst; on @p level of @p data, of element @p degree with @p n_q points per
-   * direction. Constrained rows of dst are zero.
+   * direction. Constrained rows of dst are zero, or, with @p add, dst keeps
+   * what it held and the sum is added to it.
    */
   template <int dim, typename Vector, typename CellOperation>
   void
@@ -87,7 +88,8 @@ namespace vbe
                       const unsigned int                     n_q,
                       Vector                                &dst,
                       const Vector                          &src,
-                      const CellOperation                   &integrate)
+                      const CellOperation                   &integrate,
+                      const bool                             add = false)
   {
     dispatch_degree(degree, n_q, [&](const auto p, const auto q) {
       using Evaluator = VectorEvaluator<dim, decltype(p), decltype(q)>;
@@ -104,7 +106,7 @@ namespace vbe
             phi.distribute_local_to_global(out);
           }
       };
-      data.template cell_loop<Vector, Vector>(cells, dst, src, true);
+      data.template cell_loop<Vector, Vector>(cells, dst, src, !add);
     });
   }
 

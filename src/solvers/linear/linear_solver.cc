@@ -242,20 +242,9 @@ namespace vbe
 
     const double tolerance =
       relative_tolerance > 0 ? relative_tolerance : parameters.relative_tolerance;
-    report = iterative_solve(x, b, tolerance);
-    if (!report.success && reuse.is_lagged())
-      {
-        // A hierarchy from an older matrix may be what failed: rebuild.
-        const unsigned int lagged_iterations = report.iterations;
-        report = build_preconditioner(*matrix);
-        if (report.success)
-          report = iterative_solve(x, b, tolerance);
-        report.iterations += lagged_iterations;
-        return report;
-      }
-    if (report.success)
-      reuse.judge(report.iterations, tolerance);
-    return report;
+    return reuse.solve_or_rebuild(
+      [&]() { return iterative_solve(x, b, tolerance); },
+      [&]() { return build_preconditioner(*matrix); }, tolerance);
   }
 
   LinearSolveReport

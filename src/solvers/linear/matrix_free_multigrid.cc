@@ -48,10 +48,7 @@ namespace vbe
       void
       vmult_add(LevelVector &dst, const LevelVector &src) const
       {
-        LevelVector product;
-        product.reinit(dst, true);
-        vmult(product, src);
-        dst += product;
+        hessian->vmult_add(level, dst, src);
       }
       void
       Tvmult_add(LevelVector &dst, const LevelVector &src) const
@@ -505,20 +502,9 @@ namespace vbe
   {
     const double tolerance =
       relative_tolerance > 0 ? relative_tolerance : parameters.relative_tolerance;
-    LinearSolveReport report = levels->solve(x, b, parameters, tolerance);
-    if (!report.success && reuse.is_lagged())
-      {
-        // Bounds from an older tangent may be what failed: rebuild.
-        const unsigned int lagged_iterations = report.iterations;
-        report = build(prepared_shift);
-        if (report.success)
-          report = levels->solve(x, b, parameters, tolerance);
-        report.iterations += lagged_iterations;
-        return report;
-      }
-    if (report.success)
-      reuse.judge(report.iterations, tolerance);
-    return report;
+    return reuse.solve_or_rebuild(
+      [&]() { return levels->solve(x, b, parameters, tolerance); },
+      [&]() { return build(prepared_shift); }, tolerance);
   }
 
   template class MatrixFreeMultigrid<2>;

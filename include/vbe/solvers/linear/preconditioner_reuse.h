@@ -80,6 +80,32 @@ namespace vbe
         rebuild_requested = true;
     }
 
+    /**
+     * @p solve() with the kept preconditioner, judged for the next reuse.
+     * Where it fails with a lagged one (from an older operator, which may
+     * be what failed), @p rebuild() and @p solve() again, the iterations of
+     * both counted. Both return a report with success and iterations.
+     */
+    template <typename Solve, typename Rebuild>
+    auto
+    solve_or_rebuild(const Solve &solve, const Rebuild &rebuild,
+                     const double tolerance) -> decltype(solve())
+    {
+      auto report = solve();
+      if (!report.success && lagged)
+        {
+          const unsigned int lagged_iterations = report.iterations;
+          report = rebuild();
+          if (report.success)
+            report = solve();
+          report.iterations += lagged_iterations;
+          return report;
+        }
+      if (report.success)
+        judge(report.iterations, tolerance);
+      return report;
+    }
+
   private:
     bool         adaptive;
     unsigned int interval;
