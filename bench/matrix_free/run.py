@@ -309,12 +309,14 @@ def reading_lines(results):
         lines.append(
             "- Where the time went: the setup of a Newton iteration. Caching "
             "the tangent at 1M Q2 dofs takes %.2f s where assembling the "
-            "matrix takes %.1f s (one thread), while one product costs about "
-            "the same (%.3g against %.3g dofs/s). At Q3 and Q4 the product "
+            "matrix takes %.1f s (one thread), while one product is %.2fx "
+            "as fast as the sparse one (%.3g against %.3g dofs/s). At Q3 and "
+            "Q4 the product "
             "itself is %.1fx and %.1fx faster than the sparse one, and reads "
             "%.0fx and %.0fx fewer bytes." % (
-                a2["setup_seconds"], b2["setup_seconds"], a2["dofs_per_second"],
-                b2["dofs_per_second"],
+                a2["setup_seconds"], b2["setup_seconds"],
+                a2["dofs_per_second"] / b2["dofs_per_second"],
+                a2["dofs_per_second"], b2["dofs_per_second"],
                 q[3][0]["dofs_per_second"] / q[3][1]["dofs_per_second"],
                 q[4][0]["dofs_per_second"] / q[4][1]["dofs_per_second"],
                 q[3][1]["bytes_per_dof"] / q[3][0]["bytes_per_dof"],

@@ -47,11 +47,11 @@ namespace vbe
     // and 8.5 kB/dof (Q2, 375) at 526k dofs.
     double bytes = e.dofs * (5.8e3 + 7.1 * row_entries);
     // Matrix-free Newton holds no matrix of the Q_p pattern (no Hessian,
-    // mass matrix or pattern): the tangent cache, vectors and the Q1
-    // level, measured 2.1 kB/dof at 4M Q2 dofs and 2.75 at 526k with the
-    // base (two ranks, doc/matrix_free.md).
+    // mass matrix or pattern): the tangent cache, vectors and the coarse
+    // levels, measured 0.92 kB/dof at 4M Q2 dofs and 1.55 at 526k with the
+    // base (two ranks, doc/matrix_free.md): 1.0 kB/dof above it.
     if (settings.linear_solver == "matrix_free")
-      bytes = e.dofs * 2.1e3;
+      bytes = e.dofs * 1.0e3;
     // Fill of a direct factorization, c n^(4/3) entries of 12 bytes: c ~ 10
     // for MUMPS with METIS (919 MB at 70k Q1 dofs), ~ 100 for KLU's AMD
     // ordering (577 MB at 12k Q2 dofs); auto is direct below 1000 dofs.

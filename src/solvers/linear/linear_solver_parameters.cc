@@ -202,10 +202,9 @@ namespace vbe
         "p, p/2, ..., 1 on the coarse mesh, where ML solves (geometric "
         "levels, each with the tangent at the displacement interpolated to "
         "it). false, or without such a mesh: the degrees on the mesh itself "
-        "and ML on its Q1 level. On the Q2 bench cantilever true took 0.92x "
-        "and 0.84x the time per step at 526k and 10.5M dofs, 0.89x and "
-        "0.82x the peak memory, with CG counts flat from 70k to 10.5M "
-        "(doc/matrix_free.md).");
+        "and ML on its Q1 level. On the Q2 bench cantilever true is faster "
+        "and holds less at every size measured, with CG counts flat from "
+        "70k to 10.5M dofs (doc/matrix_free.md).");
     }
   } // namespace
 
