@@ -78,17 +78,15 @@ namespace vbe
     }
   } // namespace
 
-
   template <int dim>
   struct MatrixFreeHessian<dim>::PointData
   {
     const VA    *tangent; // n_q_points x entries
     unsigned int entries; // per point
     bool         compact; // CompactTangent's G, a, b, c, or the upper triangle
-    VA        density; // per cell
-    double    mass_coefficient;
+    VA           density; // per cell
+    double       mass_coefficient;
   };
-
 
   namespace
   {
@@ -318,7 +316,6 @@ namespace vbe
     linearize_ghosted(projection);
   }
 
-
   template <int dim>
   void
   MatrixFreeHessian<dim>::linearize_ghosted(const HessianProjection projection)
@@ -349,7 +346,8 @@ namespace vbe
       for (unsigned int lane = 0; lane < n_lanes; ++lane)
         {
           const auto id =
-            matrix_free_data().get_cell_iterator(batch, lane, fine)->material_id();
+            matrix_free_data().get_cell_iterator(batch, lane, fine)
+              ->material_id();
           const auto it = materials.find(id);
           if (it == materials.end())
             throw std::invalid_argument("no material for material id " +
