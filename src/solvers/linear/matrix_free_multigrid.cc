@@ -2,6 +2,7 @@
 #include <vbe/solvers/linear/amg.h>
 #include <vbe/solvers/linear/matrix_free_multigrid.h>
 
+#include <deal.II/distributed/repartitioning_policy_tools.h>
 #include <deal.II/distributed/tria.h>
 #include <deal.II/lac/diagonal_matrix.h>
 #include <deal.II/lac/precondition.h>
@@ -400,8 +401,16 @@ namespace vbe
       const auto &disc = fine.discretization();
       if (!wanted || !has_mesh_hierarchy(disc))
         return levels;
+      // Each coarser mesh as a fully distributed triangulation of its own
+      // cells, on the partition the coarsening leaves (DefaultPolicy); the
+      // overload without a policy keeps copies of the finer meshes, whose
+      // storage coarsen_global() does not give back (15 MB per rank at
+      // 526k Q2 dofs).
+      const dealii::Triangulation<dim> &mesh = disc.triangulation;
       auto meshes = dealii::MGTransferGlobalCoarseningTools::
-        create_geometric_coarsening_sequence(disc.triangulation);
+        create_geometric_coarsening_sequence(
+          mesh, dealii::RepartitioningPolicyTools::DefaultPolicy<dim>(),
+          false /* no repartitioning of the mesh itself */);
       meshes.pop_back(); // the mesh itself
       for (auto &mesh : meshes)
         levels.push_back(std::make_unique<MatrixFreeHessian<dim>>(
