@@ -89,14 +89,23 @@ def run_vbe(k, matrix_free, out_dir, memory_limit=None, extra=(), degree=2,
             "Linear solver/Solver=cg", "Linear solver/Preconditioner=pmg",
             "Linear solver/Matrix free=" + ("on" if matrix_free else "off"),
             f"Output/Directory={out_dir}"]
-    command = vt.on_ranks(["/usr/bin/time", "-f", "peak_rss_kb %M"] +
+    # Each rank's peak RSS appended to one file: on stderr the two ranks'
+    # lines can interleave character by character.
+    rss_file = out_dir.rstrip("/") + ".rss"
+    if os.path.exists(rss_file):
+        os.remove(rss_file)
+    command = vt.on_ranks(["/usr/bin/time", "-a", "-o", rss_file, "-f",
+                           "peak_rss_kb %M"] +
                           vt.vbe_command(VBE, "run", SCENE, sets), 2)
     done = vt.run(command, ROOT, timeout=4 * 3600, echo=True)
     if done.returncode != 0:
         return {"rc": done.returncode,
                 "error": (done.stderr or done.stdout).strip().splitlines()[-3:]}
-    rss = sum(int(l.split()[1]) for l in done.stderr.splitlines()
-              if l.startswith("peak_rss_kb"))
+    with open(rss_file) as f:
+        rss_lines = [l for l in f if l.startswith("peak_rss_kb")]
+    if len(rss_lines) != 2:
+        return {"rc": -1, "error": ["peak RSS of %d ranks" % len(rss_lines)]}
+    rss = sum(int(l.split()[1]) for l in rss_lines)
     rows = vt.read_rows(os.path.join(out_dir, "statistics.csv"))
     wall = [float(r["wall_seconds"]) for r in rows]
     steps = rows[1:]
@@ -361,22 +370,26 @@ def reading_lines(results):
             "per discretization shared by the energy, the mass and the "
             "Hessian (two copies of the dof indices and mapping data fewer), "
             "no fine Q1 level where the coarser meshes replace it, and "
-            "smaller bookkeeping. The peak is now in the solve: the tangent "
-            "caches 30 MB, the level vectors of deal.II's Multigrid, "
-            "Chebyshev smoothers and CG (about 12 of the Q2 size) 25 MB, the "
-            "coarser meshes' triangulations 15 MB, then the Newton solver's, "
-            "time integrator's and scene's Trilinos vectors, the MatrixFree "
-            "objects, p4est and the dof handlers. The rest of the way to 1.5 "
-            "kB/dof at this size is "
-            "%.0f MB per rank, about what single-precision multigrid levels "
-            "(half the level vectors) would give." % (
+            "smaller bookkeeping. After that measurement the coarser meshes "
+            "became fully distributed triangulations made from descriptions "
+            "of the coarsened mesh, instead of p4est copies of the finer "
+            "meshes, which keep the finer meshes' storage (15 MB per rank at "
+            "the peak). The peak is in the solve: the tangent caches 30 MB, "
+            "the level vectors of deal.II's Multigrid, Chebyshev smoothers "
+            "and CG (about 12 of the Q2 size) 25 MB, then the Newton "
+            "solver's, time integrator's and scene's Trilinos vectors, the "
+            "MatrixFree objects, p4est and the dof handlers.%s" % (
                 "met" if mf["rss_per_dof"] <= 1500 else "not met",
                 mf["rss_per_dof"] / 1e3,
                 "; %.2f at %s dofs" % (big["rss_per_dof"] / 1e3,
                                         f"{big['dofs']:,}") if big else "",
                 2 * 0.17e9 / dofs_of(16) / 1e3,
                 (prod(2, "matrix_free") or {}).get("bytes_per_dof", 0) / 1e3,
-                max(0.0, mf["rss_per_dof"] - 1500) * dofs_of(16) / 2 / 1e6))
+                "" if mf["rss_per_dof"] <= 1500 else
+                " The rest of the way to 1.5 kB/dof at this size is %.0f MB "
+                "per rank; single-precision multigrid levels would halve the "
+                "level vectors." % (
+                    (mf["rss_per_dof"] - 1500) * dofs_of(16) / 2 / 1e6)))
     huge = get(44, "matrix_free")
     if huge:
         lines.append(
