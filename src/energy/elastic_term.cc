@@ -2,8 +2,10 @@
 #include <vbe/energy/feasible_step.h>
 #include <vbe/material/tangent_projection.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 namespace vbe
@@ -98,6 +100,97 @@ namespace vbe
         for (unsigned int j = i; j < n_dofs; ++j)
           K(i, j) += w[i][component[j]] * fe_values.shape_grad(j, q);
     }
+
+    // Where the tangent has the compact form A = a I (x) I + b G [x] G^T +
+    // c G (x) G (CompactTangent), the dim x dim block of scalar shapes s, r
+    // is the sum over the quadrature points of a (grad N_s . grad N_r) I +
+    // b h_r (x) h_s + c h_s (x) h_r with h = G grad N: about a third of the
+    // arithmetic of the general contraction. The points' vectors are kept,
+    // then each block is summed over them in registers and added to the
+    // upper triangle of K.
+    template <int dim>
+    class CompactCellTangent
+    {
+    public:
+      // Whether the cell's element is one scalar element per component
+      // (FESystem(FE_Q or FE_SimplexP, dim)), which this kernel assumes.
+      static bool
+      applies(const dealii::FiniteElement<dim> &fe)
+      {
+        return fe.n_base_elements() == 1 && fe.element_multiplicity(0) == dim &&
+               fe.is_primitive();
+      }
+
+      CompactCellTangent(const dealii::FiniteElement<dim> &fe,
+                         const unsigned int                n_points)
+        : n_shapes(fe.base_element(0).n_dofs_per_cell())
+        , n_points(n_points)
+        , dof_of(n_shapes * dim)
+        , grad(n_shapes * n_points)
+        , h(n_shapes * n_points)
+        , hb(n_shapes * n_points)
+        , hc(n_shapes * n_points)
+        , aw(n_points)
+      {
+        for (unsigned int i = 0; i < fe.n_dofs_per_cell(); ++i)
+          {
+            const auto [component, shape] = fe.system_to_component_index(i);
+            dof_of[shape * dim + component] = i;
+          }
+      }
+
+      void
+      add_point(const dealii::FEValues<dim> &fe_values,
+                const CompactTangent<dim>   &t,
+                const unsigned int           q,
+                const double                 JxW)
+      {
+        aw[q] = t.a * JxW;
+        for (unsigned int s = 0, k = q * n_shapes; s < n_shapes; ++s, ++k)
+          {
+            grad[k] = fe_values.shape_grad(dof_of[s * dim], q);
+            h[k]    = t.G * grad[k];
+            hb[k]   = (t.b * JxW) * h[k];
+            hc[k]   = (t.c * JxW) * h[k];
+          }
+      }
+
+      // Adds the blocks to the upper triangle of K.
+      void
+      add_to(dealii::FullMatrix<double> &K) const
+      {
+        for (unsigned int s = 0; s < n_shapes; ++s)
+          for (unsigned int r = s; r < n_shapes; ++r)
+            {
+              double B[dim][dim] = {};
+              for (unsigned int q = 0; q < n_points; ++q)
+                {
+                  const unsigned int qs = q * n_shapes + s, qr = q * n_shapes + r;
+                  const double       d  = aw[q] * (grad[qs] * grad[qr]);
+                  for (unsigned int i = 0; i < dim; ++i)
+                    {
+                      for (unsigned int k = 0; k < dim; ++k)
+                        B[i][k] += hb[qr][i] * h[qs][k] + hc[qs][i] * h[qr][k];
+                      B[i][i] += d;
+                    }
+                }
+              for (unsigned int i = 0; i < dim; ++i)
+                // The block of s with itself is symmetric: its upper half.
+                for (unsigned int k = (r == s ? i : 0); k < dim; ++k)
+                  {
+                    const unsigned int row = dof_of[s * dim + i];
+                    const unsigned int col = dof_of[r * dim + k];
+                    K(std::min(row, col), std::max(row, col)) += B[i][k];
+                  }
+            }
+      }
+
+    private:
+      const unsigned int          n_shapes, n_points;
+      std::vector<unsigned int>   dof_of; // [shape * dim + component]
+      std::vector<Tensor<1, dim>> grad, h, hb, hc; // [point * n_shapes + shape]
+      std::vector<double>         aw;
+    };
   } // namespace
 
   template <int dim>
@@ -114,9 +207,17 @@ namespace vbe
 
     Tensor<2, dim> P;
     Tensor<4, dim> A;
+    const bool     compact =
+      level == EvaluationLevel::hessian &&
+      cell.projection != HessianProjection::quadrature_point &&
+      model.has_compact_tangent() &&
+      CompactCellTangent<dim>::applies(fe_values.get_fe());
+    std::optional<CompactCellTangent<dim>> compact_tangent;
+    if (compact)
+      compact_tangent.emplace(fe_values.get_fe(), fe_values.n_quadrature_points);
     // Rows of the tangent per dof and component (add_tangent_at_point).
     std::vector<std::array<Tensor<1, dim>, dim>> w(
-      level == EvaluationLevel::hessian ? n_dofs : 0);
+      level == EvaluationLevel::hessian && !compact ? n_dofs : 0);
     // Element projection needs the elastic part of the cell matrix alone.
     const bool project_element = level == EvaluationLevel::hessian &&
                                  cell.projection == HessianProjection::element;
@@ -144,7 +245,13 @@ namespace vbe
         if (level == EvaluationLevel::value)
           continue;
 
-        if (level == EvaluationLevel::hessian)
+        if (compact)
+          {
+            P = model.first_piola_stress(F);
+            compact_tangent->add_point(fe_values, model.compact_tangent(F), q,
+                                       JxW);
+          }
+        else if (level == EvaluationLevel::hessian)
           {
             model.stress_and_tangent(F, P, A);
             if (cell.projection == HessianProjection::quadrature_point)
@@ -160,11 +267,11 @@ namespace vbe
             const Tensor<1, dim> &grad_N = fe_values.shape_grad(i, q);
             out.gradient(i) += (P[component[i]] * grad_N) * JxW;
           }
-        if (level != EvaluationLevel::hessian)
-          continue;
-
-        add_tangent_at_point<dim>(fe_values, component, A, q, JxW, w, K);
+        if (level == EvaluationLevel::hessian && !compact)
+          add_tangent_at_point<dim>(fe_values, component, A, q, JxW, w, K);
       }
+    if (compact)
+      compact_tangent->add_to(K);
     // Every term's Hessian is symmetric, so what K held before this term
     // is too, and the lower triangle is the mirror of the upper one.
     if (level == EvaluationLevel::hessian)

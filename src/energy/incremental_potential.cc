@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstdint>
 #include <limits>
 #include <optional>
 #include <stdexcept>
@@ -305,6 +306,10 @@ namespace vbe
       double            min_J           = std::numeric_limits<double>::max();
       double           *gradient_values = nullptr;
       Epetra_CrsMatrix *hessian_storage = nullptr;
+      // Its CSR arrays where the storage is one block (else csr_values null).
+      int    *csr_offsets = nullptr;
+      int    *csr_indices = nullptr;
+      double *csr_values  = nullptr;
 
       void
       operator()(const EvaluationCopy &copy)
@@ -343,15 +348,45 @@ namespace vbe
           gradient_values[rows[i]] += copy.local.gradient(i);
         if (hessian == nullptr)
           return;
-        const int *columns = indices.columns(copy.cell_index);
+        const int          *columns   = indices.columns(copy.cell_index);
+        const std::uint8_t *positions = csr_values != nullptr ?
+                                          indices.positions(copy.cell_index) :
+                                          nullptr;
         for (unsigned int i = 0; i < n_dofs; ++i)
           {
+            if (positions != nullptr &&
+                add_row_in_place(copy.local.hessian, i, rows[i], columns,
+                                 positions + i * n_dofs))
+              continue;
             // Nonzero: an entry outside the sparsity, which Epetra would
             // drop; a matrix of another pattern is a bug.
             const int error = hessian_storage->SumIntoMyValues(
               rows[i], n_dofs, &copy.local.hessian(i, 0), columns);
             AssertThrow(error == 0, dealii::ExcInternalError());
           }
+      }
+
+      // Row i of the cell matrix added at its positions in the CSR storage
+      // (LocalAssemblyIndices::positions), where every column there is the
+      // expected one; false (nothing added) where one is not.
+      bool
+      add_row_in_place(const dealii::FullMatrix<double> &cell_matrix,
+                       const unsigned int                i,
+                       const int                         row,
+                       const int                        *columns,
+                       const std::uint8_t               *positions) const
+      {
+        const unsigned int n      = cell_matrix.n();
+        const int          start  = csr_offsets[row];
+        bool               expected = true;
+        for (unsigned int j = 0; j < n; ++j)
+          expected &= csr_indices[start + positions[j]] == columns[j];
+        if (!expected)
+          return false;
+        double *values = csr_values + start;
+        for (unsigned int j = 0; j < n; ++j)
+          values[positions[j]] += cell_matrix(i, j);
+        return true;
       }
     };
 
@@ -421,8 +456,13 @@ namespace vbe
       }
     if (need_hessian)
       // deal.II hands out only a const view; the values are ours to add to.
-      sums.hessian_storage =
-        const_cast<Epetra_CrsMatrix *>(&hessian->trilinos_matrix());
+      {
+        sums.hessian_storage =
+          const_cast<Epetra_CrsMatrix *>(&hessian->trilinos_matrix());
+        if (sums.hessian_storage->ExtractCrsDataPointers(
+              sums.csr_offsets, sums.csr_indices, sums.csr_values) != 0)
+          sums.csr_values = nullptr;
+      }
 
     const auto flags = dealii::update_values | dealii::update_gradients |
                        dealii::update_JxW_values;

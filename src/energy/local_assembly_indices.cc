@@ -3,6 +3,8 @@
 #include <Epetra_CrsMatrix.h>
 #include <Epetra_FEVector.h>
 
+#include <algorithm>
+
 namespace vbe
 {
   namespace
@@ -27,11 +29,17 @@ namespace vbe
         // The vector's entries are addressed with the matrix's row indices.
         if (with_columns && same_map(row_map, A.RowMap()) &&
             same_map(column_map, A.ColMap()) && A.RowMap().SameAs(vector_map))
-          return;
+          {
+            update_positions(*matrix);
+            return;
+          }
       }
     else if (same_map(row_map, vector_map))
       return;
 
+    positions_offsets = nullptr;
+    position.clear();
+    has_positions.clear();
     dofs_per_cell = disc.fe.n_dofs_per_cell();
     const unsigned int n_cells =
       disc.dof_handler.get_triangulation().n_active_cells();
@@ -70,6 +78,87 @@ namespace vbe
           }
         direct[cell->active_cell_index()] = ok;
       }
+    if (matrix != nullptr)
+      update_positions(*matrix);
+  }
+
+  template <int dim>
+  void
+  LocalAssemblyIndices<dim>::update_positions(const MatrixType &matrix)
+  {
+    const Epetra_CrsMatrix &A       = matrix.trilinos_matrix();
+    int                    *offsets = nullptr, *indices = nullptr;
+    double                 *values  = nullptr;
+    if (A.ExtractCrsDataPointers(offsets, indices, values) != 0)
+      {
+        position.clear();
+        has_positions.clear();
+        positions_offsets = nullptr;
+        return;
+      }
+    if (offsets == positions_offsets && indices == positions_indices &&
+        A.NumMyNonzeros() == positions_nonzeros)
+      return;
+    positions_offsets  = offsets;
+    positions_indices  = indices;
+    positions_nonzeros = A.NumMyNonzeros();
+    position.clear();
+    has_positions.assign(direct.size(), false);
+    int               longest_row = 0;
+    std::vector<bool> sorted(A.NumMyRows());
+    for (int r = 0; r < A.NumMyRows(); ++r)
+      {
+        longest_row = std::max(longest_row, offsets[r + 1] - offsets[r]);
+        sorted[r] = std::is_sorted(indices + offsets[r], indices + offsets[r + 1]);
+      }
+    // One byte per entry (192 bytes per dof at Q1): rows of Q2 hexahedra
+    // (375 entries) do without.
+    if (longest_row > 256)
+      return;
+    const unsigned int n = dofs_per_cell;
+    position.assign(direct.size() * n * n, 0);
+    // The cell's columns in ascending order: one merge along each sorted row.
+    std::vector<std::pair<int, unsigned int>> by_column(n);
+    for (unsigned int c = 0; c < direct.size(); ++c)
+      {
+        if (!direct[c])
+          continue;
+        for (unsigned int j = 0; j < n; ++j)
+          by_column[j] = {column_index[c * n + j], j};
+        std::sort(by_column.begin(), by_column.end());
+        bool          found = true;
+        std::uint8_t *cell  = &position[std::size_t(c) * n * n];
+        for (unsigned int i = 0; i < n && found; ++i)
+          {
+            const int  row   = row_index[c * n + i];
+            const int *begin = indices + offsets[row];
+            const int *end   = indices + offsets[row + 1];
+            const int *at    = begin;
+            for (const auto &[column, j] : by_column)
+              {
+                if (sorted[row])
+                  while (at != end && *at < column)
+                    ++at;
+                else
+                  at = std::find(begin, end, column);
+                found = at != end && *at == column;
+                if (!found)
+                  break;
+                cell[i * n + j] = static_cast<std::uint8_t>(at - begin);
+              }
+          }
+        has_positions[c] = found;
+      }
+  }
+
+  template <int dim>
+  const std::uint8_t *
+  LocalAssemblyIndices<dim>::positions(const unsigned int active_cell_index) const
+  {
+    return active_cell_index < has_positions.size() &&
+               has_positions[active_cell_index] ?
+             &position[std::size_t(active_cell_index) * dofs_per_cell * dofs_per_cell] :
+             nullptr;
   }
 
   template <int dim>

@@ -372,3 +372,141 @@ namespace
       }
   }
 } // namespace
+
+namespace
+{
+  // A model as it is, but without its compact tangent: the elastic term
+  // then assembles the general contraction of the full dP/dF.
+  template <int dim>
+  class WithoutCompactTangent : public Material<dim>
+  {
+  public:
+    explicit WithoutCompactTangent(std::shared_ptr<const Material<dim>> model)
+      : model(std::move(model))
+    {}
+    std::string
+    name() const override
+    {
+      return model->name();
+    }
+    bool
+    defined_for_inverted() const override
+    {
+      return model->defined_for_inverted();
+    }
+    double
+    energy_density(const Tensor<2, dim> &F) const override
+    {
+      return model->energy_density(F);
+    }
+    Tensor<2, dim>
+    first_piola_stress(const Tensor<2, dim> &F) const override
+    {
+      return model->first_piola_stress(F);
+    }
+    Tensor<4, dim>
+    tangent(const Tensor<2, dim> &F) const override
+    {
+      return model->tangent(F);
+    }
+
+  private:
+    std::shared_ptr<const Material<dim>> model;
+  };
+
+  // The elastic Hessian of a model with a compact tangent (Neo-Hookean,
+  // linear) is assembled by block formulas (CompactCellTangent in
+  // src/energy/elastic_term.cc); it must be the general contraction of the
+  // same model's full tangent, far from rest and on every element.
+  template <int dim>
+  void
+  check_compact_kernel(const unsigned int degree,
+                       const bool         simplex,
+                       const std::string &name)
+  {
+    Scene scene = small_scene<dim>(degree, false, simplex);
+    Discretization<dim> disc(vbe::discretization_settings(scene), MPI_COMM_WORLD);
+    const std::shared_ptr<const Material<dim>> model =
+      create_material<dim>(name, scene.materials[0].constants);
+    ASSERT_TRUE(model->has_compact_tangent()) << name;
+    IncrementalPotential<dim> compact(disc), general(disc);
+    compact.add_term(std::make_shared<ElasticTerm<dim>>(
+      std::map<dealii::types::material_id, std::shared_ptr<const Material<dim>>>{
+        {0, model}}));
+    general.add_term(std::make_shared<ElasticTerm<dim>>(
+      std::map<dealii::types::material_id, std::shared_ptr<const Material<dim>>>{
+        {0, std::make_shared<WithoutCompactTangent<dim>>(model)}}));
+
+    VectorType u, d, g, H_d, general_d;
+    for (VectorType *v : {&u, &d, &g, &H_d, &general_d})
+      disc.reinit_vector(*v);
+    std::mt19937 rng(11);
+    fill_random(u, rng, simplex ? 0.01 : 0.03);
+    disc.apply_boundary_values(0.0, u);
+    fill_random(d, rng, 1.0);
+    disc.homogeneous_constraints.set_zero(d);
+    MatrixType H, H_general;
+    disc.reinit_matrix(H);
+    disc.reinit_matrix(H_general);
+    ASSERT_TRUE(compact.evaluate(u, EvaluationLevel::hessian, &g, &H).feasible);
+    general.evaluate(u, EvaluationLevel::hessian, &g, &H_general);
+    H.vmult(H_d, d);
+    H_general.vmult(general_d, d);
+    general_d -= H_d;
+    // The same sums in another order: round-off of the cell matrices.
+    EXPECT_LT(general_d.l2_norm(), 1e-13 * H_d.l2_norm())
+      << name << " dim " << dim << " degree " << degree << " simplex "
+      << simplex;
+  }
+
+  TEST(IncrementalPotential, CompactKernelIsTheGeneralContraction)
+  {
+    for (const std::string model : {"neo_hookean", "linear"})
+      for (const bool simplex : {false, true})
+        for (const unsigned int degree : {1u, 2u})
+          {
+            check_compact_kernel<2>(degree, simplex, model);
+            check_compact_kernel<3>(degree, simplex, model);
+          }
+  }
+
+  // Cells add their matrices at positions in the CSR storage made for one
+  // pattern (LocalAssemblyIndices::positions). A matrix of another pattern
+  // (more couplings, as contact adds) and then the first one again must get
+  // the same Hessian.
+  TEST(IncrementalPotential, SameHessianInAnotherPattern)
+  {
+    Fixture<3>  f(1, false, false);
+    auto       &disc = f.disc;
+    VectorType  u, d, g, H_d, other_d;
+    for (VectorType *v : {&u, &d, &g, &H_d, &other_d})
+      disc.reinit_vector(*v);
+    std::mt19937 rng(5);
+    fill_random(u, rng, 0.03);
+    disc.apply_boundary_values(0.0, u);
+    fill_random(d, rng, 1.0);
+    disc.homogeneous_constraints.set_zero(d);
+
+    std::vector<std::pair<dealii::types::global_dof_index,
+                          dealii::types::global_dof_index>>
+                extra;
+    const auto owned = disc.dof_handler.locally_owned_dofs();
+    const auto n     = disc.dof_handler.n_dofs();
+    for (const auto i : owned)
+      extra.emplace_back(i, (i + n / 2) % n); // far apart: not in a cell
+    MatrixType H, other;
+    disc.reinit_matrix(H);
+    disc.reinit_matrix(other, extra);
+    ASSERT_GT(other.n_nonzero_elements(), H.n_nonzero_elements());
+
+    f.potential.evaluate(u, EvaluationLevel::hessian, &g, &H);
+    H.vmult(H_d, d);
+    for (MatrixType *m : {&other, &H})
+      {
+        f.potential.evaluate(u, EvaluationLevel::hessian, &g, m);
+        m->vmult(other_d, d);
+        other_d -= H_d;
+        EXPECT_LT(other_d.l2_norm(), 1e-14 * H_d.l2_norm());
+      }
+  }
+} // namespace

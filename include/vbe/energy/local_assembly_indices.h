@@ -4,6 +4,7 @@
 
 #include <Epetra_Map.h>
 
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -41,6 +42,18 @@ namespace vbe
     const int *
     columns(const unsigned int active_cell_index) const;
 
+    /**
+     * Where the entries of @p cell's matrix sit in the rows of the CSR
+     * storage of the last update()'s matrix: entry (i, j) of the cell
+     * matrix at offset [i * dofs_per_cell + j] from the start of local row
+     * rows()[i], or nullptr (no matrix, a row longer than 255 entries, or a
+     * cell of the general path). A caller checks the column index at each
+     * position before adding, so a matrix of another pattern with the same
+     * storage is caught, not corrupted.
+     */
+    const std::uint8_t *
+    positions(const unsigned int active_cell_index) const;
+
     /** Makes ghosted() fit the layout of @p ghosted_vector (no-op if it does). */
     void
     update_ghosted(const Discretization<dim> &disc, const VectorType &ghosted_vector);
@@ -58,11 +71,22 @@ namespace vbe
     fits_ghosted(const VectorType &vector) const;
 
   private:
+    /** Remakes positions() where @p matrix's storage is not the one they
+     * were made for. */
+    void
+    update_positions(const MatrixType &matrix);
+
     unsigned int                dofs_per_cell = 0;
     std::unique_ptr<Epetra_Map> row_map, column_map; // what they were built for
     bool                        with_columns = false;
     std::vector<int>            row_index, column_index;
     std::vector<bool>           direct;
+    // positions(): the CSR storage they were made for, and per cell a flag.
+    const int                  *positions_offsets = nullptr;
+    const int                  *positions_indices = nullptr;
+    int                         positions_nonzeros = -1;
+    std::vector<std::uint8_t>   position;
+    std::vector<bool>           has_positions;
     std::unique_ptr<Epetra_Map> ghosted_map;
     std::vector<int>            ghosted_index;
   };
