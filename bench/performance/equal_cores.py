@@ -16,7 +16,11 @@ rigid-body near-null space). Seconds per step over all steps, the first
 included (vbe's first AMG hierarchy, FEniCSx's first-time setup; its forms
 are compiled before the clock starts); the fastest of --repeat interleaved
 rounds. --also label=path adds the vbe binary at path (another build) to
-the vbe rows. Writes doc/equal_cores.md and doc/results/equal_cores.json.
+the vbe rows. One more row is vbe's matrix-free Newton at Q1 on two ranks
+(`Matrix free = on`, Chebyshev degree 1, multigrid down the mesh's
+refinements; the same mesh made as 5 x 1 x 1 cells refined log2 k times,
+so the dofs are numbered and split differently). Writes doc/equal_cores.md
+and doc/results/equal_cores.json.
 """
 import argparse
 import json
@@ -50,8 +54,24 @@ def dofs_of(k, degree=1):
     return 3 * (5 * n + 1) * (n + 1) ** 2
 
 
-def run_vbe(binary, k, rtol, ranks, threads, steps, out_dir):
-    sets = [f"Mesh/Generator arguments={5 * k}, {k}, {k} : 0, 0, 0 : 1, 0.2, 0.2 : true",
+# The matrix-free row: the mesh as refinements of 5 x 1 x 1 cells (its
+# multigrid levels), CG with Chebyshev degree 1 (measured the fastest of
+# degrees 1-3 at Q1 on this cantilever).
+MATRIX_FREE = ["Linear solver/Solver=cg", "Linear solver/Matrix free=on",
+               "Linear solver/P-multigrid smoother degree=1"]
+
+
+def mesh_sets(k, matrix_free):
+    if not matrix_free:
+        return [f"Mesh/Generator arguments={5 * k}, {k}, {k} : 0, 0, 0 : 1, 0.2, 0.2 : true"]
+    levels = k.bit_length() - 1
+    assert 1 << levels == k, "the matrix-free row needs k a power of 2"
+    return ["Mesh/Generator arguments=5, 1, 1 : 0, 0, 0 : 1, 0.2, 0.2 : true",
+            f"Mesh/Global refinements={levels}"] + MATRIX_FREE
+
+
+def run_vbe(binary, k, rtol, ranks, threads, steps, out_dir, matrix_free=False):
+    sets = mesh_sets(k, matrix_free) + [
             f"Time/End time={0.01 * steps:.10g}",
             f"Nonlinear solver/Tolerance={rtol:g}",
             "Nonlinear solver/Absolute tolerance=1e-10",
@@ -68,7 +88,19 @@ def run_vbe(binary, k, rtol, ranks, threads, steps, out_dir):
     return {"rc": 0, "seconds_per_step": (wall[-1] - wall[0]) / len(steps_done),
             "newton": sum(int(r["newton_iterations"]) for r in steps_done),
             "linear": sum(int(r["linear_iterations"]) for r in steps_done),
-            "steps": len(steps_done)}
+            "steps": len(steps_done),
+            "sections": sections(os.path.join(out_dir, "timings.txt"))}
+
+
+def sections(path):
+    """Seconds per TimerOutput section of vbe's timings.txt (rank 0)."""
+    found = {}
+    with open(path) as f:
+        for line in f:
+            cells = [c.strip() for c in line.split("|")]
+            if len(cells) == 6 and cells[3].endswith("s") and cells[2].isdigit():
+                found[cells[1]] = float(cells[3][:-1])
+    return found
 
 
 def run_peer(k, rtol, ranks, steps):
@@ -92,6 +124,8 @@ def configurations(binaries):
         rows += [(f"{label}, 1 rank x 1 thread", 1, ("vbe", binary, 1, 1)),
                  (f"{label}, 1 rank x 2 threads", 2, ("vbe", binary, 1, 2)),
                  (f"{label}, mpirun -np 2", 2, ("vbe", binary, 2, 1))]
+    rows.append(("vbe matrix-free, mpirun -np 2", 2,
+                 ("vbe-mf", binaries[0][1], 2, 1)))
     rows += [("FEniCSx cg+gamg, 1 rank", 1, ("peer", None, 1, 1)),
              ("FEniCSx cg+gamg, mpirun -np 2", 2, ("peer", None, 2, 1))]
     return rows
@@ -108,9 +142,10 @@ def measure(args, binaries):
                             configurations(binaries):
                         if code == "peer" and args.no_peer:
                             continue
-                        if code == "vbe":
+                        if code in ("vbe", "vbe-mf"):
                             result = run_vbe(binary, k, rtol, ranks, threads,
-                                             steps, os.path.join(work, "out"))
+                                             steps, os.path.join(work, "out"),
+                                             code == "vbe-mf")
                         else:
                             result = run_peer(k, rtol, ranks, steps)
                         key = f"{k}|{test}|{label}"
@@ -134,6 +169,34 @@ def ratio(a, b):
     if not a or not b or a["rc"] != 0 or b["rc"] != 0:
         return ""
     return "%.2f" % (a["seconds_per_step"] / b["seconds_per_step"])
+
+
+SECTIONS = ("assembly", "line search", "linear setup", "linear solve", "output")
+
+
+def time_split(args, best):
+    """Where vbe's seconds per step go on two ranks (rank 0's sections)."""
+    lines = ["## Where vbe's time goes: two ranks, strict test, seconds per step",
+             "", "The sections of rank 0's timings.txt over all steps, divided "
+             "by the steps; 'assembly' is the gradient and Hessian passes (the "
+             "tangent cache where matrix-free), 'line search' the energy and "
+             "gradient at trial points and the feasible step, 'linear setup' "
+             "the AMG hierarchy (built once in the first step) or the "
+             "multigrid levels, 'rest' the remainder of the step (predictor, "
+             "statistics, waiting for the other rank outside the sections).",
+             "", "| configuration | dofs | " + " | ".join(SECTIONS) +
+             " | rest | s/step |", "|---|---|" + "---|" * (len(SECTIONS) + 2)]
+    for label in ("vbe, mpirun -np 2", "vbe matrix-free, mpirun -np 2"):
+        for k in args.sizes:
+            r = best.get(f"{k}|strict|{label}")
+            if not r or r["rc"] != 0 or "sections" not in r:
+                continue
+            per = [r["sections"].get(n, 0.0) / r["steps"] for n in SECTIONS]
+            lines.append("| %s | %s | " % (label, format(dofs_of(k), ",")) +
+                         " | ".join("%.3g" % v for v in per) + " | %.3g | %.3g |" % (
+                             max(r["seconds_per_step"] - sum(per), 0.0),
+                             r["seconds_per_step"]))
+    return lines + [""]
 
 
 def write(args, binaries, best):
@@ -171,7 +234,12 @@ def write(args, binaries, best):
                         ratio(best.get(f"{k}|{test}|{label}, {ours}"),
                               best.get(f"{k}|{test}|FEniCSx cg+gamg, {theirs}"))
                         for k in args.sizes) + " |")
+        lines.append("| %s | vbe matrix-free, mpirun -np 2 | mpirun -np 2 | " % test +
+                     " | ".join(ratio(best.get(f"{k}|{test}|vbe matrix-free, mpirun -np 2"),
+                                      best.get(f"{k}|{test}|FEniCSx cg+gamg, mpirun -np 2"))
+                                for k in args.sizes) + " |")
     lines.append("")
+    lines += time_split(args, best)
     with open(os.path.join(args.output, "equal_cores.md"), "w") as f:
         f.write("\n".join(lines))
     os.makedirs(os.path.join(args.output, "results"), exist_ok=True)

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <optional>
 #include <stdexcept>
 
 namespace vbe
@@ -121,17 +120,17 @@ namespace vbe
                fe.is_primitive();
       }
 
-      CompactCellTangent(const dealii::FiniteElement<dim> &fe,
-                         const unsigned int                n_points)
-        : n_shapes(fe.base_element(0).n_dofs_per_cell())
-        , n_points(n_points)
-        , dof_of(n_shapes * dim)
-        , grad(n_shapes * n_points)
-        , h(n_shapes * n_points)
-        , hb(n_shapes * n_points)
-        , hc(n_shapes * n_points)
-        , aw(n_points)
+      // Sized for @p fe and @p n_points; the storage of an earlier cell is
+      // reused (every entry is overwritten by add_point()).
+      void
+      reinit(const dealii::FiniteElement<dim> &fe, const unsigned int points)
       {
+        n_shapes = fe.base_element(0).n_dofs_per_cell();
+        n_points = points;
+        dof_of.resize(n_shapes * dim);
+        for (auto *v : {&grad, &h, &hb, &hc})
+          v->resize(n_shapes * n_points);
+        aw.resize(n_points);
         for (unsigned int i = 0; i < fe.n_dofs_per_cell(); ++i)
           {
             const auto [component, shape] = fe.system_to_component_index(i);
@@ -186,11 +185,45 @@ namespace vbe
       }
 
     private:
-      const unsigned int          n_shapes, n_points;
+      unsigned int                n_shapes = 0, n_points = 0;
       std::vector<unsigned int>   dof_of; // [shape * dim + component]
       std::vector<Tensor<1, dim>> grad, h, hb, hc; // [point * n_shapes + shape]
       std::vector<double>         aw;
     };
+
+    // P and the tangent dP/dF at F, projected where @p projection asks.
+    template <int dim>
+    void
+    point_tangent(const Material<dim>    &model,
+                  const Tensor<2, dim>   &F,
+                  const HessianProjection projection,
+                  Tensor<2, dim>         &P,
+                  Tensor<4, dim>         &A)
+    {
+      model.stress_and_tangent(F, P, A);
+      if (projection == HessianProjection::quadrature_point)
+        A = model.has_analytic_projected_tangent() ? model.projected_tangent(F) :
+                                                     project_tangent_to_psd(A);
+    }
+
+    // K's lower triangle from its upper one; with element projection K is
+    // the elastic matrix alone, projected and then added to @p hessian.
+    // Every term's Hessian is symmetric, so what K held before this term
+    // is too, and the lower triangle is the mirror of the upper one.
+    void
+    complete_cell_matrix(dealii::FullMatrix<double> &K,
+                         const bool                  project_element,
+                         dealii::FullMatrix<double> &hessian)
+    {
+      for (unsigned int i = 0; i < K.m(); ++i)
+        for (unsigned int j = i + 1; j < K.n(); ++j)
+          K(j, i) = K(i, j);
+      if (project_element)
+        {
+          project_matrix_to_psd(K);
+          hessian.add(1.0, K);
+        }
+    }
   } // namespace
 
   template <int dim>
@@ -212,9 +245,10 @@ namespace vbe
       cell.projection != HessianProjection::quadrature_point &&
       model.has_compact_tangent() &&
       CompactCellTangent<dim>::applies(fe_values.get_fe());
-    std::optional<CompactCellTangent<dim>> compact_tangent;
+    // Per-thread storage, so that a cell allocates nothing.
+    static thread_local CompactCellTangent<dim> compact_tangent;
     if (compact)
-      compact_tangent.emplace(fe_values.get_fe(), fe_values.n_quadrature_points);
+      compact_tangent.reinit(fe_values.get_fe(), fe_values.n_quadrature_points);
     // Rows of the tangent per dof and component (add_tangent_at_point).
     std::vector<std::array<Tensor<1, dim>, dim>> w(
       level == EvaluationLevel::hessian && !compact ? n_dofs : 0);
@@ -248,17 +282,11 @@ namespace vbe
         if (compact)
           {
             P = model.first_piola_stress(F);
-            compact_tangent->add_point(fe_values, model.compact_tangent(F), q,
+            compact_tangent.add_point(fe_values, model.compact_tangent(F), q,
                                        JxW);
           }
         else if (level == EvaluationLevel::hessian)
-          {
-            model.stress_and_tangent(F, P, A);
-            if (cell.projection == HessianProjection::quadrature_point)
-              A = model.has_analytic_projected_tangent() ?
-                    model.projected_tangent(F) :
-                    project_tangent_to_psd(A);
-          }
+          point_tangent(model, F, cell.projection, P, A);
         else
           P = model.first_piola_stress(F);
 
@@ -271,18 +299,9 @@ namespace vbe
           add_tangent_at_point<dim>(fe_values, component, A, q, JxW, w, K);
       }
     if (compact)
-      compact_tangent->add_to(K);
-    // Every term's Hessian is symmetric, so what K held before this term
-    // is too, and the lower triangle is the mirror of the upper one.
+      compact_tangent.add_to(K);
     if (level == EvaluationLevel::hessian)
-      for (unsigned int i = 0; i < n_dofs; ++i)
-        for (unsigned int j = i + 1; j < n_dofs; ++j)
-          K(j, i) = K(i, j);
-    if (project_element)
-      {
-        project_matrix_to_psd(elastic_matrix);
-        out.hessian.add(1.0, elastic_matrix);
-      }
+      complete_cell_matrix(K, project_element, out.hessian);
   }
 
   template class ElasticTerm<2>;

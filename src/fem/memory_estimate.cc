@@ -46,6 +46,15 @@ namespace vbe
     // Fitted to the measured peaks: 6.4 kB/dof (Q1, 81 entries per row)
     // and 8.5 kB/dof (Q2, 375) at 526k dofs.
     double bytes = e.dofs * (5.8e3 + 7.1 * row_entries);
+    // Where each row has at most 256 entries, the cells' matrix entries'
+    // places in the matrix, a byte each (LocalAssemblyIndices::positions):
+    // 0.19 kB/dof at Q1 hexahedra.
+    const double cell_dofs =
+      dim * (simplex ? (dim == 3 ? (p + 1) * (p + 2) * (p + 3) / 6 :
+                                   (p + 1) * (p + 2) / 2) :
+                       std::pow(p + 1, dim));
+    if (row_entries <= 256)
+      bytes += e.cells * cell_dofs * cell_dofs;
     // Matrix-free Newton holds no matrix of the Q_p pattern (no Hessian,
     // mass matrix or pattern): the tangent cache, vectors and the coarse
     // levels, measured 0.92 kB/dof at 4M Q2 dofs and 1.55 at 526k with the

@@ -33,7 +33,10 @@ INTERVAL = 5
 CLOSE = ("time", "dt", "elastic_energy", "kinetic_energy",
          "gravitational_energy", "total_energy", "potential_start",
          "potential_predictor", "potential_final", "min_J", "momentum_x",
-         "momentum_y", "momentum_z")
+         "momentum_y", "momentum_z",
+         # The integrator's error estimate: a norm of the solution's
+         # difference from an estimate, with the round-off of the solution.
+         "error_estimate")
 IGNORED = ("gradient_norm", "max_step_over_dt", "wall_seconds")
 
 
