@@ -220,7 +220,13 @@ def ball_drop(c, args, work):
 
 def resume(c, args, work):
     out = os.path.join(work, "squeeze_ck")
-    sets = ["Time/End time=0.6", "Output/Checkpoint interval=10"]
+    # One assembly thread: with two, about one uninterrupted run in ten of
+    # this squeeze takes another Newton path in step 21 (its |g| sits at
+    # the 1e-10 floor there), so the bits of a run are not reproducible
+    # (found in stop 44, at 928e089 too; cause not found; a fresh FEValues
+    # per cell did not remove it).
+    sets = ["Time/End time=0.6", "Output/Checkpoint interval=10",
+            "Discretization/Assembly threads=1"]
     scene = os.path.join(args.parameters, "contact_squeeze.prm")
     a = run_scene(c, args, scene, out, sets)
     copy = os.path.join(work, "squeeze_resumed")
