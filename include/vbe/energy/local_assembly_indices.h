@@ -46,7 +46,7 @@ namespace vbe
      * Where the entries of @p cell's matrix sit in the rows of the CSR
      * storage of the last update()'s matrix: entry (i, j) of the cell
      * matrix at offset [i * dofs_per_cell + j] from the start of local row
-     * rows()[i], or nullptr (no matrix, a row longer than 255 entries, or a
+     * rows()[i], or nullptr (no matrix, a row longer than 256 entries, or a
      * cell of the general path). A caller checks the column index at each
      * position before adding, so a matrix of another pattern with the same
      * storage is caught, not corrupted.

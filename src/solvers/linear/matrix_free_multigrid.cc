@@ -406,10 +406,10 @@ namespace vbe
       // overload without a policy keeps copies of the finer meshes, whose
       // storage coarsen_global() does not give back (15 MB per rank at
       // 526k Q2 dofs).
-      const dealii::Triangulation<dim> &mesh = disc.triangulation;
+      const dealii::Triangulation<dim> &finest = disc.triangulation;
       auto meshes = dealii::MGTransferGlobalCoarseningTools::
         create_geometric_coarsening_sequence(
-          mesh, dealii::RepartitioningPolicyTools::DefaultPolicy<dim>(),
+          finest, dealii::RepartitioningPolicyTools::DefaultPolicy<dim>(),
           false /* no repartitioning of the mesh itself */);
       meshes.pop_back(); // the mesh itself
       for (auto &mesh : meshes)
